@@ -1,0 +1,28 @@
+# Two commands do all set-up on a fresh machine:
+#   make demo   - create .venv, install microswim, run the default scenario, write out/demo.nc and out/demo.png
+#   make test   - create .venv, install microswim with its test tools, run the test suite
+PYTHON ?= python3
+VENV   ?= .venv
+BIN     = $(VENV)/bin
+
+.PHONY: venv demo test clean
+
+$(BIN)/microswim: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(BIN)/microswim
+
+venv: $(BIN)/microswim
+
+demo: venv
+	mkdir -p out
+	$(BIN)/microswim run examples/helical_swimmer.toml -o out/demo.nc --overwrite
+	$(BIN)/microswim plot out/demo.nc -o out/demo.png
+	$(BIN)/microswim info out/demo.nc
+
+test: venv
+	$(BIN)/python -m pytest -n 2 tests
+
+clean:
+	rm -rf $(VENV) out

@@ -1,0 +1,1 @@
+"""Trajectory analysis: functions of tracks alone (simulated or experimental)."""

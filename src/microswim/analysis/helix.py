@@ -1,0 +1,429 @@
+"""Helices: the forward model of one bacterium, helix fits, helical segments,
+and the inverse problem (propulsive force and motor torque from a helix).
+
+Forward model (MODEL.md section 1; Zhuang, Park and Sitti 2017, Eq. 3-4 and
+Figure S1). A sphere of radius R (um) in fluid of viscosity eta (pN s/um^2)
+carries one running bacterium at body-frame point r (|r| = R) with unit axis e
+(e . r = 0). Force F = f e (pN), torque T = tau e + r x F (pN um):
+
+    v = F / (6 pi eta R),   omega = T / (8 pi eta R^3)
+
+Constant body-frame v and omega give an exact helix: axis along omega, angular
+frequency |omega| (rad/s), pitch 2 pi (v . omega_hat) / |omega| (um), radius
+|v - (v . omega_hat) omega_hat| / |omega| (um), speed |v| (um/s); right-handed
+if v . omega > 0. Since e is perpendicular to r, |T|^2 = tau^2 + (R f)^2 and
+v . omega_hat = f tau / (6 pi eta R |T|).
+
+Helix fit of one segment (positions r_j at times t_j, um and s):
+
+1. axis a: the chord velocities c_j = (r_{j+1} - r_j) / (t_{j+1} - t_j) of a
+   helix all have the same component v_par along the axis (for any sampling
+   interval), so a is the direction of least variance of the c_j (principal
+   component analysis); a is oriented along the mean chord (net travel), so
+   v_par >= 0;
+2. radius: least-squares (Kasa) circle fit to the positions projected on the
+   plane perpendicular to a;
+3. angular velocity: slope of the unwrapped polar angle about the circle's
+   centre against time (needs fewer than half a turn between samples);
+   v_par: slope of the axial coordinate against time;
+4. pitch = 2 pi v_par / |omega|, frequency = |omega| / (2 pi) Hz, handedness
+   +1 (right) if the rotation about the travel direction is anticlockwise,
+   -1 (left), 0 for circles and straight segments.
+
+All four steps are exact for a noise-free helix sampled at any rate above two
+samples per turn.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import pandas as pd
+from scipy import signal
+
+from .tracks import AnalysisInputError, iter_tracks
+
+__all__ = [
+    "HelixFit",
+    "PropulsionEstimate",
+    "estimate_period",
+    "fit_helix",
+    "helical_segments",
+    "helices",
+    "segment_tracks",
+    "infer_propulsion",
+    "propulsion_kinematics",
+]
+
+#: Relative spread of chord velocities below which a segment counts as straight.
+STRAIGHT_RTOL = 1e-9
+
+
+def propulsion_kinematics(force_pN, torque_pN_um, radius_um, viscosity, r_body, e_body):
+    """Forward model: velocity, angular velocity and helix of one bacterium's push.
+
+    Parameters
+    ----------
+    force_pN : f, pN.  torque_pN_um : tau, pN um (signed: + along e on run).
+    radius_um : R, um.  viscosity : eta, pN s/um^2 (1e-3 for water).
+    r_body : (3,) attachment point, um.  e_body : (3,) unit axis.
+
+    Returns dict: ``v`` (3,) um/s, ``omega`` (3,) rad/s, ``speed_um_s``,
+    ``omega_rad_s``, ``radius_um``, ``pitch_um``, ``frequency_hz``, ``handedness``.
+    """
+    e = np.asarray(e_body, dtype=np.float64)
+    F = force_pN * e
+    T = torque_pN_um * e + np.cross(np.asarray(r_body, dtype=np.float64), F)
+    v = F / (6 * np.pi * viscosity * radius_um)
+    omega = T / (8 * np.pi * viscosity * radius_um**3)
+    w = np.linalg.norm(omega)
+    v_par = v @ omega / w if w else 0.0
+    return {
+        "v": v,
+        "omega": omega,
+        "speed_um_s": float(np.linalg.norm(v)),
+        "omega_rad_s": float(w),
+        "radius_um": float(np.linalg.norm(v - v_par * omega / w) / w) if w else np.inf,
+        "pitch_um": float(2 * np.pi * abs(v_par) / w) if w else np.inf,
+        "frequency_hz": float(w / (2 * np.pi)),
+        "handedness": int(np.sign(v_par)),
+    }
+
+
+@dataclass(frozen=True)
+class PropulsionEstimate:
+    """Force and motor torque inferred from a helix (see :func:`infer_propulsion`).
+
+    ``force_pN`` f (pN), ``torque_pN_um`` tau (pN um, signed by handedness),
+    ``total_torque_pN_um`` |T| (pN um), ``axial_speed_predicted_um_s`` the
+    model's v . omega_hat = f tau / (6 pi eta R |T|) (um/s) for comparison
+    with the measured axial speed (pitch * frequency), ``pitch_predicted_um``.
+    """
+
+    force_pN: float
+    torque_pN_um: float
+    total_torque_pN_um: float
+    axial_speed_predicted_um_s: float
+    pitch_predicted_um: float
+
+
+def infer_propulsion(speed_um_s, omega_rad_s, radius_um, viscosity=1e-3, *, handedness=1):
+    """Propulsive force and motor torque of a single-bacterium swimmer from its helix.
+
+    The inverse of :func:`propulsion_kinematics` (paper, Figure S1; MODEL.md 1):
+
+        f = 6 pi eta R |v|,   |T| = 8 pi eta R^3 |omega|,
+        tau = handedness * sqrt(max(|T|^2 - (R f)^2, 0)).
+
+    Parameters
+    ----------
+    speed_um_s : helix speed |v|, um/s.  omega_rad_s : angular frequency, rad/s.
+    radius_um : bead radius R, um.  viscosity : eta, pN s/um^2.
+    handedness : +1 (right-handed helix: tau along +e, a run) or -1.
+
+    Returns :class:`PropulsionEstimate`; compare its predicted pitch with the
+    measured one to check the single-bacterium model.
+    """
+    f = 6 * np.pi * viscosity * radius_um * speed_um_s
+    T = 8 * np.pi * viscosity * radius_um**3 * omega_rad_s
+    tau = float(np.sqrt(max(T * T - (radius_um * f) ** 2, 0.0)))
+    v_par = f * tau / (6 * np.pi * viscosity * radius_um * T) if T else 0.0
+    pitch = 2 * np.pi * v_par / omega_rad_s if omega_rad_s else np.inf
+    return PropulsionEstimate(float(f), handedness * tau, float(T), float(v_par), float(pitch))
+
+
+@dataclass(frozen=True)
+class HelixFit:
+    """One fitted helical segment.
+
+    axis : (3,) unit vector along the net travel.
+    radius_um, pitch_um (um); omega_rad_s (rad/s, >= 0); frequency_hz;
+    handedness (+1 right, -1 left, 0 circle or line); axial_speed_um_s (um/s);
+    speed_um_s = sqrt(v_par^2 + (R omega)^2); turns = omega (t1 - t0) / 2 pi;
+    rms_um, the root-mean-square distance of the points from the fitted helix;
+    t_start_s, t_end_s, n_points.
+    """
+
+    axis: np.ndarray
+    radius_um: float
+    pitch_um: float
+    omega_rad_s: float
+    frequency_hz: float
+    handedness: int
+    axial_speed_um_s: float
+    speed_um_s: float
+    turns: float
+    rms_um: float
+    t_start_s: float
+    t_end_s: float
+    n_points: int
+
+    def as_dict(self):
+        d = asdict(self)
+        d.update(zip(("axis_x", "axis_y", "axis_z"), d.pop("axis")))
+        return d
+
+
+def _chord_velocities(t, pos, lag=1):
+    """(pos[j + lag] - pos[j]) / (t[j + lag] - t[j]), um/s."""
+    return (pos[lag:] - pos[:-lag]) / (t[lag:] - t[:-lag])[:, None]
+
+
+def _oriented_axis(cov, mean):
+    """Least-variance eigenvector(s), oriented along the mean, and the least
+    eigenvalue(s); batched over [..., 3, 3]."""
+    vals, vecs = np.linalg.eigh(cov)
+    a = vecs[..., :, 0]
+    flip = np.sum(a * mean, axis=-1) < 0
+    return np.where(flip[..., None], -a, a), vals[..., 0]
+
+
+def fit_helix(t, pos):
+    """Fit a circular helix to one segment (method in the module docstring).
+
+    Parameters
+    ----------
+    t : (N,) increasing times, s.  pos : (N, 3) positions, um; N >= 4.
+
+    Returns :class:`HelixFit`.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    pos = np.asarray(pos, dtype=np.float64)
+    if pos.ndim != 2 or pos.shape[1] != 3 or len(t) != len(pos):
+        raise AnalysisInputError(f"fit_helix needs (N,) times and (N, 3) positions, got "
+                                 f"{t.shape} and {pos.shape}")
+    if len(t) < 4:
+        raise AnalysisInputError(f"fit_helix needs at least 4 points, got {len(t)}")
+    c = _chord_velocities(t, pos)
+    mean = c.mean(axis=0)
+    cov = np.cov(c.T, bias=True)
+    scale = max(np.linalg.norm(mean) ** 2, np.trace(cov), 1e-300)
+    span = (t[-1] - t[0], len(t))
+    if np.trace(cov) <= STRAIGHT_RTOL * scale:  # a straight segment
+        axis = mean / np.linalg.norm(mean)
+        z = (pos - pos[0]) @ axis
+        v_par = np.polyfit(t, z, 1)[0]
+        rms = np.sqrt(np.mean(np.sum((pos - pos[0] - np.outer(z, axis)) ** 2, axis=1)))
+        return HelixFit(axis, 0.0, np.inf, 0.0, 0.0, 0, v_par, abs(v_par), 0.0, rms,
+                        t[0], t[-1], len(t))
+    axis = _oriented_axis(cov, mean)[0]
+    u = np.linalg.svd(np.eye(3) - np.outer(axis, axis))[0][:, 0]
+    w = np.cross(axis, u)
+    rel = pos - pos.mean(axis=0)
+    p, q, z = rel @ u, rel @ w, rel @ axis
+    A = np.column_stack([2 * p, 2 * q, np.ones_like(p)])
+    (cp, cq, k), *_ = np.linalg.lstsq(A, p * p + q * q, rcond=None)
+    radius = float(np.sqrt(max(k + cp * cp + cq * cq, 0.0)))
+    phi = np.unwrap(np.arctan2(q - cq, p - cp))
+    (omega, phi0), (v_par, z0) = np.polyfit(t, phi, 1), np.polyfit(t, z, 1)
+    if v_par < 0:  # travel opposite to the mean chord: only for near-circles
+        axis, w, v_par, z, z0, omega = -axis, -w, -v_par, -z, -z0, -omega
+        phi = -phi
+        phi0 = -phi0
+    W = abs(omega)
+    resid = np.hypot(p - cp, q - cq) - radius
+    dz = z - (v_par * t + z0)
+    darc = radius * (phi - (omega * t + phi0))
+    rms = float(np.sqrt(np.mean(resid**2 + dz**2 + darc**2)))
+    is_circle = v_par <= 1e-9 * radius * W
+    return HelixFit(
+        axis, radius, 2 * np.pi * v_par / W if W else np.inf, W, W / (2 * np.pi),
+        0 if is_circle else int(np.sign(omega)), v_par, float(np.hypot(v_par, radius * W)),
+        W * span[0] / (2 * np.pi), rms, t[0], t[-1], span[1],
+    )
+
+
+def _window_axes(c, ok, W, L):
+    """Least-variance axes of the lag-L chords inside the windows of W frames
+    before and after every frame boundary i.
+
+    c : (n, 3) chord velocities, c[j] spanning frames j..j+L; ok : (n,) usable.
+    Left window: chords j in [i - W, i - L]; right: j in [i, i + W - L].
+    Returns, for the left, right and joint (both) windows: axes (n + L + 1, 3)
+    and residual sums of squares (n + L + 1,) = count * least eigenvalue, NaN
+    where a window is short.
+    """
+    c = np.where(ok[:, None], c, 0.0)
+
+    def pad(a):
+        return np.concatenate([np.zeros((1, *a.shape[1:])), np.cumsum(a, axis=0)])
+
+    S1, S2 = pad(c), pad(c[:, :, None] * c[:, None, :])
+    N = pad(ok.astype(np.float64))
+    n = len(c)
+    i = np.arange(n + L + 1)
+    need = max(3, (W - L + 1) // 2)
+
+    def window(lo, hi):
+        lo, hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
+        cnt = N[hi] - N[lo]
+        good = cnt >= need
+        m = (S1[hi] - S1[lo])[good] / cnt[good, None]
+        cov = (S2[hi] - S2[lo])[good] / cnt[good, None, None] - m[:, :, None] * m[:, None, :]
+        axes, rss = np.full((len(i), 3), np.nan), np.full(len(i), np.nan)
+        axes[good], lam = _oriented_axis(cov, m)
+        rss[good] = lam * cnt[good]
+        return axes, rss
+
+    return window(i - W, i - L + 1), window(i, i + W - L + 1), window(i - W, i + W - L + 1)
+
+
+def _angle(a, b):
+    """Angle between unit vectors, degrees (row-wise)."""
+    return np.degrees(np.arccos(np.clip(np.sum(a * b, axis=-1), -1.0, 1.0)))
+
+
+def estimate_period(t, pos):
+    """Helix period of a track from its velocity autocorrelation, s.
+
+    For a helix the autocorrelation of the chord velocity (mean removed) is
+    ``v_perp^2 cos(omega tau) + const``; white positional noise touches only
+    lags 0 and 1 frame. The period is twice the first local minimum at a lag of
+    2 frames or more (NaN if there is none within a quarter of the track).
+
+    t : (N,) regular times, s; pos : (N, d) um, no gaps.
+    """
+    c = _chord_velocities(t, pos, 1)
+    c = c - c.mean(axis=0)
+    n = len(c)
+    if n < 12:
+        return np.nan
+    acf = sum(signal.correlate(c[:, k], c[:, k], mode="full", method="fft")[n - 1:]
+              for k in range(c.shape[1])) / np.arange(n, 0, -1)
+    lags = np.arange(2, n // 4)
+    mins = signal.argrelmin(acf[: n // 4 + 1])[0]
+    mins = mins[mins >= 2]
+    if not len(mins) or not len(lags):
+        return np.nan
+    return 2.0 * mins[0] * float(np.median(np.diff(t)))
+
+
+def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fraction=0.2,
+                     trim=1):
+    """Split one track into helical segments at abrupt changes of the helix axis.
+
+    Method (this package's). Let P be the helix period (``period_s``, default
+    :func:`estimate_period`), L = max(1, round(P / 4 dt)) frames (a quarter
+    turn) and W = round(P / dt) + L frames. Chord velocities over L frames
+    average out positional noise and still have the exact axial component of
+    the helix. Frames whose centred chord is slower than ``pause_fraction``
+    times the median chord speed are pauses; chords within L/2 frames of a pause
+    are left out. At every frame boundary i the helix axes
+    of the windows of W frames before and after i are estimated as in
+    :func:`fit_helix` (least-variance direction of the chords); the change score
+    is the angle between them (degrees), and the gain is the residual sum of
+    squares of one plane fitted to both windows less those of the two planes
+    fitted separately (a windowed change-point statistic). Interruptions are
+    the peaks of the gain at least W frames apart (``scipy.signal.find_peaks``)
+    where the angle is at least ``min_angle_deg``; an interruption spans the
+    pause cut out there, if any. Segments
+    are the stretches between interruptions, less ``trim`` frames at each end.
+    Reorientations closer together than about W, or by less than
+    ``min_angle_deg``, are not resolved.
+
+    Parameters
+    ----------
+    t : (N,) times on a regular grid, s, without gaps.  pos : (N, 3) um.
+
+    Returns
+    -------
+    segments : list of (start, stop) index pairs into t (stop exclusive).
+    events : DataFrame ``t_s`` (interruption start, s), ``t_end_s`` (end, s),
+        ``score_deg`` (peak score), one row per interruption.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    pos = np.asarray(pos, dtype=np.float64)
+    empty = pd.DataFrame({"t_s": [], "t_end_s": [], "score_deg": []})
+    if len(t) < 12:
+        return ([(0, len(t))] if len(t) >= 4 else []), empty
+    dt = float(np.median(np.diff(t)))
+    period = estimate_period(t, pos) if period_s is None else period_s
+    P = int(round(period / dt)) if np.isfinite(period) else len(t) // 4
+    L = max(1, int(round(P / 4)))
+    W = P + L
+    c = _chord_velocities(t, pos, L)
+    speed = np.linalg.norm(c, axis=1)
+    paused = np.zeros(len(t), dtype=bool)  # frames whose centred chord is slow
+    paused[L // 2: L // 2 + len(c)] = speed < pause_fraction * np.median(speed)
+    active = np.flatnonzero(~paused)  # pauses cut out: the track becomes a kinked helix
+    n_active = len(active)
+    if n_active < 2 * L + 8:
+        return [(0, len(t))], empty
+    ta = t[0] + dt * np.arange(n_active)
+    ca = _chord_velocities(ta, pos[active], L)
+    W = int(np.clip(W, L + 4, max(L + 4, n_active // 2)))
+    (left, _l), (right, rss_r), (_, rss_j) = _window_axes(ca, np.ones(len(ca), bool), W, L)
+    score = np.nan_to_num(_angle(left, right), nan=0.0)
+    gain = np.nan_to_num(rss_j - _l - rss_r, nan=0.0)
+    peaks, _ = signal.find_peaks(gain, distance=W)
+    peaks = peaks[(score[peaks] >= min_angle_deg) & (peaks > 0) & (peaks < n_active)]
+    cuts = np.flatnonzero(np.diff(active) > 1) + 1  # where pauses were cut out
+    if len(cuts):  # snap to a pause within half a window
+        near = np.abs(peaks[:, None] - cuts[None, :])
+        j = np.argmin(near, axis=1)
+        peaks = np.unique(np.where(near[np.arange(len(peaks)), j] <= W // 2, cuts[j], peaks))
+    bounds, rows = [], []
+    for pk in peaks:  # boundary between active frames pk - 1 and pk
+        lo, hi = active[pk - 1] + 1, active[pk] - 1
+        if hi < lo:  # no pause: the boundary is a frame
+            lo = hi = active[pk]
+        bounds.append((lo, hi))
+        rows.append((t[lo], t[hi], score[pk]))
+    edges = [0] + [b for pair in bounds for b in pair] + [len(t) - 1]
+    segments = []
+    for a, b in zip(edges[::2], edges[1::2]):
+        a2, b2 = (a + trim if a > 0 else a), (b - trim if b < len(t) - 1 else b)
+        segments.append((a2, b2 + 1))
+    events = pd.DataFrame(rows, columns=["t_s", "t_end_s", "score_deg"]) if rows else empty
+    return segments, events
+
+
+def _pieces(trk):
+    """Split a gridded track at gaps into contiguous (t, pos) pieces."""
+    cut = np.flatnonzero(np.diff(trk.frame) > 1) + 1
+    return zip(np.split(trk.t, cut), np.split(trk.pos, cut))
+
+
+def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, **units):
+    """Find and fit the helical segments of every track, and the interruptions.
+
+    Each track is cut at gaps into contiguous pieces, each piece is split by
+    :func:`helical_segments`, and every segment of at least ``min_points``
+    frames is fitted with :func:`fit_helix`.
+
+    Returns
+    -------
+    segments : DataFrame, one row per fitted segment: ``particle, piece``
+        (contiguous stretch between gaps), ``segment`` (index along the piece,
+        counting unfitted short segments too), and the :class:`HelixFit` fields
+        (axis as ``axis_x, axis_y, axis_z``; um, s, Hz, rad/s).
+    events : DataFrame, one row per interruption: ``particle, piece, t_s,
+        t_end_s, score_deg`` (see :func:`helical_segments`), ``before, after``
+        (the segment indices on either side).
+    """
+    seg_rows, ev_rows = [], []
+    for trk in iter_tracks(tracks, min_points=1, **units):
+        if trk.pos.shape[1] != 3:
+            raise AnalysisInputError(f"particle {trk.particle!r}: helix fits need 3D tracks")
+        for piece, (t, pos) in enumerate(_pieces(trk)):
+            segs, ev = helical_segments(t, pos, period_s=period_s, min_angle_deg=min_angle_deg)
+            for k, (a, b) in enumerate(segs):
+                if b - a >= min_points:
+                    fit = fit_helix(t[a:b], pos[a:b]).as_dict()
+                    seg_rows.append({"particle": trk.particle, "piece": piece, "segment": k, **fit})
+            for k, row in enumerate(ev.itertuples(index=False)):
+                ev_rows.append({"particle": trk.particle, "piece": piece, **row._asdict(),
+                                "before": k, "after": k + 1})
+    seg_cols = ["particle", "piece", "segment", *HelixFit.__dataclass_fields__]
+    seg_cols[-1:] = []
+    segments = pd.DataFrame(seg_rows) if seg_rows else pd.DataFrame(columns=seg_cols)
+    ev_cols = ["particle", "piece", "t_s", "t_end_s", "score_deg", "before", "after"]
+    events = pd.DataFrame(ev_rows) if ev_rows else pd.DataFrame(columns=ev_cols)
+    return segments, events
+
+
+def helices(tracks, **kwargs):
+    """Fitted helical segments of every track: the ``segments`` table of
+    :func:`segment_tracks` (same parameters)."""
+    return segment_tracks(tracks, **kwargs)[0]

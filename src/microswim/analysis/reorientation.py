@@ -1,0 +1,107 @@
+"""Reorientations ("tumbles") from the trajectory alone, and their scoring.
+
+An interruption is a place where the helix axis changes abruptly (found by
+:func:`microswim.analysis.helix.helical_segments`). Its reorientation angle is
+the angle between the oriented axes (along the net travel) of the helices
+fitted to the whole segments before and after it, in degrees, in [0, 180]; the
+paper's Figure 4 (Zhuang, Park and Sitti 2017): "the orientations before and
+after each tumble". Uniformly random new directions in 3D would give the
+density sin(theta)/2, most probable and mean 90 degrees.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from scipy import optimize, stats
+
+from .helix import segment_tracks
+
+__all__ = ["angle_mode", "match_events", "reorientations"]
+
+
+def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, **units):
+    """Interruptions between helical segments and the angle between the helix axes.
+
+    Parameters
+    ----------
+    tracks : 3D tracks table (see :func:`microswim.analysis.as_tracks`).
+    period_s, min_angle_deg, min_points : see :func:`segment_tracks`.
+
+    Returns
+    -------
+    pandas.DataFrame, one row per interruption: ``particle, t_s`` (start, s),
+    ``t_end_s`` (end of the pause, s; equal to t_s if there is none),
+    ``angle_deg`` (degrees; NaN when a neighbouring segment has fewer than
+    ``min_points`` frames and so was not fitted), ``score_deg``.
+    """
+    segments, events = segment_tracks(tracks, period_s=period_s, min_angle_deg=min_angle_deg,
+                                      min_points=min_points, **units)
+    axes = segments.set_index(["particle", "piece", "segment"])[["axis_x", "axis_y", "axis_z"]]
+    key = ["particle", "piece"]
+    a = axes.reindex(pd.MultiIndex.from_frame(events[key].assign(segment=events["before"])))
+    b = axes.reindex(pd.MultiIndex.from_frame(events[key].assign(segment=events["after"])))
+    cos = np.sum(a.to_numpy(np.float64) * b.to_numpy(np.float64), axis=1)
+    out = events[["particle", "t_s", "t_end_s", "score_deg"]].copy()
+    with np.errstate(invalid="ignore"):
+        out.insert(3, "angle_deg", np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
+    return out.reset_index(drop=True)
+
+
+def angle_mode(angles_deg, *, grid_deg=0.5):
+    """Most probable angle, degrees: the maximum of a Gaussian kernel density
+    estimate (``scipy.stats.gaussian_kde``, Scott's bandwidth) on [0, 180].
+
+    NaNs are ignored; NaN for no angles; the value itself if all are equal.
+    """
+    x = np.asarray(angles_deg, dtype=np.float64)
+    x = x[np.isfinite(x)]
+    if not len(x):
+        return float("nan")
+    if np.ptp(x) == 0:
+        return float(x[0])
+    grid = np.arange(0.0, 180.0 + grid_deg / 2, grid_deg)
+    return float(grid[np.argmax(stats.gaussian_kde(x)(grid))])
+
+
+def match_events(detected, truth, *, tolerance_s):
+    """Score detected events against ground truth.
+
+    Per particle, detected and true events are paired one-to-one minimising
+    the total time difference (``scipy.optimize.linear_sum_assignment``), pairs
+    further apart than ``tolerance_s`` (s) left unpaired.
+
+    Parameters
+    ----------
+    detected, truth : DataFrames with ``particle, t_s`` and optionally ``angle_deg``.
+
+    Returns
+    -------
+    dict: ``precision`` (paired / detected), ``recall`` (paired / true),
+    ``pairs`` (DataFrame ``particle, t_true_s, t_detected_s``, and
+    ``angle_true_deg, angle_detected_deg`` when both have angles).
+    """
+    rows = []
+    for p, tr in truth.groupby("particle"):
+        de = detected[detected["particle"] == p]
+        if not len(de):
+            continue
+        cost = np.abs(tr["t_s"].to_numpy()[:, None] - de["t_s"].to_numpy()[None, :])
+        big = 1e6 * (1 + cost.max())
+        r, c = optimize.linear_sum_assignment(np.where(cost <= tolerance_s, cost, big))
+        for i, j in zip(r, c):
+            if cost[i, j] <= tolerance_s:
+                row = {"particle": p, "t_true_s": tr["t_s"].iloc[i], "t_detected_s": de["t_s"].iloc[j]}
+                if "angle_deg" in tr and "angle_deg" in de:
+                    row.update(angle_true_deg=tr["angle_deg"].iloc[i],
+                               angle_detected_deg=de["angle_deg"].iloc[j])
+                rows.append(row)
+    pairs = pd.DataFrame(rows, columns=["particle", "t_true_s", "t_detected_s",
+                                        "angle_true_deg", "angle_detected_deg"][: 5 if rows and
+                                        "angle_true_deg" in rows[0] else 3])
+    n = len(pairs)
+    return {
+        "precision": n / len(detected) if len(detected) else float("nan"),
+        "recall": n / len(truth) if len(truth) else float("nan"),
+        "pairs": pairs,
+    }

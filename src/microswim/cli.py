@@ -1,0 +1,130 @@
+"""The command line: a thin layer over the library (``microswim --help``)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from . import __version__
+from .config import ScenarioError, load_scenario
+
+
+def _fail(msg: str, code: int = 2):
+    click.echo(f"error: {msg}", err=True)
+    sys.exit(code)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="microswim")
+def main():
+    """Simulate bacteria-driven microswimmers and chemotactic E. coli (Zhuang, Park, Sitti 2017)."""
+
+
+@main.command()
+@click.argument("scenario", required=False, type=click.Path(dir_okay=False, path_type=Path))
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), help="result file to write (.nc)")
+@click.option("--resume", "resume", type=click.Path(dir_okay=False, path_type=Path), help="continue an interrupted result file")
+@click.option("--overwrite", is_flag=True, help="replace an existing result file")
+@click.option("--threads", type=click.IntRange(min=1), help="numba threads (default: all cores); results do not depend on it")
+@click.option("--backend", type=click.Choice(["numba", "numpy"]), default="numba", show_default=True, help="compiled kernels or the NumPy reference")
+@click.option("--no-progress", is_flag=True, help="no progress bar")
+def run(scenario, output, resume, overwrite, threads, backend, no_progress):
+    """Run SCENARIO.toml into a result file, or --resume an interrupted one."""
+    from .io import ResultError
+    from .runner import RunInterrupted, resume_run, run_scenario
+
+    try:
+        if resume is not None:
+            if scenario is not None or output is not None:
+                _fail("--resume RESULT takes no SCENARIO and no -o (the scenario is in the result file)")
+            path = resume_run(resume, backend=backend, threads=threads, progress=not no_progress)
+        else:
+            if scenario is None or output is None:
+                _fail("give SCENARIO.toml and -o RESULT.nc (or --resume RESULT.nc)")
+            sc = load_scenario(scenario)
+            path = run_scenario(sc, output, backend=backend, threads=threads, progress=not no_progress, overwrite=overwrite)
+    except (ScenarioError, ResultError) as e:
+        _fail(str(e))
+    except RunInterrupted as e:
+        click.echo(f"{e}\nresume with: microswim run --resume {e.path}", err=True)
+        sys.exit(130)
+    click.echo(f"wrote {path}")
+
+
+@main.command()
+@click.argument("result", type=click.Path(dir_okay=False, path_type=Path))
+def info(result):
+    """Describe a result file: scenario, sizes, simulated time, seed, version."""
+    from .io import ResultError, open_result
+
+    try:
+        ds = open_result(result)
+    except ResultError as e:
+        _fail(str(e))
+    with ds:
+        a = ds.attrs
+        t = ds["time"].values
+        kinds = ds["body_kind"].values
+        click.echo(f"file:              {result}")
+        click.echo(f"status:            {a.get('status')}")
+        click.echo(f"microswim version: {a.get('microswim_version')}")
+        click.echo(f"seed:              {a.get('seed')}")
+        click.echo(f"dt:                {a.get('dt')} s; recorded every {a.get('record_interval')} s")
+        click.echo(f"simulated:         {t[-1] if len(t) else 0:g} of {a.get('duration')} s ({len(t)} frames)")
+        click.echo(f"bodies:            {int((kinds == 0).sum())} microswimmers, {int((kinds == 1).sum())} free bacteria")
+        click.echo(f"bacteria:          {ds.sizes['bacterium']}")
+        click.echo(f"recorded:          {', '.join(v for v in ('position', 'orientation', 'motor_state', 'activity', 'methylation') if v in ds)}")
+        click.echo(f"wall events:       {ds.sizes.get('event', 0)}")
+        click.echo("scenario:")
+        for line in str(a["scenario_toml"]).splitlines():
+            click.echo(f"  {line}")
+
+
+@main.command()
+@click.argument("result", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="tracks.csv or tracks.parquet")
+def export(result, output):
+    """Export body tracks as a table: particle, frame, t, x, y, z (trackpy layout)."""
+    from .io import ResultError, export_tracks, open_result
+
+    try:
+        with open_result(result) as ds:
+            export_tracks(ds, output)
+    except ResultError as e:
+        _fail(str(e))
+    click.echo(f"wrote {output}")
+
+
+@main.command()
+@click.argument("result", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False, path_type=Path), help="picture to write (.png)")
+@click.option("--max-bodies", default=50, show_default=True, type=click.IntRange(min=1))
+def plot(result, output, max_bodies):
+    """Draw the trajectories of a result file (3D and xy)."""
+    from .io import ResultError, open_result
+    from .plots import plot_trajectories
+
+    try:
+        with open_result(result) as ds:
+            if "position" not in ds:
+                _fail(f"{result} has no recorded positions (simulation.record)")
+            plot_trajectories(ds, output, max_bodies)
+    except ResultError as e:
+        _fail(str(e))
+    click.echo(f"wrote {output}")
+
+
+def _register_optional():
+    try:
+        from .analysis.cli import analyze
+    except ImportError:  # analysis not installed in this build
+        return
+    main.add_command(analyze)
+
+
+_register_optional()
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,434 @@
+"""Scenario files: frozen, validated models of everything a run needs.
+
+A scenario is a TOML file. Every number of the model is a field here, with the paper's value
+(Zhuang, Park, Sitti 2017; see MODEL.md) as its default, and its unit in the field's
+description. Unknown keys are errors, so a typo is never silently ignored.
+
+Units: um, s, pN, mM (ligand), uM (CheY-P), degrees where a name ends in ``_deg``.
+
+Use :func:`load_scenario` for a file and :func:`scenario_from_dict` for a dict; both raise
+:class:`ScenarioError`, whose message names each bad field, says what is wrong and what is
+allowed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+Vec3 = tuple[float, float, float]
+
+
+class ScenarioError(ValueError):
+    """A scenario (file or dict) that cannot be used; the message is meant for the user."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+
+
+def _unit_vector(v: Vec3, what: str) -> Vec3:
+    n = math.sqrt(sum(c * c for c in v))
+    if not n > 0 or not math.isfinite(n):
+        raise ValueError(f"{what} must be a finite, non-zero 3-vector, got {list(v)}")
+    return (v[0] / n, v[1] / n, v[2] / n)
+
+
+AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+
+
+# --------------------------------------------------------------------------------------------
+# simulation control, fluid
+# --------------------------------------------------------------------------------------------
+RecordName = Literal["position", "orientation", "motor_state", "activity", "methylation"]
+
+
+class Simulation(_Model):
+    duration: float = Field(gt=0, description="simulated time, s")
+    dt: float = Field(1e-3, gt=0, le=0.1, description="time step, s")
+    record_interval: float = Field(0.1, gt=0, description="time between recorded frames, s; a multiple of dt")
+    seed: int = Field(0, ge=0, description="root seed of every random number of the run")
+    record: tuple[RecordName, ...] = Field(
+        ("position", "orientation", "motor_state"),
+        description="state recorded every record_interval: position, orientation (bodies); "
+        "motor_state, activity, methylation (every bacterium)",
+    )
+
+    @model_validator(mode="after")
+    def _intervals(self) -> "Simulation":
+        ratio = self.record_interval / self.dt
+        if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:
+            raise ValueError(
+                f"record_interval ({self.record_interval} s) must be a whole multiple of dt ({self.dt} s)"
+            )
+        return self
+
+    @property
+    def steps_per_record(self) -> int:
+        return int(round(self.record_interval / self.dt))
+
+    @property
+    def n_records(self) -> int:
+        """Number of recorded frames after t = 0 (the frame at t = 0 is recorded too)."""
+        return int(math.ceil(self.duration / self.record_interval - 1e-9))
+
+
+class Fluid(_Model):
+    viscosity: float = Field(1e-3, gt=0, description="dynamic viscosity eta, pN s / um^2 (1e-3 = 1 cP, water at 20 C)")
+    temperature: float = Field(293.15, gt=0, description="temperature, K (paper: 20 C)")
+
+
+# --------------------------------------------------------------------------------------------
+# biology: the pathway, propulsion of attached cells, free swimming
+# --------------------------------------------------------------------------------------------
+class Pathway(_Model):
+    """Chemotaxis signalling pathway (paper Experimental Section, Eq. 5-8; MODEL.md section 2)."""
+
+    N: float = Field(6.0, gt=0, description="receptors per MWC cluster (6 Tar, 13 Tsr)")
+    alpha: float = Field(1.7, gt=0, description="free energy per methyl group, kT")
+    m0: float = Field(1.0, description="methylation offset m0")
+    K_a: float = Field(3.0, gt=0, description="ligand dissociation constant of active receptors, mM")
+    K_i: float = Field(0.0182, gt=0, description="ligand dissociation constant of inactive receptors, mM")
+    K_R: float = Field(0.008, ge=0, description="methylation rate, 1/s (paper: fitted)")
+    K_B: float = Field(0.008, ge=0, description="demethylation rate, 1/s (paper: fitted)")
+    beta: float = Field(5.18, gt=0, description="CheY-P per unit kinase activity, uM (REFERENCE.md: adapted Yp = 2.59 uM)")
+    omega0: float = Field(1.3, ge=0, description="motor switching attempt rate, 1/s")
+    g0: float = Field(40.0, description="motor free-energy scale g0, kT")
+    g1: float = Field(40.0, description="motor free-energy scale g1, kT")
+    K_D: float = Field(3.06, gt=0, description="CheY-P dissociation constant of the motor, uM")
+
+    @model_validator(mode="after")
+    def _rates(self) -> "Pathway":
+        if self.K_R + self.K_B <= 0:
+            raise ValueError("K_R + K_B must be > 0 (the adapted activity K_R/(K_R+K_B) is undefined otherwise)")
+        return self
+
+
+InitialMotor = Literal["stationary", "run", "tumble"]
+
+
+class Propulsion(_Model):
+    """Force and motor torque of an attached bacterium (paper Table 1; MODEL.md section 1)."""
+
+    run_force: float = Field(0.3, ge=0, description="propulsive force while running, pN")
+    tumble_force: float = Field(0.0, ge=0, description="propulsive force while tumbling, pN")
+    run_torque: float = Field(0.7, ge=0, description="motor reaction torque while running, pN um (along +e)")
+    tumble_torque: float = Field(0.4, ge=0, description="motor reaction torque while tumbling, pN um (along -e)")
+    force_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular force wobble relative to |f| (paper: about 10%)")
+    torque_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular torque wobble relative to |tau|")
+
+
+PositionSpec = Union[Literal["random"], Vec3, list[Vec3]]
+
+
+class Microswimmers(_Model):
+    """A group of identical-design microswimmers: a bead of radius R with n attached bacteria."""
+
+    count: int = Field(ge=1, description="number of microswimmers in the group")
+    radius: float = Field(1.1, gt=0, description="bead radius R, um (paper Fig. 3: 2.2 um diameter)")
+    bacteria: Union[int, tuple[int, int]] = Field(
+        1, description="bacteria per bead: a number, or [min, max] drawn uniformly (inclusive)"
+    )
+    attachment: Literal["random", "explicit"] = Field("random", description="random attachment or explicit points/axes")
+    tilt_max_deg: float = Field(0.0, ge=0, lt=90, description="random outward tilt of each cell axis, uniform in [0, tilt_max_deg], degrees")
+    points: tuple[Vec3, ...] | None = Field(None, description="explicit attachment directions in the body frame (scaled to the sphere)")
+    axes: tuple[Vec3, ...] | None = Field(None, description="explicit cell axes in the body frame (normalised)")
+    position: PositionSpec | None = Field(None, description="'random' (uniform in the box), one [x,y,z] for all, or one per swimmer, um; default random in a box, origin without one")
+    orientation: Literal["random", "identity"] = Field("random", description="initial body orientation")
+    initial_motor: InitialMotor = Field("stationary", description="initial motor state: drawn from the stationary probabilities, or all run / all tumble")
+    propulsion: Propulsion = Field(default_factory=Propulsion)
+
+    @field_validator("bacteria")
+    @classmethod
+    def _bacteria(cls, v):
+        if isinstance(v, int):
+            if v < 1:
+                raise ValueError(f"must be >= 1, got {v}")
+        else:
+            lo, hi = v
+            if not 1 <= lo <= hi:
+                raise ValueError(f"[min, max] needs 1 <= min <= max, got {list(v)}")
+        return v
+
+    @model_validator(mode="after")
+    def _explicit(self) -> "Microswimmers":
+        if self.attachment == "explicit":
+            if self.points is None or self.axes is None:
+                raise ValueError("attachment = 'explicit' needs both 'points' and 'axes'")
+            if len(self.points) != len(self.axes):
+                raise ValueError(f"'points' ({len(self.points)}) and 'axes' ({len(self.axes)}) must have the same length")
+            if not isinstance(self.bacteria, int) or self.bacteria != len(self.points):
+                raise ValueError(f"with explicit attachment, 'bacteria' must equal the number of points ({len(self.points)})")
+            for i, (p, a) in enumerate(zip(self.points, self.axes)):
+                _unit_vector(p, f"points[{i}]")
+                _unit_vector(a, f"axes[{i}]")
+        elif self.points is not None or self.axes is not None:
+            raise ValueError("'points' and 'axes' are only allowed with attachment = 'explicit'")
+        if isinstance(self.position, list) and len(self.position) != self.count:
+            raise ValueError(f"'position' lists {len(self.position)} positions for count = {self.count}")
+        return self
+
+
+class FreeBacteria(_Model):
+    """Free-swimming E. coli on the same pathway (MODEL.md section 3).
+
+    Defaults: run speed 20 um/s (MODEL.md; Berg and Brown 1972 report 14-30 um/s); no motion
+    while tumbling; at each run->tumble switch the direction turns by an angle drawn from a
+    normal distribution of mean 68 deg and s.d. 36 deg folded into [0, 180] deg (Berg and Brown
+    1972), about a uniformly random azimuth; rotational diffusion 0.062 rad^2/s during runs
+    (Berg, "E. coli in Motion").
+    """
+
+    count: int = Field(ge=1, description="number of free bacteria")
+    run_speed: float = Field(20.0, ge=0, description="swimming speed while running, um/s")
+    tumble_speed: float = Field(0.0, ge=0, description="speed while tumbling, um/s")
+    rotational_diffusion: float = Field(0.062, ge=0, description="rotational diffusion coefficient during runs, rad^2/s")
+    tumble_angle_mean_deg: float = Field(68.0, ge=0, le=180, description="mean turn angle of a tumble, degrees")
+    tumble_angle_sd_deg: float = Field(36.0, ge=0, description="s.d. of the turn angle, degrees")
+    position: PositionSpec | None = Field(None, description="as for microswimmers")
+    initial_motor: InitialMotor = Field("stationary", description="initial motor state")
+
+
+# --------------------------------------------------------------------------------------------
+# environment: chemical field, box and walls
+# --------------------------------------------------------------------------------------------
+class UniformField(_Model):
+    kind: Literal["uniform"] = "uniform"
+    concentration: float = Field(0.0, ge=0, description="ligand concentration, mM")
+
+
+class LinearField(_Model):
+    """L(x) = max(0, low + gradient * (d . (x - origin))), d the unit direction."""
+
+    kind: Literal["linear"]
+    low: float = Field(0.0, ge=0, description="ligand concentration at the origin point, mM")
+    gradient: float = Field(description="gradient along the direction, mM/mm (= 1e-3 mM/um)")
+    direction: Union[Literal["x", "y", "z"], Vec3] = Field("x", description="axis name or 3-vector")
+    origin: Vec3 | None = Field(None, description="point where L = low, um; default the box's low corner (or 0)")
+
+    @field_validator("direction")
+    @classmethod
+    def _dir(cls, v):
+        return AXES[v] if isinstance(v, str) else _unit_vector(v, "direction")
+
+
+LigandField = Annotated[Union[UniformField, LinearField], Field(discriminator="kind")]
+
+
+class Wall(_Model):
+    """What a wall does to an agent that reaches it.
+
+    reflect: mirror the position back into the box (a free cell's direction is reflected too);
+    trap: the agent stops there for good; sticky: the agent is held (a free cell swims along
+    the wall, a microswimmer is immobile) for residence_time and then leaves.
+    """
+
+    rule: Literal["reflect", "trap", "sticky"] = "reflect"
+    residence_time: float | None = Field(None, gt=0, description="sticky walls: time held, s")
+    residence_distribution: Literal["fixed", "exponential"] = Field("fixed", description="sticky walls: fixed time or exponential with that mean")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _short(cls, v):
+        return {"rule": v} if isinstance(v, str) else v
+
+    @model_validator(mode="after")
+    def _residence(self) -> "Wall":
+        if self.rule == "sticky" and self.residence_time is None:
+            raise ValueError("a 'sticky' wall needs residence_time (s)")
+        if self.rule != "sticky" and self.residence_time is not None:
+            raise ValueError(f"residence_time only applies to rule = 'sticky', not '{self.rule}'")
+        return self
+
+
+FACES = ("x_low", "x_high", "y_low", "y_high", "z_low", "z_high")
+
+
+class Walls(_Model):
+    x_low: Wall = Field(default_factory=Wall)
+    x_high: Wall = Field(default_factory=Wall)
+    y_low: Wall = Field(default_factory=Wall)
+    y_high: Wall = Field(default_factory=Wall)
+    z_low: Wall = Field(default_factory=Wall)
+    z_high: Wall = Field(default_factory=Wall)
+
+
+class Box(_Model):
+    low: Vec3 = Field((0.0, 0.0, 0.0), description="low corner, um")
+    high: Vec3 = Field(description="high corner, um")
+    walls: Walls = Field(default_factory=Walls, description="wall rules for every agent")
+    free_bacteria_walls: Walls | None = Field(None, description="wall rules for free bacteria, if different")
+
+    @model_validator(mode="after")
+    def _size(self) -> "Box":
+        if not all(h > l for l, h in zip(self.low, self.high)):
+            raise ValueError(f"every component of high {list(self.high)} must exceed low {list(self.low)}")
+        return self
+
+
+class Environment(_Model):
+    box: Box | None = Field(None, description="bounding box; none = unbounded fluid")
+    ligand: LigandField = Field(default_factory=UniformField)
+
+
+# --------------------------------------------------------------------------------------------
+# the scenario
+# --------------------------------------------------------------------------------------------
+class Scenario(_Model):
+    name: str = Field("scenario", description="short name")
+    description: str = Field("", description="free text")
+    simulation: Simulation
+    fluid: Fluid = Field(default_factory=Fluid)
+    pathway: Pathway = Field(default_factory=Pathway)
+    environment: Environment = Field(default_factory=Environment)
+    microswimmers: tuple[Microswimmers, ...] = Field((), description="groups of microswimmers ([[microswimmers]] tables)")
+    free_bacteria: tuple[FreeBacteria, ...] = Field((), description="groups of free bacteria ([[free_bacteria]] tables)")
+
+    @model_validator(mode="after")
+    def _agents(self) -> "Scenario":
+        if not self.microswimmers and not self.free_bacteria:
+            raise ValueError("a scenario needs at least one [[microswimmers]] or [[free_bacteria]] group")
+        box = self.environment.box
+        for kind, groups in (("microswimmers", self.microswimmers), ("free_bacteria", self.free_bacteria)):
+            for i, g in enumerate(groups):
+                if g.position == "random" and box is None:
+                    raise ValueError(f"{kind}[{i}].position = 'random' needs an [environment.box]")
+                if box is not None and kind == "microswimmers":
+                    span = min(h - l for l, h in zip(box.low, box.high))
+                    if 2 * g.radius >= span:
+                        raise ValueError(f"{kind}[{i}].radius = {g.radius} um does not fit in the box (smallest side {span} um)")
+        return self
+
+    def to_dict(self) -> dict[str, Any]:
+        return self.model_dump(mode="json", exclude_none=True)
+
+    def to_toml(self) -> str:
+        return dumps_toml(self.to_dict())
+
+    def identity(self) -> str:
+        """A hash of the full scenario (sorted keys), e.g. to name a sweep point."""
+        blob = json.dumps(self.to_dict(), sort_keys=True).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
+
+
+# --------------------------------------------------------------------------------------------
+# loading and error messages
+# --------------------------------------------------------------------------------------------
+def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str] | None:
+    """Walk ``loc`` through the model tree; return the field names of the parent of the last item."""
+    m: Any = model
+    for part in loc[:-1]:
+        if isinstance(part, int):
+            continue
+        if not (isinstance(m, type) and issubclass(m, BaseModel)) or part not in m.model_fields:
+            return None
+        ann = m.model_fields[part].annotation
+        m = _first_model(ann)
+    if isinstance(m, type) and issubclass(m, BaseModel):
+        return list(m.model_fields)
+    return None
+
+
+def _first_model(ann: Any) -> Any:
+    if isinstance(ann, type) and issubclass(ann, BaseModel):
+        return ann
+    for arg in getattr(ann, "__args__", ()) or ():
+        found = _first_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _format_errors(err: ValidationError, source: str) -> str:
+    lines = []
+    for e in err.errors():
+        loc = tuple(p for p in e["loc"] if p not in ("uniform", "linear", "str", "int", "tuple[int,int]"))
+        where = ".".join(f"[{p}]" if isinstance(p, int) else str(p) for p in loc).replace(".[", "[") or "(top level)"
+        if e["type"] == "extra_forbidden":
+            allowed = _allowed_keys(Scenario, loc)
+            msg = "unknown key" + (f"; allowed here: {', '.join(allowed)}" if allowed else "")
+        else:
+            msg = e["msg"].removeprefix("Value error, ")
+            if "input" in e and not isinstance(e["input"], dict) and e["type"] != "missing":
+                msg += f" (got {e['input']!r})"
+        lines.append(f"  {where}: {msg}")
+    # discriminated-union and multi-branch errors repeat; keep the order, drop duplicates
+    lines = list(dict.fromkeys(lines))
+    return f"invalid scenario {source}:\n" + "\n".join(lines)
+
+
+def scenario_from_dict(data: dict[str, Any], source: str = "(dict)") -> Scenario:
+    """Validate a scenario given as a dict (the parsed TOML)."""
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as err:
+        raise ScenarioError(_format_errors(err, source)) from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a TOML scenario file; raise :class:`ScenarioError` with a clear message."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise ScenarioError(f"scenario file not found: {path}") from None
+    except OSError as e:
+        raise ScenarioError(f"cannot read scenario file {path}: {e.strerror}") from None
+    return scenario_from_toml(text, source=str(path))
+
+
+def scenario_from_toml(text: str, source: str = "(string)") -> Scenario:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError(f"invalid TOML in {source}: {e}") from None
+    return scenario_from_dict(data, source)
+
+
+# --------------------------------------------------------------------------------------------
+# a small TOML writer (the stdlib reads TOML but does not write it)
+# --------------------------------------------------------------------------------------------
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def dumps_toml(data: dict[str, Any], prefix: str = "") -> str:
+    """Write a nested dict of tables, arrays of tables and plain values as TOML."""
+    out: list[str] = []
+    plain = {k: v for k, v in data.items() if not _is_table(v) and not _is_table_array(v)}
+    for k, v in plain.items():
+        out.append(f"{k} = {_toml_value(v)}")
+    for k, v in data.items():
+        name = f"{prefix}{k}"
+        if _is_table(v):
+            out.append(f"\n[{name}]")
+            out.append(dumps_toml(v, prefix=name + "."))
+        elif _is_table_array(v):
+            for item in v:
+                out.append(f"\n[[{name}]]")
+                out.append(dumps_toml(item, prefix=name + "."))
+    return "\n".join(s for s in out if s != "")
+
+
+def _is_table(v: Any) -> bool:
+    return isinstance(v, dict)
+
+
+def _is_table_array(v: Any) -> bool:
+    return isinstance(v, (list, tuple)) and len(v) > 0 and all(isinstance(x, dict) for x in v)

@@ -1,0 +1,179 @@
+"""The engine: ``init(scenario) -> (params, state)`` and ``advance(params, state, n_steps)``.
+
+``advance`` runs the time loop between two recording points inside one compiled numba kernel
+(:mod:`microswim.kernels`, backend ``"numba"``) or in the plain NumPy reference
+(:mod:`microswim.reference`, backend ``"numpy"``); both update the state in place, draw the same
+counter-based random numbers (:mod:`microswim.rng`) and return the same wall events.
+
+Order of one step of length dt, for every bacterium then every body:
+
+1. a sticky-held body whose residence time is over is released;
+2. each bacterium senses L at its lab position, computes a(m, L), steps m by Euler
+   (dm = dt (K_R (1 - a) - K_B a)) and switches its motor with probability 1 - exp(-k dt);
+3. microswimmers: the force and torque of every attached cell in its new state (with the
+   oscillation) are summed in the body frame (Eq. 1-2), turned into v and omega (Eq. 3-4),
+   and the bead moves by the exact screw motion over dt and rotates by exp(omega dt);
+   free cells: a run->tumble switch turns the heading by a tumble angle, a running cell's
+   heading diffuses, and the cell moves by speed * e * dt;
+4. walls.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import pathway as pw
+from .bodies import axis_basis, explicit_attachment, random_attachment
+from .config import FreeBacteria, Microswimmers, Scenario, Walls
+from .fields import encode_field, ligand
+from .mobility import rotational_mobility, translational_mobility
+from .rng import run_key, stream_start
+from .rotations import random_quaternions, rotate
+from .state import PPAR_SIZE, FreeCells, Params, State, Swimmers
+from .walls import STICKY, encode_box, encode_walls
+
+EVENT_DTYPE = np.dtype([("time", "f8"), ("body", "i8"), ("face", "i1"), ("code", "i1")])
+
+
+def pathway_array(scenario: Scenario) -> np.ndarray:
+    p = scenario.pathway
+    ppar = np.array([p.N, p.alpha, p.m0, p.K_i, p.K_a, p.K_R, p.K_B, p.beta, p.omega0, p.g0, p.g1, p.K_D])
+    assert ppar.size == PPAR_SIZE
+    return ppar
+
+
+def make_params(scenario: Scenario) -> Params:
+    sim = scenario.simulation
+    box = scenario.environment.box
+    has_box, low, high = encode_box(box)
+    if box is not None:
+        walls_swim = encode_walls(box.walls)
+        walls_free = encode_walls(box.free_bacteria_walls or box.walls)
+    else:
+        walls_swim = walls_free = encode_walls(Walls())  # unused without a box
+    res_min = min([r for rules, res, _ in (walls_swim, walls_free) for c, r in zip(rules, res) if c == STICKY] or [math.inf])
+    slots = 4 + (4 * math.ceil(sim.record_interval / res_min) if math.isfinite(res_min) else 0)
+    gpar = np.array(
+        [[g.run_speed, g.tumble_speed, g.rotational_diffusion, math.radians(g.tumble_angle_mean_deg), math.radians(g.tumble_angle_sd_deg)] for g in scenario.free_bacteria]
+        or np.zeros((0, 5))
+    ).reshape(-1, 5)
+    return Params(sim.dt, run_key(sim.seed), pathway_array(scenario), encode_field(scenario), has_box, low, high, walls_swim, walls_free, gpar, slots)
+
+
+def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
+    if spec is None:
+        spec = "random" if np.isfinite(low).all() else (0.0, 0.0, 0.0)
+    if spec == "random":
+        return rng.uniform(low + margin, high - margin, size=(n, 3))
+    arr = np.asarray(spec, float)
+    return np.broadcast_to(arr, (n, 3)).copy() if arr.ndim == 1 else arr.copy()
+
+
+def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Adapted methylation (a = a0 at the local L) and motor states (stationary draw, or fixed)."""
+    N, alpha, m0, K_i, K_a, K_R, K_B, beta, _, g0, g1, K_D = params.ppar
+    a0 = pw.adapted_activity(K_R, K_B)
+    m = pw.adapted_methylation(L, N, alpha, m0, K_i, K_a, a0)
+    bias = pw.tumble_bias(beta * a0, g0, g1, K_D)
+    drawn = (rng.random(L.shape) < bias).astype(np.int8)
+    motor = np.where(initial_motor < 0, drawn, initial_motor).astype(np.int8)
+    return m, motor, np.full(L.shape, a0)
+
+
+_MOTOR_CODE = {"stationary": -1, "run": 0, "tumble": 1}
+
+
+def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, np.ndarray]:
+    eta = scenario.fluid.viscosity
+    pos, quat, radius, prop, counts, r, e, init_motor = [], [], [], [], [], [], [], []
+    for g in scenario.microswimmers:
+        g: Microswimmers
+        pos.append(_positions(rng, g.position, g.count, params.low, params.high, g.radius))
+        quat.append(random_quaternions(rng, g.count) if g.orientation == "random" else np.tile([1.0, 0, 0, 0], (g.count, 1)))
+        radius.append(np.full(g.count, g.radius))
+        p = g.propulsion
+        prop.append(np.tile([p.run_force, p.tumble_force, p.run_torque, p.tumble_torque, p.force_oscillation, p.torque_oscillation], (g.count, 1)))
+        n = np.full(g.count, g.bacteria) if isinstance(g.bacteria, int) else rng.integers(g.bacteria[0], g.bacteria[1] + 1, g.count)
+        counts.append(n)
+        for k in n:
+            if g.attachment == "explicit":
+                ri, ei = explicit_attachment(g.points, g.axes, g.radius)
+            else:
+                ri, ei = random_attachment(rng, int(k), g.radius, math.radians(g.tilt_max_deg))
+            r.append(ri)
+            e.append(ei)
+        init_motor.append(np.full(int(n.sum()), _MOTOR_CODE[g.initial_motor]))
+    S = sum(g.count for g in scenario.microswimmers)
+    cat = lambda xs, shape: np.concatenate(xs) if xs else np.zeros(shape)  # noqa: E731
+    pos, quat, radius = cat(pos, (0, 3)), cat(quat, (0, 4)), cat(radius, (0,))
+    counts = cat(counts, (0,)).astype(np.int64)
+    offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    r, e = cat(r, (0, 3)), cat(e, (0, 3))
+    u, w = axis_basis(e) if len(e) else (np.zeros((0, 3)), np.zeros((0, 3)))
+    owner = np.repeat(np.arange(S), counts)
+    lab = pos[owner] + rotate(quat[owner], r) if len(r) else np.zeros((0, 3))
+    L = ligand(params.fpar, lab[:, 0], lab[:, 1], lab[:, 2])
+    m, motor, a = _initial_pathway(rng, params, L, cat(init_motor, (0,)).astype(np.int64))
+    sw = Swimmers(
+        pos=pos, quat=quat, radius=radius, mu_t=translational_mobility(eta, radius), mu_r=rotational_mobility(eta, radius),
+        prop=cat(prop, (0, 6)), offsets=offsets, trap=np.zeros(S, np.int8), trap_face=np.zeros(S, np.int8), release=np.zeros(S),
+        r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, start=np.zeros(len(m), np.uint64),
+    )
+    return sw, counts
+
+
+def _init_free(rng, scenario: Scenario, params: Params) -> FreeCells:
+    pos, e, group, init_motor = [], [], [], []
+    for gi, g in enumerate(scenario.free_bacteria):
+        g: FreeBacteria
+        pos.append(_positions(rng, g.position, g.count, params.low, params.high, 0.0))
+        d = rng.standard_normal((g.count, 3))
+        e.append(d / np.linalg.norm(d, axis=1, keepdims=True))
+        group.append(np.full(g.count, gi, np.int16))
+        init_motor.append(np.full(g.count, _MOTOR_CODE[g.initial_motor]))
+    F = sum(g.count for g in scenario.free_bacteria)
+    cat = lambda xs, shape, dt=float: np.concatenate(xs) if xs else np.zeros(shape, dt)  # noqa: E731
+    pos = cat(pos, (0, 3))
+    L = ligand(params.fpar, pos[:, 0], pos[:, 1], pos[:, 2])
+    m, motor, a = _initial_pathway(rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64))
+    return FreeCells(
+        pos=pos, e=cat(e, (0, 3)), group=cat(group, (0,), np.int16), trap=np.zeros(F, np.int8), trap_face=np.zeros(F, np.int8),
+        release=np.zeros(F), m=m, motor=motor, a=a, start=np.zeros(F, np.uint64),
+    )
+
+
+def init(scenario: Scenario) -> tuple[Params, State]:
+    """Build the run's constants and its state at t = 0 from a validated scenario.
+
+    All set-up randomness (designs, positions, orientations, motor states) comes from
+    ``numpy.random.default_rng(seed)``; the time loop's from the counter-based streams.
+    """
+    params = make_params(scenario)
+    rng = np.random.default_rng(scenario.simulation.seed)
+    sw, _ = _init_swimmers(rng, scenario, params)
+    fr = _init_free(rng, scenario, params)
+    streams = np.arange(len(sw.m) + len(fr.m), dtype=np.uint64)
+    starts = stream_start(params.key, streams)
+    sw.start[:] = starts[: len(sw.m)]
+    fr.start[:] = starts[len(sw.m):]
+    return params, State(sw, fr, 0)
+
+
+def advance(params: Params, state: State, n_steps: int, backend: str = "numba") -> np.ndarray:
+    """Advance ``state`` by ``n_steps`` steps of params.dt, in place; return wall events.
+
+    Events: structured array with fields time (s), body (global index), face (0-5), code
+    (walls.EVENT_TRAP / EVENT_RELEASE), sorted by (time, body).
+    """
+    if backend == "numba":
+        from .kernels import advance_numba as run
+    elif backend == "numpy":
+        from .reference import advance_numpy as run
+    else:
+        raise ValueError(f"backend must be 'numba' or 'numpy', got {backend!r}")
+    events = run(params, state, n_steps)
+    state.step += n_steps
+    events.sort(order=("time", "body", "face"))
+    return events

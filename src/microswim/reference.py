@@ -1,0 +1,145 @@
+"""The plain NumPy reference of the time step, beside the numba kernels.
+
+One step at a time over the whole population with array operations (per-bead sums with
+``np.bincount``); the same physics functions and the same counter-based random numbers as
+the kernels, so the two agree to rounding, noise included. Slow; for tests and for reading.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .engine import EVENT_DTYPE
+from .fields import ligand
+from .mobility import screw_displacement
+from .pathway import activity, methylation_rate, switch_probability, switching_rates
+from .propulsion import RUN, TUMBLE, cross, nominal, wobble
+from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, counter, normal_pair, uniform
+from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
+from .state import (
+    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
+    P_KB, P_KD, P_KI, P_KR, P_M0, P_N, P_OMEGA0, T_RUN, T_TUMBLE, FreeCells, Params, Swimmers, State,
+)
+from .walls import EVENT_RELEASE, HELD, NONE, STUCK, apply_walls
+
+
+def _draw(start, step, slot):
+    return uniform(start, np.full(1, counter(step, slot)))  # an array: wrapping uint64 arithmetic, no scalar overflow warning
+
+
+def _pathway(m, motor, a, start, L, ppar, dt, step):
+    """Vectorised pathway step in place; returns the mask of run->tumble switches."""
+    ai = activity(m, L, ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KI], ppar[P_KA])
+    a[:] = ai
+    m += dt * methylation_rate(ai, ppar[P_KR], ppar[P_KB])
+    k_plus, k_minus = switching_rates(ppar[P_BETA] * ai, ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD])
+    rate = np.where(motor == TUMBLE, k_plus, k_minus)
+    switch = _draw(start, step, SLOT_SWITCH) <= switch_probability(rate, dt)
+    motor[switch] = 1 - motor[switch]
+    return switch & (motor == TUMBLE)
+
+
+def _release(trap, release, trap_face, t0, dt, offset):
+    done = (trap == STUCK) & (t0 >= release - 0.5 * dt)
+    trap[done] = NONE
+    return done, [(t0, int(b) + offset, int(trap_face[b]), EVENT_RELEASE) for b in np.flatnonzero(done)]
+
+
+def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
+    dt = p.dt
+    t0 = step * dt
+    _, events = _release(sw.trap, sw.release, sw.trap_face, t0, dt, 0)
+    owner = sw.owner
+    S = len(sw.radius)
+    q = sw.quat[owner]
+    lab = np.stack(quat_rotate(q[:, 0], q[:, 1], q[:, 2], q[:, 3], sw.r[:, 0], sw.r[:, 1], sw.r[:, 2]), 1) + sw.pos[owner]
+    L = ligand(p.fpar, lab[:, 0], lab[:, 1], lab[:, 2])
+    _pathway(sw.m, sw.motor, sw.a, sw.start, L, p.ppar, dt, step)
+    prop = sw.prop[owner]
+    fmag, tsig = nominal(sw.motor, prop[:, F_RUN], prop[:, F_TUMBLE], prop[:, T_RUN], prop[:, T_TUMBLE])
+    e, u, w = sw.e, sw.u, sw.w
+
+    def directions(slot, rel):
+        z1, z2 = normal_pair(_draw(sw.start, step, slot), _draw(sw.start, step, slot + 1))
+        d = wobble(e[:, 0], e[:, 1], e[:, 2], u[:, 0], u[:, 1], u[:, 2], w[:, 0], w[:, 1], w[:, 2], z1, z2, rel)
+        return np.where((rel > 0)[:, None], np.stack(d, 1), e)
+
+    df = directions(SLOT_FORCE, prop[:, OSC_F]) * fmag[:, None]
+    dtq = directions(SLOT_TORQUE, prop[:, OSC_T]) * tsig[:, None]
+    torque = np.stack(cross(sw.r[:, 0], sw.r[:, 1], sw.r[:, 2], df[:, 0], df[:, 1], df[:, 2]), 1) + dtq
+    F = np.stack([np.bincount(owner, df[:, k], minlength=S) for k in range(3)], 1)
+    T = np.stack([np.bincount(owner, torque[:, k], minlength=S) for k in range(3)], 1)
+    mobile = sw.trap == NONE
+    Q = sw.quat
+    v = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], F[:, 0], F[:, 1], F[:, 2]), 1) * sw.mu_t[:, None]
+    om = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], T[:, 0], T[:, 1], T[:, 2]), 1) * sw.mu_r[:, None]
+    d = np.stack(screw_displacement(v[:, 0], v[:, 1], v[:, 2], om[:, 0], om[:, 1], om[:, 2], dt), 1)
+    dq = quat_from_rotvec(om[:, 0] * dt, om[:, 1] * dt, om[:, 2] * dt)
+    qn = np.stack(quat_normalize(*quat_mul(*dq, Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3])), 1)
+    sw.pos[mobile] += d[mobile]
+    sw.quat[mobile] = qn[mobile]
+    if p.has_box:
+        first = sw.start[sw.offsets[:-1]]
+        u_res = _draw(first, step, SLOT_EXTRA)
+        pos = sw.pos.copy()
+        moved = apply_walls(pos, None, sw.radius, sw.trap, sw.trap_face, sw.release, t0 + dt, p.low, p.high, *p.walls_swim, u_res)
+        # a held bead did not move this step, so walls leave it where it is
+        sw.pos[:] = pos
+        events += [(t0 + dt, b, f, c) for b, f, c in moved]
+    return events
+
+
+def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
+    dt = p.dt
+    t0 = step * dt
+    done, events = _release(fr.trap, fr.release, fr.trap_face, t0, dt, offset)
+    if done.any():
+        axis = fr.trap_face[done] // 2
+        rows = np.flatnonzero(done)
+        low_face = fr.trap_face[done] % 2 == 0
+        h = np.abs(fr.e[rows, axis])
+        fr.e[rows, axis] = np.where(low_face, h, -h)
+    L = ligand(p.fpar, fr.pos[:, 0], fr.pos[:, 1], fr.pos[:, 2])
+    tumbled = _pathway(fr.m, fr.motor, fr.a, fr.start, L, p.ppar, dt, step)
+    g = p.gpar[fr.group]
+    e = fr.e
+    # tumble: turn by a folded-normal angle about a uniform azimuth
+    z1, _ = normal_pair(_draw(fr.start, step, SLOT_TORQUE), _draw(fr.start, step, SLOT_TORQUE + 1))
+    theta = np.abs(g[:, G_ANGLE_MEAN] + g[:, G_ANGLE_SD] * z1) % (2 * np.pi)
+    theta = np.where(theta > np.pi, 2 * np.pi - theta, theta)
+    phi = 2 * np.pi * _draw(fr.start, step, SLOT_EXTRA)
+    b = perpendicular_basis(e[:, 0], e[:, 1], e[:, 2])
+    turned = np.stack(turn(e[:, 0], e[:, 1], e[:, 2], *b, np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)), 1)
+    e[tumbled] = turned[tumbled]
+    # rotational diffusion while running
+    running = fr.motor == RUN
+    sigma = np.sqrt(2.0 * g[:, G_DR] * dt)
+    z1, z2 = normal_pair(_draw(fr.start, step, SLOT_FORCE), _draw(fr.start, step, SLOT_FORCE + 1))
+    th = sigma * np.sqrt(z1 * z1 + z2 * z2)
+    b = perpendicular_basis(e[:, 0], e[:, 1], e[:, 2])
+    diffused = np.stack(turn(e[:, 0], e[:, 1], e[:, 2], *b, np.cos(th), sigma * np.sinc(th / np.pi), z1, z2), 1)
+    e[:] = np.where((running & (sigma > 0))[:, None], diffused, e)
+    e /= np.linalg.norm(e, axis=1, keepdims=True)
+    speed = np.where(running, g[:, G_V_RUN], g[:, G_V_TUMBLE])
+    d = speed[:, None] * e * dt
+    stuck = np.flatnonzero(fr.trap == STUCK)
+    d[stuck, fr.trap_face[stuck] // 2] = 0.0
+    d[fr.trap == HELD] = 0.0
+    fr.pos += d
+    if p.has_box:
+        u_res = _draw(fr.start, step, SLOT_EXTRA + 1)
+        moved = apply_walls(fr.pos, fr.e, np.zeros(len(fr.m)), fr.trap, fr.trap_face, fr.release, t0 + dt, p.low, p.high, *p.walls_free, u_res)
+        events += [(t0 + dt, b + offset, f, c) for b, f, c in moved]
+    return events
+
+
+def advance_numpy(params: Params, state: State, n_steps: int) -> np.ndarray:
+    """Reference of :func:`microswim.kernels.advance_numba`: n_steps steps from state.step."""
+    events = []
+    for k in range(n_steps):
+        step = state.step + k
+        if len(state.swimmers.radius):
+            events += _step_swimmers(params, state.swimmers, step)
+        if len(state.free.m):
+            events += _step_free(params, state.free, step, len(state.swimmers.radius))
+    return np.array(events, dtype=EVENT_DTYPE) if events else np.empty(0, EVENT_DTYPE)

@@ -1,0 +1,115 @@
+"""The population's state as a struct of arrays, and the run's constant parameters.
+
+Two kinds of body share the engine:
+
+* microswimmers: S beads with B attached bacteria in all (``offsets`` gives each bead's slice
+  of the bacterium arrays, CSR style);
+* free bacteria: F cells, each its own body.
+
+Global numbering (result files, random streams): bodies are the S beads then the F free cells;
+bacteria are the B attached cells then the F free cells.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+# indices into the pathway parameter array ``ppar``
+P_N, P_ALPHA, P_M0, P_KI, P_KA, P_KR, P_KB, P_BETA, P_OMEGA0, P_G0, P_G1, P_KD = range(12)
+PPAR_SIZE = 12
+# indices into the per-bead propulsion array ``prop`` (S, 6)
+F_RUN, F_TUMBLE, T_RUN, T_TUMBLE, OSC_F, OSC_T = range(6)
+# indices into the per-group free-swimming array ``gpar`` (G, 5)
+G_V_RUN, G_V_TUMBLE, G_DR, G_ANGLE_MEAN, G_ANGLE_SD = range(5)
+
+
+@dataclass
+class Swimmers:
+    """Microswimmers. Body arrays have S rows, bacterium arrays B rows (body frame: r, e, u, w)."""
+
+    pos: np.ndarray  # (S, 3) bead centre, um
+    quat: np.ndarray  # (S, 4) orientation (w, x, y, z), body -> lab
+    radius: np.ndarray  # (S,) bead radius R, um
+    mu_t: np.ndarray  # (S,) 1/(6 pi eta R), um/(pN s)
+    mu_r: np.ndarray  # (S,) 1/(8 pi eta R^3), 1/(pN um s)
+    prop: np.ndarray  # (S, 6) force/torque magnitudes and oscillation (see F_RUN...)
+    offsets: np.ndarray  # (S + 1,) int64: bead s owns bacteria offsets[s]:offsets[s+1]
+    trap: np.ndarray  # (S,) int8 walls.NONE / HELD / STUCK
+    trap_face: np.ndarray  # (S,) int8 face index while trapped
+    release: np.ndarray  # (S,) s, end of a sticky hold
+    r: np.ndarray  # (B, 3) attachment point, body frame, um
+    e: np.ndarray  # (B, 3) cell axis, body frame, unit
+    u: np.ndarray  # (B, 3) perpendicular basis vector 1
+    w: np.ndarray  # (B, 3) perpendicular basis vector 2 (e x u)
+    m: np.ndarray  # (B,) methylation level
+    motor: np.ndarray  # (B,) int8 0 = run, 1 = tumble
+    a: np.ndarray  # (B,) kinase activity of the last step
+    start: np.ndarray  # (B,) uint64 start state of each bacterium's random stream
+
+    @property
+    def owner(self) -> np.ndarray:
+        """(B,) index of the bead each attached bacterium belongs to."""
+        return np.repeat(np.arange(len(self.radius)), np.diff(self.offsets))
+
+
+@dataclass
+class FreeCells:
+    """Free-swimming bacteria, F rows each."""
+
+    pos: np.ndarray  # (F, 3) um
+    e: np.ndarray  # (F, 3) heading, unit
+    group: np.ndarray  # (F,) int16 row of gpar
+    trap: np.ndarray  # (F,) int8
+    trap_face: np.ndarray  # (F,) int8
+    release: np.ndarray  # (F,) s
+    m: np.ndarray  # (F,)
+    motor: np.ndarray  # (F,) int8
+    a: np.ndarray  # (F,)
+    start: np.ndarray  # (F,) uint64
+
+
+DYNAMIC = {
+    "Swimmers": ("pos", "quat", "trap", "trap_face", "release", "m", "motor", "a"),
+    "FreeCells": ("pos", "e", "trap", "trap_face", "release", "m", "motor", "a"),
+}
+
+
+@dataclass
+class Params:
+    """Constants of a run (derived from the scenario)."""
+
+    dt: float
+    key: np.uint64  # run key of the counter-based random numbers
+    ppar: np.ndarray  # (12,) pathway parameters (see P_N...)
+    fpar: np.ndarray  # ligand field, see fields.py
+    has_box: bool
+    low: np.ndarray  # (3,) um
+    high: np.ndarray  # (3,) um
+    walls_swim: tuple[np.ndarray, np.ndarray, np.ndarray]  # rules, residence, distribution
+    walls_free: tuple[np.ndarray, np.ndarray, np.ndarray]
+    gpar: np.ndarray  # (G, 5) free-swimming parameters per group
+    event_slots: int  # events a body can log between two recording points
+
+
+@dataclass
+class State:
+    swimmers: Swimmers
+    free: FreeCells
+    step: int = 0  # global step index: time = step * dt
+
+    def copy(self) -> "State":
+        return State(
+            Swimmers(**{f.name: getattr(self.swimmers, f.name).copy() for f in fields(Swimmers)}),
+            FreeCells(**{f.name: getattr(self.free, f.name).copy() for f in fields(FreeCells)}),
+            self.step,
+        )
+
+    @property
+    def n_bodies(self) -> int:
+        return len(self.swimmers.radius) + len(self.free.m)
+
+    @property
+    def n_bacteria(self) -> int:
+        return len(self.swimmers.m) + len(self.free.m)
