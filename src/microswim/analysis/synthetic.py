@@ -22,6 +22,7 @@ __all__ = [
     "reorienting_helical_tracks",
     "straight_tracks",
     "table",
+    "telegraph_tracks",
 ]
 
 
@@ -216,3 +217,29 @@ def reorienting_helical_tracks(
     tracks = table(positions, dt, noise_um=noise_um, rng=rng)
     ev = pd.DataFrame(events, columns=["particle", "t_s", "t_end_s", "angle_deg"])
     return tracks, ev
+
+
+def telegraph_tracks(n_tracks, n_frames, dt, speed_um_s, rate_up_hz, rate_down_hz, rng,
+                     *, start_x_um=0.0):
+    """1D run-and-reverse motion along x (y = z = 0) with heading-dependent rates.
+
+    Velocity +v or -v; a run heading +x (up) reverses at rate ``rate_up_hz``,
+    one heading -x at ``rate_down_hz`` (exponential run times). Exact at the
+    sample times. True reversal bias (r_down - r_up) / (r_down + r_up).
+    """
+    T = (n_frames - 1) * dt
+    t = np.arange(n_frames) * dt
+    out = []
+    for _ in range(n_tracks):
+        h = rng.choice([1.0, -1.0])
+        ev, heads = [0.0], [h]
+        while ev[-1] < T:
+            ev.append(ev[-1] + rng.exponential(1.0 / (rate_up_hz if h > 0 else rate_down_hz)))
+            h = -h
+            heads.append(h)
+        ev, vel = np.array(ev), speed_um_s * np.array(heads)
+        corner = np.concatenate([[start_x_um], start_x_um + np.cumsum(vel[:-1] * np.diff(ev))])
+        k = np.searchsorted(ev, t, side="right") - 1
+        x = corner[k] + vel[k] * (t - ev[k])
+        out.append(np.column_stack([x, np.zeros_like(x), np.zeros_like(x)]))
+    return table(out, dt)

@@ -200,6 +200,9 @@ def as_tracks(
     if np.isfinite(dt):
         k = (out["t"].to_numpy() - t0) / dt
         frame = np.rint(k)
+        if frame_interval is None and frame.max() > 0:  # refine: least squares over all rows
+            dt = float(np.sum(frame * (out["t"].to_numpy() - t0)) / np.sum(frame * frame))
+            k = (out["t"].to_numpy() - t0) / dt
         off = np.abs(k - frame) > GRID_RTOL
         if off.any():
             row = out[off].iloc[0]

@@ -1,0 +1,93 @@
+"""``microswim analyze``: the command-line face of :func:`microswim.analysis.analyze`.
+
+Registered in the main CLI with ``main.add_command(analyze)``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from .tracks import LENGTH_UNITS, TIME_UNITS, AnalysisInputError
+
+
+def _unit(value, table, name):
+    if value in table:
+        return value
+    try:
+        return float(value)
+    except ValueError:
+        raise click.BadParameter(f"{value!r}: use one of {sorted(table)} or a number",
+                                 param_hint=name) from None
+
+
+def _read(path, length_unit, time_unit, frame_interval):
+    suffix = path.suffix.lower()
+    if suffix in (".nc", ".h5", ".hdf5"):
+        try:
+            from microswim.io import open_result
+        except ImportError as err:
+            raise click.ClickException(f"cannot read result files: {err}") from None
+        try:
+            return open_result(path)
+        except Exception as err:  # a corrupt or foreign file: say so, no traceback
+            raise click.ClickException(f"cannot open result file {path}: {err}") from None
+    import pandas as pd
+
+    try:
+        if suffix == ".csv":
+            return pd.read_csv(path)
+        if suffix in (".parquet", ".pq"):
+            return pd.read_parquet(path)
+    except Exception as err:
+        raise click.ClickException(f"cannot read track table {path}: {err}") from None
+    raise click.UsageError(f"INPUT {path.name}: expected a result file (.nc, .h5) or a track "
+                           f"table (.csv, .parquet)")
+
+
+@click.command("analyze")
+@click.argument("input_path", metavar="INPUT", type=click.Path(exists=True, dir_okay=False,
+                                                               path_type=Path))
+@click.option("--what", default=None, metavar="LIST",
+              help="Comma-separated measures: msd,speed,helix,tumbles,cmc,reversal,sync "
+                   "(default: all the input supports).")
+@click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
+              default=Path("analysis"), show_default=True, help="Output directory.")
+@click.option("--length-unit", default="um", show_default=True,
+              help="Unit of x, y, z in a track table: um, nm, mm, m, or um per unit.")
+@click.option("--time-unit", default="s", show_default=True,
+              help="Unit of t and --frame-interval: s, ms, min, h, or s per unit.")
+@click.option("--frame-interval", type=float, default=None,
+              help="Time between frames (time unit); needed for tables with 'frame' but no 't'.")
+@click.option("--box-low", type=float, default=None, help="Channel wall at low AXIS, um.")
+@click.option("--box-high", type=float, default=None, help="Channel wall at high AXIS, um.")
+@click.option("--axis", type=click.Choice(["x", "y", "z"]), default=None,
+              help="Gradient axis (default: the result file's, else x).")
+@click.option("--down", is_flag=True, help="The attractant increases towards -AXIS.")
+@click.option("--smoothing", type=float, default=1.0, show_default=True,
+              help="Smoothing time of the projected motion for the reversal bias, s.")
+@click.option("--no-plots", is_flag=True, help="Write summary.json and tables only.")
+def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, box_low,
+            box_high, axis, down, smoothing, no_plots):
+    """Measure trajectories in INPUT (result file or CSV/Parquet track table);
+    write DIR/summary.json, tables and plots."""
+    from .summary import MEASURES
+    from .summary import analyze as run
+
+    if what is not None:
+        bad = [w for w in what.split(",") if w.strip() not in MEASURES]
+        if bad:
+            raise click.BadParameter(f"unknown measure(s) {bad}; choose from "
+                                     f"{','.join(MEASURES)}", param_hint="--what")
+    lu = _unit(length_unit, LENGTH_UNITS, "--length-unit")
+    tu = _unit(time_unit, TIME_UNITS, "--time-unit")
+    data = _read(input_path, lu, tu, frame_interval)
+    try:
+        res = run(data, what, out_dir, length_unit=lu, time_unit=tu,
+                  frame_interval=frame_interval, box_low=box_low, box_high=box_high,
+                  axis=axis, up=-1 if down else 1, smoothing_s=smoothing,
+                  plots_on=not no_plots)
+    except AnalysisInputError as err:
+        raise click.ClickException(str(err)) from None
+    click.echo(f"wrote {out_dir / 'summary.json'} ({', '.join(res['measures'])})")
