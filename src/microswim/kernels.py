@@ -148,7 +148,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
             dw, dxq, dyq, dzq = quat_from_rotvec(ox * dt, oy * dt, oz * dt)
             qw, qx, qy, qz = quat_normalize(*quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
             if has_box:
-                _walls(s, p, p, radius[s], low, high, rules, res, dist, trap, trap_face, release, t0 + dt,
+                _walls(s, p, p, radius[s], low, high, rules, res, dist, trap, trap_face, release, (step + 1) * dt,
                        uniform(start[i0], c + np.uint64(SLOT_EXTRA)), ev_t, ev_face, ev_code, ev_n, False)
         pos[s, 0], pos[s, 1], pos[s, 2] = p[0], p[1], p[2]
         quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = qw, qx, qy, qz
@@ -213,7 +213,7 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
             p[1] += dy
             p[2] += dz
             if has_box:
-                _walls(b, p, h, 0.0, low, high, rules, res, dist, trap, trap_face, release, t0 + dt,
+                _walls(b, p, h, 0.0, low, high, rules, res, dist, trap, trap_face, release, (step + 1) * dt,
                        uniform(start[b], c + np.uint64(SLOT_EXTRA + 1)), ev_t, ev_face, ev_code, ev_n, True)
         pos[b, 0], pos[b, 1], pos[b, 2] = p[0], p[1], p[2]
         hd[b, 0], hd[b, 1], hd[b, 2] = h[0], h[1], h[2]

@@ -82,10 +82,10 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
         first = sw.start[sw.offsets[:-1]]
         u_res = _draw(first, step, SLOT_EXTRA)
         pos = sw.pos.copy()
-        moved = apply_walls(pos, None, sw.radius, sw.trap, sw.trap_face, sw.release, t0 + dt, p.low, p.high, *p.walls_swim, u_res)
+        moved = apply_walls(pos, None, sw.radius, sw.trap, sw.trap_face, sw.release, (step + 1) * dt, p.low, p.high, *p.walls_swim, u_res)
         # a held bead did not move this step, so walls leave it where it is
         sw.pos[:] = pos
-        events += [(t0 + dt, b, f, c) for b, f, c in moved]
+        events += [((step + 1) * dt, b, f, c) for b, f, c in moved]
     return events
 
 
@@ -128,8 +128,8 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
     fr.pos += d
     if p.has_box:
         u_res = _draw(fr.start, step, SLOT_EXTRA + 1)
-        moved = apply_walls(fr.pos, fr.e, np.zeros(len(fr.m)), fr.trap, fr.trap_face, fr.release, t0 + dt, p.low, p.high, *p.walls_free, u_res)
-        events += [(t0 + dt, b + offset, f, c) for b, f, c in moved]
+        moved = apply_walls(fr.pos, fr.e, np.zeros(len(fr.m)), fr.trap, fr.trap_face, fr.release, (step + 1) * dt, p.low, p.high, *p.walls_free, u_res)
+        events += [((step + 1) * dt, b + offset, f, c) for b, f, c in moved]
     return events
 
 
