@@ -49,7 +49,7 @@ import pandas as pd
 from scipy import ndimage, stats
 
 from .speed import track_speeds
-from .tracks import AnalysisInputError, as_tracks, iter_tracks
+from .tracks import AnalysisInputError, _pid, as_tracks, iter_tracks
 
 __all__ = [
     "SteadyState",
@@ -100,9 +100,10 @@ def cmc(tracks, low_um, high_um, *, axis="x", **units):
     w = high - low
     out = (x < low - 1e-9 * w) | (x > high + 1e-9 * w)
     if out.any():
-        row = tr[out].iloc[0]
+        k = np.flatnonzero(out)[0]
         raise AnalysisInputError(
-            f"particle {row['particle']!r} at t = {row['t']} s has {axis} = {row[axis]} um, "
+            f"particle {_pid(tr['particle'].iloc[k])!r} at t = {tr['t'].iloc[k]} s has "
+            f"{axis} = {x[k]} um, "
             f"outside the channel [{low}, {high}] um"
         )
     com = center_of_mass(tr, axis=axis)

@@ -57,6 +57,11 @@ TIME_UNITS = {"s": 1.0, "ms": 1e-3, "min": 60.0, "h": 3600.0}
 GRID_RTOL = 1e-6
 
 
+def _pid(p):
+    """A particle identifier as plain Python, for messages."""
+    return p.item() if isinstance(p, np.generic) else p
+
+
 class AnalysisInputError(ValueError):
     """Input that the analysis cannot use; the message names the column or
     particle and what is wrong."""
@@ -87,7 +92,7 @@ def _numeric(df, col):
         first = np.flatnonzero(bad)[0]
         raise AnalysisInputError(
             f"column {col!r} has {bad.sum()} NaN or infinite value(s), first at particle "
-            f"{df['particle'].iloc[first]!r} (row {first}); drop or interpolate them first"
+            f"{_pid(df['particle'].iloc[first])!r} (row {first}); drop or interpolate them first"
         )
     return values
 
@@ -183,9 +188,9 @@ def as_tracks(
 
     dup = out.duplicated(["particle", "t"])
     if dup.any():
-        row = out[dup].iloc[0]
+        p, t = out.loc[dup, "particle"].iloc[0], out.loc[dup, "t"].iloc[0]
         raise AnalysisInputError(
-            f"particle {row['particle']!r} has repeated time t = {row['t']!r} s "
+            f"particle {_pid(p)!r} has repeated time t = {t!r} s "
             f"({int(dup.sum())} repeated (particle, t) pair(s) in all)"
         )
 
@@ -205,9 +210,9 @@ def as_tracks(
             k = (out["t"].to_numpy() - t0) / dt
         off = np.abs(k - frame) > GRID_RTOL
         if off.any():
-            row = out[off].iloc[0]
+            p, t = out.loc[off, "particle"].iloc[0], out.loc[off, "t"].iloc[0]
             raise AnalysisInputError(
-                f"particle {row['particle']!r}: time t = {row['t']!r} s is not on the regular "
+                f"particle {_pid(p)!r}: time t = {t!r} s is not on the regular "
                 f"grid t0 + k dt (t0 = {t0!r} s, dt = {dt!r} s); resample the tracks or give "
                 f"the right frame_interval"
             )
