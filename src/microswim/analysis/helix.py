@@ -16,21 +16,25 @@ v . omega_hat = f tau / (6 pi eta R |T|).
 
 Helix fit of one segment (positions r_j at times t_j, um and s):
 
-1. axis a: the chord velocities c_j = (r_{j+1} - r_j) / (t_{j+1} - t_j) of a
+1. axis a (start): the chord velocities c_j = (r_{j+1} - r_j) / (t_{j+1} - t_j) of a
    helix all have the same component v_par along the axis (for any sampling
    interval), so a is the direction of least variance of the c_j (principal
    component analysis); a is oriented along the mean chord (net travel), so
-   v_par >= 0;
-2. radius: least-squares (Kasa) circle fit to the positions projected on the
+   v_par >= 0; first with one-frame chords, then with chords of a quarter
+   turn (same axial component, less noise);
+2. radius (start): algebraic (Kasa) circle fit to the positions projected on the
    plane perpendicular to a;
 3. angular velocity: slope of the unwrapped polar angle about the circle's
    centre against time (needs fewer than half a turn between samples);
    v_par: slope of the axial coordinate against time;
-4. pitch = 2 pi v_par / |omega|, frequency = |omega| / (2 pi) Hz, handedness
+4. all parameters refined by nonlinear least squares of the helix
+   r(t) = c + v_par t a + R (cos(omega t + phi) u + sin(omega t + phi) w) to
+   every coordinate (``scipy.optimize.least_squares``, Levenberg-Marquardt);
+5. pitch = 2 pi v_par / |omega|, frequency = |omega| / (2 pi) Hz, handedness
    +1 (right) if the rotation about the travel direction is anticlockwise,
    -1 (left), 0 for circles and straight segments.
 
-All four steps are exact for a noise-free helix sampled at any rate above two
+All steps are exact for a noise-free helix sampled at any rate above two
 samples per turn.
 """
 
@@ -40,7 +44,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import pandas as pd
-from scipy import signal
+from scipy import optimize, signal
+from scipy.spatial.transform import Rotation
 
 from .tracks import AnalysisInputError, iter_tracks
 
@@ -208,8 +213,23 @@ def fit_helix(t, pos):
         return HelixFit(axis, 0.0, np.inf, 0.0, 0.0, 0, v_par, abs(v_par), 0.0, rms,
                         t[0], t[-1], len(t))
     axis = _oriented_axis(cov, mean)[0]
+    omega0 = _algebraic(t, pos, axis)[3]
+    dt = np.median(np.diff(t))
+    lag = int(np.clip(round(np.pi / 2 / max(abs(omega0) * dt, 1e-12)), 1, (len(t) - 1) // 3))
+    if lag > 1:  # quarter-turn chords: the same axial component, less noise
+        c = _chord_velocities(t, pos, lag)
+        axis = _oriented_axis(np.cov(c.T, bias=True), c.mean(axis=0))[0]
+    return _refine(t, pos, axis, span)
+
+
+def _frame(axis):
     u = np.linalg.svd(np.eye(3) - np.outer(axis, axis))[0][:, 0]
-    w = np.cross(axis, u)
+    return u, np.cross(axis, u)
+
+
+def _algebraic(t, pos, axis):
+    """Kasa circle fit in the plane normal to ``axis``, phase and axial slopes."""
+    u, w = _frame(axis)
     rel = pos - pos.mean(axis=0)
     p, q, z = rel @ u, rel @ w, rel @ axis
     A = np.column_stack([2 * p, 2 * q, np.ones_like(p)])
@@ -217,18 +237,42 @@ def fit_helix(t, pos):
     radius = float(np.sqrt(max(k + cp * cp + cq * cq, 0.0)))
     phi = np.unwrap(np.arctan2(q - cq, p - cp))
     (omega, phi0), (v_par, z0) = np.polyfit(t, phi, 1), np.polyfit(t, z, 1)
-    if v_par < 0:  # travel opposite to the mean chord: only for near-circles
-        axis, w, v_par, z, z0, omega = -axis, -w, -v_par, -z, -z0, -omega
-        phi = -phi
-        phi0 = -phi0
+    centre = pos.mean(axis=0) + cp * u + cq * w + z0 * axis
+    return radius, centre, phi0, omega, v_par
+
+
+def _helix_model(x, t, u0, w0, a0):
+    d1, d2, cx, cy, cz, v_par, radius, omega, phi0 = x
+    rot = Rotation.from_rotvec(d1 * u0 + d2 * w0)
+    u, w, a = rot.apply(u0), rot.apply(w0), rot.apply(a0)
+    ang = (omega * t + phi0)[:, None]
+    return np.array([cx, cy, cz]) + v_par * t[:, None] * a + radius * (
+        np.cos(ang) * u + np.sin(ang) * w), a
+
+
+def _refine(t, pos, axis, span):
+    """Least-squares fit of the helix r(t) = c + v_par t a + R (cos u + sin w)
+    to all coordinates (scipy.optimize.least_squares), from the algebraic start."""
+    tc = t - t.mean()
+    u0, w0 = _frame(axis)
+    radius, centre, phi0, omega, v_par = _algebraic(tc, pos, axis)
+    x0 = np.array([0.0, 0.0, *centre, v_par, radius, omega, phi0])
+    scale = max(radius, 1e-12)
+
+    def resid(x):
+        return ((_helix_model(x, tc, u0, w0, axis)[0] - pos) / scale).ravel()
+
+    sol = optimize.least_squares(resid, x0, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    x = sol.x
+    model, a = _helix_model(x, tc, u0, w0, axis)
+    v_par, radius, omega = x[5], abs(x[6]), x[7]
+    if v_par < 0:  # travel opposite to the chord-oriented axis: only for near-circles
+        a, v_par, omega = -a, -v_par, -omega
     W = abs(omega)
-    resid = np.hypot(p - cp, q - cq) - radius
-    dz = z - (v_par * t + z0)
-    darc = radius * (phi - (omega * t + phi0))
-    rms = float(np.sqrt(np.mean(resid**2 + dz**2 + darc**2)))
+    rms = float(np.sqrt(np.mean(np.sum((model - pos) ** 2, axis=1))))
     is_circle = v_par <= 1e-9 * radius * W
     return HelixFit(
-        axis, radius, 2 * np.pi * v_par / W if W else np.inf, W, W / (2 * np.pi),
+        a, radius, 2 * np.pi * v_par / W if W else np.inf, W, W / (2 * np.pi),
         0 if is_circle else int(np.sign(omega)), v_par, float(np.hypot(v_par, radius * W)),
         W * span[0] / (2 * np.pi), rms, t[0], t[-1], span[1],
     )
