@@ -1,0 +1,151 @@
+"""Result files, the command line, interruption and resumption."""
+
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+import microswim.runner as runner
+from microswim import __version__
+from microswim.cli import main
+from microswim.config import scenario_from_dict
+from microswim.io import ResultError, open_result, tracks_table
+
+SCENARIO = {
+    "name": "io-test",
+    "simulation": {"duration": 2.0, "dt": 0.002, "record_interval": 0.1, "seed": 5,
+                   "record": ["position", "orientation", "motor_state", "activity", "methylation"]},
+    "environment": {"box": {"high": [40.0, 40.0, 20.0], "walls": {"x_low": "trap", "x_high": "trap"},
+                            "free_bacteria_walls": {"x_low": {"rule": "sticky", "residence_time": 0.3}, "x_high": {"rule": "sticky", "residence_time": 0.3}}},
+                    "ligand": {"kind": "linear", "gradient": 2.0}},
+    "microswimmers": [{"count": 6, "radius": 1.5, "bacteria": [2, 4]}],
+    "free_bacteria": [{"count": 30}],
+}
+
+
+@pytest.fixture
+def sc():
+    return scenario_from_dict(SCENARIO)
+
+
+def test_result_file_is_self_describing(tmp_path, sc):
+    path = runner.run_scenario(sc, tmp_path / "r.nc", progress=False)
+    with open_result(path) as ds:
+        assert ds.attrs["status"] == "complete"
+        assert ds.attrs["seed"] == 5 and ds.attrs["microswim_version"] == __version__
+        assert ds.sizes["time"] == 21 and ds.sizes["body"] == 36
+        assert ds["time"].values == pytest.approx(np.arange(21) * 0.1)
+        assert ds["position"].dims == ("time", "body", "xyz")
+        assert ds["motor_state"].dims == ("time", "bacterium") and ds.sizes["bacterium"] == int(ds["bacterium_body"].size)
+        q = ds["orientation"].values
+        assert np.linalg.norm(q, axis=-1) == pytest.approx(np.ones(q.shape[:2]))
+        assert list(np.unique(ds["body_kind"])) == [0, 1]
+        assert "[simulation]" in ds.attrs["scenario_toml"]
+        assert ds.sizes["event"] > 0  # the box is small: some agents reach the x walls
+    # plain h5py reads it too (as MATLAB's h5read would)
+    with h5py.File(path) as f:
+        assert f["position"].shape == (21, 36, 3)
+        assert "scenario_toml" in f.attrs
+
+
+def test_tracks_table_and_export(tmp_path, sc):
+    path = runner.run_scenario(sc, tmp_path / "r.nc", progress=False)
+    with open_result(path) as ds:
+        table = tracks_table(ds)
+        pos = ds["position"].values
+    assert list(table.columns) == ["particle", "frame", "t", "x", "y", "z"]
+    assert len(table) == 21 * 36
+    row = table[(table.particle == 3) & (table.frame == 7)].iloc[0]
+    assert (row.x, row.y, row.z) == tuple(pos[7, 3])
+    cli = CliRunner()
+    for suffix in ("csv", "parquet"):
+        out = tmp_path / f"tracks.{suffix}"
+        r = cli.invoke(main, ["export", str(path), "-o", str(out)])
+        assert r.exit_code == 0, r.output
+        back = pd.read_csv(out) if suffix == "csv" else pd.read_parquet(out)
+        pd.testing.assert_frame_equal(back, table, check_dtype=False)
+
+
+def test_cli_run_info_plot(tmp_path):
+    toml = tmp_path / "s.toml"
+    toml.write_text(scenario_from_dict(SCENARIO).to_toml())
+    cli = CliRunner()
+    out = tmp_path / "r.nc"
+    r = cli.invoke(main, ["run", str(toml), "-o", str(out), "--no-progress"])
+    assert r.exit_code == 0, r.output
+    r = cli.invoke(main, ["run", str(toml), "-o", str(out), "--no-progress"])
+    assert r.exit_code == 2 and "exists" in r.output
+    r = cli.invoke(main, ["info", str(out)])
+    assert r.exit_code == 0
+    for frag in ("status:            complete", "seed:              5", f"microswim version: {__version__}", "6 microswimmers, 30 free bacteria", "simulated:         2 of 2.0 s"):
+        assert frag in r.output, r.output
+    r = cli.invoke(main, ["plot", str(out), "-o", str(tmp_path / "p.png")])
+    assert r.exit_code == 0 and (tmp_path / "p.png").stat().st_size > 1000
+    r = cli.invoke(main, ["info", str(tmp_path / "missing.nc")])
+    assert r.exit_code == 2 and "result file not found" in r.output
+    (tmp_path / "junk.nc").write_text("not hdf5")
+    r = cli.invoke(main, ["info", str(tmp_path / "junk.nc")])
+    assert r.exit_code == 2 and "cannot open" in r.output
+
+
+def _interrupt_after(monkeypatch, calls):
+    real = runner.advance
+    count = {"n": 0}
+
+    def advance(*args, **kw):
+        out = real(*args, **kw)
+        count["n"] += 1
+        if count["n"] == calls:
+            signal.raise_signal(signal.SIGINT)  # as Ctrl-C would, while the run is going
+        return out
+
+    monkeypatch.setattr(runner, "advance", advance)
+
+
+def test_interrupt_keeps_everything_and_resume_equals_uninterrupted(tmp_path, sc, monkeypatch):
+    whole = runner.run_scenario(sc, tmp_path / "whole.nc", progress=False)
+    part = tmp_path / "part.nc"
+    _interrupt_after(monkeypatch, 7)
+    with pytest.raises(runner.RunInterrupted) as info:
+        runner.run_scenario(sc, part, progress=False, flush_seconds=1e9)  # only the interruption flushes
+    assert info.value.time == pytest.approx(0.7)
+    with open_result(part) as ds:
+        assert ds.attrs["status"] == "interrupted"
+        assert ds.sizes["time"] == 8  # frame 0 and the seven completed intervals
+    monkeypatch.undo()
+    runner.resume_run(part, progress=False)
+    with open_result(whole) as a, open_result(part) as b:
+        assert b.attrs["status"] == "complete"
+        for name in ("time", "position", "orientation", "motor_state", "activity", "methylation", "event_time", "event_body", "event_code"):
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+
+
+def test_resume_rejects_non_results(tmp_path):
+    with pytest.raises(ResultError, match="not found"):
+        runner.resume_run(tmp_path / "none.nc", progress=False)
+
+
+def test_sigterm_stops_a_cli_run_keeping_its_frames(tmp_path):
+    long = {**SCENARIO, "simulation": {**SCENARIO["simulation"], "duration": 5000.0}}
+    toml = tmp_path / "long.toml"
+    toml.write_text(scenario_from_dict(long).to_toml())
+    out = tmp_path / "long.nc"
+    proc = subprocess.Popen([sys.executable, "-m", "microswim", "run", str(toml), "-o", str(out), "--no-progress"],
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(6.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "resume with: microswim run --resume" in err and "Traceback" not in err
+    ds = xr.open_dataset(out, engine="h5netcdf")
+    with ds:
+        assert ds.attrs["status"] == "interrupted"
+        assert ds.sizes["time"] > 1
+        assert np.isfinite(ds["position"].values).all()
