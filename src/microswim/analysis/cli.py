@@ -90,4 +90,7 @@ def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, b
                   plots_on=not no_plots)
     except AnalysisInputError as err:
         raise click.ClickException(str(err)) from None
+    finally:
+        if hasattr(data, "close"):
+            data.close()
     click.echo(f"wrote {out_dir / 'summary.json'} ({', '.join(res['measures'])})")
