@@ -226,6 +226,12 @@ def prw_msd(t, v, tau):
 
 @dataclass(frozen=True)
 class _Fit:
+    """Fit over lags ``lag_min_s..lag_max_s`` (s), ``n_lags`` points."""
+
+    lag_min_s: float
+    lag_max_s: float
+    n_lags: int
+
     def as_dict(self):
         """The fields as a plain dict."""
         return asdict(self)
@@ -233,16 +239,12 @@ class _Fit:
 
 @dataclass(frozen=True)
 class BallisticFit(_Fit):
-    """``MSD = v^2 t^2 + c``: v (um/s) and c (um^2) with standard errors,
-    over lags ``lag_min_s..lag_max_s`` (s), ``n_lags`` points."""
+    """``MSD = v^2 t^2 + c``: v (um/s) and c (um^2) with standard errors."""
 
     v: float
     v_err: float
     c: float
     c_err: float
-    lag_min_s: float
-    lag_max_s: float
-    n_lags: int
 
 
 @dataclass(frozen=True)
@@ -253,9 +255,6 @@ class DiffusiveFit(_Fit):
     D_err: float
     c: float
     c_err: float
-    lag_min_s: float
-    lag_max_s: float
-    n_lags: int
 
 
 @dataclass(frozen=True)
@@ -269,9 +268,6 @@ class PRWFit(_Fit):
     tau_err: float
     D: float
     D_err: float
-    lag_min_s: float
-    lag_max_s: float
-    n_lags: int
 
 
 def _select(lag_s, msd_um2, sigma, lo, hi):
@@ -303,7 +299,9 @@ def _curve_fit(f, x, y, p0, sigma, n_params, bounds=(-np.inf, np.inf)):
 
 
 def _range(x):
-    return (float(x.min()), float(x.max()), len(x)) if len(x) else (np.nan, np.nan, 0)
+    if not len(x):
+        return {"lag_min_s": np.nan, "lag_max_s": np.nan, "n_lags": 0}
+    return {"lag_min_s": float(x.min()), "lag_max_s": float(x.max()), "n_lags": len(x)}
 
 
 def fit_ballistic(lag_s, msd_um2, *, max_lag_s=None, offset=False, sigma=None):
@@ -326,7 +324,7 @@ def fit_ballistic(lag_s, msd_um2, *, max_lag_s=None, offset=False, sigma=None):
         p, cov = _curve_fit(lambda t, v: v * v * t * t, x, y, [v0], s, 1)
         p, cov = np.append(p, 0.0), np.pad(cov, (0, 1))
     err = np.sqrt(np.diag(cov))
-    return BallisticFit(abs(p[0]), err[0], p[1], err[1], *_range(x))
+    return BallisticFit(v=abs(p[0]), v_err=err[0], c=p[1], c_err=err[1], **_range(x))
 
 
 def fit_diffusive(lag_s, msd_um2, *, min_lag_s=None, max_lag_s=None, dims=3, sigma=None):
@@ -341,7 +339,7 @@ def fit_diffusive(lag_s, msd_um2, *, min_lag_s=None, max_lag_s=None, dims=3, sig
     p, cov = _curve_fit(lambda t, a, c: a * t + c, x, y, [1.0, 0.0], s, 2)
     err = np.sqrt(np.diag(cov))
     k = 2.0 * dims
-    return DiffusiveFit(p[0] / k, err[0] / k, p[1], err[1], *_range(x))
+    return DiffusiveFit(D=p[0] / k, D_err=err[0] / k, c=p[1], c_err=err[1], **_range(x))
 
 
 def fit_persistent_random_walk(lag_s, msd_um2, *, dims=3, max_lag_s=None, sigma=None):
@@ -364,7 +362,8 @@ def fit_persistent_random_walk(lag_s, msd_um2, *, dims=3, max_lag_s=None, sigma=
     grad = np.array([2 * v * tau, v * v]) / dims
     D_err = float(np.sqrt(grad @ cov @ grad))
     err = np.sqrt(np.diag(cov))
-    return PRWFit(v, err[0], tau, err[1], v * v * tau / dims, D_err, *_range(x))
+    return PRWFit(v=v, v_err=err[0], tau=tau, tau_err=err[1], D=v * v * tau / dims, D_err=D_err,
+                  **_range(x))
 
 
 def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, **fit_kwargs):
