@@ -1,0 +1,66 @@
+"""Dotted paths into a scenario dict: ``environment.ligand.gradient``, ``microswimmers.0.radius``
+(``microswimmers[0].radius`` is accepted too).
+
+A path names one field of the scenario. List items (the ``[[microswimmers]]`` and
+``[[free_bacteria]]`` groups) are addressed by their index, which must exist in the base
+scenario; tables missing from the base (e.g. ``pathway`` left at its defaults) are created.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+__all__ = ["PathError", "parse_path", "canonical", "set_path", "scenario_location"]
+
+_PART = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|\d+")
+
+
+class PathError(ValueError):
+    """A dotted path that is malformed or does not lead to a field of the base scenario."""
+
+
+def parse_path(path: str) -> tuple[str | int, ...]:
+    """Split ``a.b[0].c`` or ``a.b.0.c`` into ``("a", "b", 0, "c")``."""
+    text = re.sub(r"\[(\d+)\]", r".\1", path.strip())
+    parts = text.split(".")
+    if not path.strip() or not all(_PART.fullmatch(p) for p in parts):
+        raise PathError(f"{path!r} is not a dotted path (expected e.g. 'microswimmers.0.radius')")
+    return tuple(int(p) if p.isdigit() else p for p in parts)
+
+
+def canonical(path: str) -> str:
+    """The canonical spelling of a path, dots only: ``microswimmers.0.radius``."""
+    return ".".join(str(p) for p in parse_path(path))
+
+
+def scenario_location(path: str) -> str:
+    """The path as :mod:`microswim.config` error messages spell it: ``microswimmers[0].radius``."""
+    return ".".join(f"[{p}]" if isinstance(p, int) else p for p in parse_path(path)).replace(".[", "[")
+
+
+def set_path(data: dict[str, Any], path: str, value: Any) -> None:
+    """Set ``value`` at ``path`` in the nested dict ``data`` (in place).
+
+    Missing tables are created; a list index must exist. Raises :class:`PathError`
+    naming the part that does not resolve.
+    """
+    parts = parse_path(path)
+    node: Any = data
+    for k, part in enumerate(parts):
+        where = canonical(".".join(str(p) for p in parts[:k])) if k else "the scenario"
+        last = k == len(parts) - 1
+        if isinstance(part, int):
+            if not isinstance(node, list):
+                raise PathError(f"{where} is not a list of groups, so it has no item {part}")
+            if part >= len(node):
+                raise PathError(f"{where} has {len(node)} group(s) in the base scenario; index {part} is out of range")
+        elif not isinstance(node, dict):
+            raise PathError(f"{where} is a value ({node!r}), not a table, so it has no field {part!r}")
+        if last:
+            node[part] = value
+        elif isinstance(part, str) and part not in node:
+            node[part] = [] if isinstance(parts[k + 1], int) else {}
+            node = node[part]
+        else:
+            node = node[part]

@@ -1,0 +1,241 @@
+"""Running a sweep: one point file per finished run, then the tidy results table.
+
+Layout of the output directory::
+
+    DIR/sweep.json           the plan: spec, base scenario, every point with its seed and identity
+    DIR/points/<id>.json     one per finished run (id = Scenario.identity() of the point's full
+                             scenario, seed included): params, replicate, seed, status
+                             ("ok" | "failed"), observables, error, the scenario itself
+    DIR/results.parquet      one row per point and replicate (also results.csv)
+
+A point file is written (atomically) the moment its run finishes, so Ctrl-C or a crash loses
+only the runs in flight, and running the same sweep again computes only what is missing: a
+point counts as done when its file exists with status "ok" and every requested observable,
+or with status "failed" (unless ``retry_failed``). A run that raises is recorded as failed
+with its error and the sweep goes on.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import pandas as pd
+
+from .. import __version__
+from .observables import compute_observables
+from .pool import open_pool, stream
+from .spec import Point, Sweep, SweepError, load_sweep
+
+__all__ = ["SweepResult", "run_point", "run_sweep", "results_table", "default_simulator",
+           "write_json", "read_point", "run_points"]
+
+
+def default_simulator(scenario):
+    """Simulate in memory on one thread (a pool runs one point per core)."""
+    from ..runner import simulate
+
+    return simulate(scenario, threads=1)
+
+
+def run_point(task: dict[str, Any], simulator: Callable | None = None) -> dict[str, Any]:
+    """Run one point (in a worker) and return its record (see the module docstring).
+
+    ``task`` holds ``scenario`` (a scenario dict), ``observables`` and the point's metadata
+    (copied into the record). ``simulator(scenario) -> xarray.Dataset`` defaults to
+    :func:`default_simulator`. Any exception of the simulation becomes ``status = "failed"``
+    with its message; an interruption (Ctrl-C) propagates.
+    """
+    from ..config import scenario_from_dict
+    from ..runner import RunInterrupted
+
+    simulator = simulator or default_simulator
+    rec = {k: v for k, v in task.items() if k != "scenario"}
+    rec.update(status="ok", error=None, observables={}, observable_errors={}, warnings=[],
+               microswim_version=__version__, scenario=task["scenario"])
+    t0 = time.perf_counter()
+    try:
+        ds = simulator(scenario_from_dict(task["scenario"]))
+    except RunInterrupted:
+        raise
+    except Exception as e:  # noqa: BLE001 - recorded as a failed point; the sweep goes on
+        rec.update(status="failed", error=f"{type(e).__name__}: {e}",
+                   observables={n: math.nan for n in task["observables"]})
+    else:
+        rec["observables"], rec["observable_errors"], rec["warnings"] = compute_observables(
+            ds, task["observables"])
+    rec["elapsed_s"] = time.perf_counter() - t0
+    return rec
+
+
+def _jsonable(v):
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v
+
+
+def write_json(path: Path, doc: dict[str, Any]) -> None:
+    """Write ``doc`` as JSON (NaN as null) atomically: a temporary file, then a rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as f:
+        json.dump(_jsonable(doc), f, indent=1, allow_nan=False)
+    os.replace(tmp, path)
+
+
+def read_point(path: Path) -> dict[str, Any] | None:
+    """A point file's record (nulls back to NaN), or None if it is missing or unreadable."""
+    try:
+        rec = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    rec["observables"] = {k: math.nan if v is None else v for k, v in rec.get("observables", {}).items()}
+    return rec
+
+
+def _done(rec: dict[str, Any] | None, observables, retry_failed: bool) -> bool:
+    if rec is None:
+        return False
+    if rec.get("status") == "failed":
+        return not retry_failed
+    return rec.get("status") == "ok" and all(n in rec["observables"] for n in observables)
+
+
+def _task(p: Point, observables) -> dict[str, Any]:
+    return {"identity": p.identity, "index": p.index, "params": p.params, "replicate": p.replicate,
+            "seed": p.seed, "observables": list(observables), "scenario": p.scenario.to_dict()}
+
+
+def run_points(pool, tasks: Iterable[dict], points_dir: Path, simulator, on_record: Callable) -> None:
+    """Run ``tasks`` on ``pool``, writing ``points_dir/<identity>.json`` for each as it
+    finishes and calling ``on_record(record)``. A task that fails outside the simulation
+    (e.g. a Dask worker killed by memory) is recorded as failed too; a dead local process
+    pool stops the run with :class:`SweepError` (what finished is kept)."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    from ..runner import RunInterrupted
+
+    fn = functools.partial(run_point, simulator=simulator) if simulator else run_point
+    for task, fut in stream(pool, fn, tasks):
+        err = fut.exception()
+        if isinstance(err, (RunInterrupted, KeyboardInterrupt)):
+            raise KeyboardInterrupt
+        if isinstance(err, BrokenProcessPool):
+            raise SweepError(f"a worker process died ({err}); finished points are saved in {points_dir}, "
+                             f"run the same command again to continue")
+        if err is not None:
+            rec = {k: v for k, v in task.items() if k != "scenario"}
+            rec.update(status="failed", error=f"{type(err).__name__}: {err}", observable_errors={},
+                       observables={n: math.nan for n in task["observables"]}, warnings=[],
+                       microswim_version=__version__, scenario=task["scenario"])
+        else:
+            rec = fut.result()
+        write_json(points_dir / f"{rec['identity']}.json", rec)
+        on_record(rec)
+
+
+@dataclass
+class SweepResult:
+    """What :func:`run_sweep` did: the results table and how many runs it computed now,
+    found already done, and how many of all are failed."""
+
+    table: pd.DataFrame
+    out_dir: Path
+    computed: int
+    skipped: int
+    failed: int
+
+    @property
+    def observable_errors(self) -> int:
+        return int(self.table.attrs.get("observable_errors", 0))
+
+
+def _column_value(v):
+    return json.dumps(v) if isinstance(v, (list, dict)) else v
+
+
+def results_table(sweep: Sweep, out_dir: str | Path) -> pd.DataFrame:
+    """The tidy table of a sweep from its point files: one row per point and replicate.
+
+    Columns: one per axis (its dotted path; list values as JSON text), ``replicate``,
+    ``seed``, ``status`` ("ok", "failed", or "missing" for a run not done yet), one per
+    observable (NaN where not computed), ``error`` and ``identity``.
+    """
+    points_dir = Path(out_dir) / "points"
+    rows = []
+    n_obs_err = 0
+    for p in sweep.points:
+        rec = read_point(points_dir / f"{p.identity}.json") or {"status": "missing", "observables": {}}
+        n_obs_err += bool(rec.get("observable_errors"))
+        rows.append({**{k: _column_value(v) for k, v in p.params.items()}, "replicate": p.replicate,
+                     "seed": p.seed, "status": rec["status"],
+                     **{n: rec["observables"].get(n, math.nan) for n in sweep.spec.observables},
+                     "error": rec.get("error"), "identity": p.identity})
+    cols = [*sweep.axes, "replicate", "seed", "status", *sweep.spec.observables, "error", "identity"]
+    df = pd.DataFrame(rows, columns=cols)
+    for n in sweep.spec.observables:
+        df[n] = df[n].astype("float64")
+    df["error"] = df["error"].astype("string")
+    df.attrs["observable_errors"] = n_obs_err
+    return df
+
+
+def _write_tables(df: pd.DataFrame, out: Path) -> None:
+    df.to_parquet(out / "results.parquet", index=False)
+    df.to_csv(out / "results.csv", index=False)
+
+
+def run_sweep(sweep: Sweep | str | Path, out_dir: str | Path, workers: int | None = None,
+              scheduler: Any = None, progress: bool = True, *, retry_failed: bool = False,
+              simulator: Callable | None = None) -> SweepResult:
+    """Run every point of ``sweep`` not already done in ``out_dir``; write the results.
+
+    Parameters
+    ----------
+    sweep : a :class:`~microswim.sweep.spec.Sweep` or the path of a sweep file.
+    out_dir : output directory (created); layout in the module docstring.
+    workers : local worker processes (default: the number of cores); 0 runs in this process.
+    scheduler : Dask scheduler address or ``distributed.Client``; then ``workers`` is unused.
+    progress : a tqdm progress bar over the runs (points x replicates).
+    retry_failed : run again the points recorded as failed.
+    simulator : picklable ``f(Scenario) -> xarray.Dataset`` (default: the engine, 1 thread).
+
+    Returns a :class:`SweepResult`. On Ctrl-C the results table is still written (runs not
+    done have status "missing") and ``KeyboardInterrupt`` is raised again.
+    """
+    if not isinstance(sweep, Sweep):
+        sweep = load_sweep(sweep)
+    out = Path(out_dir)
+    points_dir = out / "points"
+    points_dir.mkdir(parents=True, exist_ok=True)
+    write_json(out / "sweep.json", sweep.plan())
+    obs = sweep.spec.observables
+    todo = [p for p in sweep.points
+            if not _done(read_point(points_dir / f"{p.identity}.json"), obs, retry_failed)]
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="run",
+               desc=sweep.spec.name, disable=not progress)
+    try:
+        if todo:
+            with open_pool(workers, scheduler) as pool:
+                bar.set_postfix_str(pool.description, refresh=False)
+                run_points(pool, (_task(p, obs) for p in todo), points_dir, simulator,
+                           lambda rec: bar.update(1))
+    finally:
+        bar.close()
+        table = results_table(sweep, out)
+        _write_tables(table, out)
+    return SweepResult(table, out, computed=len(todo), skipped=len(sweep.points) - len(todo),
+                       failed=int((table["status"] == "failed").sum()))

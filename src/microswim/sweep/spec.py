@@ -1,0 +1,366 @@
+"""Sweep files: a base scenario, axes over its fields, replicates with spawned seeds.
+
+A sweep file is TOML, validated on load (unknown keys are errors; every error names the
+axis or field, says what is wrong and what is allowed)::
+
+    name = "fig7a"
+    base = "../swarm_channel_fig5.toml"   # a scenario file (relative to this file), or
+                                          # an inline [base] table holding a whole scenario
+    mode = "grid"          # "grid": every combination of the axes; "zip": axes side by side
+    replicates = 5         # runs per point, each with its own seed
+    seed = 2017            # root seed: numpy.random.SeedSequence(seed).spawn(points * replicates)
+    observables = ["cmc_steady", "speed_mean_um_s"]   # see microswim.sweep.observables
+
+    [axes]                 # dotted path into the scenario -> values
+    "environment.ligand.gradient" = { start = 0.001, stop = 10, num = 9, log = true }  # mM/mm
+    "microswimmers.0.tilt_max_deg" = [0, 10, 20]                                    # a list
+
+An axis is a list of values, or a table with ``values`` (a list), or a range: ``start``,
+``stop`` and either ``num`` (evenly spaced, both ends included; ``log = true`` for
+geometric spacing) or ``step`` (``start, start + step, ...`` up to ``stop`` inclusive);
+``integer = true`` rounds a range to whole numbers. Values carry the unit of the field
+they set (``microswim.config``).
+
+Coupled fields (the paper's Figure 7b: bead radius and number of bacteria, one bacterium per
+7 um^2 of surface) are *zipped*: axes given the same ``group = "name"`` advance together
+(they must have the same length) while groups form a grid. ``mode = "zip"`` puts every axis
+in one group. There is no expression language for derived fields: write the coupled values
+out (the shipped ``examples/sweeps/fig7b_diameter.toml`` does, with the rule in a comment).
+
+Seeds: point ``i`` (in grid order, the first axis varying slowest) and replicate ``r`` get
+child ``i * replicates + r`` of ``SeedSequence(seed).spawn(points * replicates)``, turned
+into a 63-bit integer ``simulation.seed``. Changing the axes renumbers the points and so
+changes their seeds. Every seed is recorded in ``sweep.json``, the point files and the
+results table.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, Union
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from ..config import Scenario, ScenarioError, load_scenario, scenario_from_dict
+from .observables import check_observables
+from .paths import PathError, canonical, scenario_location, set_path
+
+__all__ = ["SweepError", "Axis", "SweepSpec", "Point", "Sweep", "load_sweep", "sweep_from_dict",
+           "spawn_seeds", "with_overrides", "error_text", "resolve_base"]
+
+
+class SweepError(ValueError):
+    """A sweep or study file that cannot be used; the message is meant for the user."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+Value = Union[bool, int, float, str, list[Any]]
+
+
+class Axis(_Model):
+    """The values one scenario field takes (see the module docstring)."""
+
+    values: list[Value] | None = Field(None, description="explicit values, in the field's unit")
+    start: float | None = Field(None, description="range: first value")
+    stop: float | None = Field(None, description="range: last value (included when reached)")
+    num: int | None = Field(None, ge=1, description="range: number of values")
+    step: float | None = Field(None, gt=0, description="range: spacing (linear)")
+    log: bool = Field(False, description="range with num: geometric spacing (start, stop > 0)")
+    integer: bool = Field(False, description="range: round the values to whole numbers")
+    group: str | None = Field(None, description="axes with the same group are zipped together")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _short(cls, v):
+        return {"values": v} if isinstance(v, list) else v
+
+    @model_validator(mode="after")
+    def _one_form(self) -> "Axis":
+        rng = [k for k in ("start", "stop", "num", "step") if getattr(self, k) is not None]
+        if self.values is not None:
+            if rng or self.log or self.integer:
+                raise ValueError(f"give either 'values' or a range (start, stop, num|step), not both (got values and {rng or ['log/integer']})")
+            if not self.values:
+                raise ValueError("'values' is empty")
+            return self
+        if self.start is None or self.stop is None:
+            raise ValueError("an axis needs 'values' (a list) or a range with 'start' and 'stop'")
+        if (self.num is None) == (self.step is None):
+            raise ValueError("a range needs exactly one of 'num' (number of values) or 'step' (spacing)")
+        if self.log:
+            if self.num is None:
+                raise ValueError("log = true needs 'num' (geometric spacing), not 'step'")
+            if not (self.start > 0 and self.stop > 0):
+                raise ValueError(f"log = true needs start > 0 and stop > 0, got start = {self.start}, stop = {self.stop}")
+        if self.step is not None and self.stop < self.start:
+            raise ValueError(f"with 'step', stop ({self.stop}) must be >= start ({self.start})")
+        return self
+
+    def expand(self) -> list[Any]:
+        """The axis' values as plain Python numbers or values."""
+        if self.values is not None:
+            return list(self.values)
+        if self.num is not None:
+            f = np.geomspace if self.log else np.linspace
+            v = f(self.start, self.stop, self.num)
+        else:
+            n = int(math.floor((self.stop - self.start) / self.step * (1 + 1e-12) + 1e-9)) + 1
+            v = self.start + self.step * np.arange(n)
+        return [int(round(x)) for x in v] if self.integer else [float(x) for x in v]
+
+
+class SweepSpec(_Model):
+    """A validated sweep file (before the base scenario is loaded; see :class:`Sweep`)."""
+
+    name: str = Field("sweep", description="short name")
+    description: str = Field("", description="free text")
+    base: Union[str, dict[str, Any]] = Field(description="scenario file (relative to the sweep file) or inline scenario table")
+    axes: dict[str, Axis] = Field(default_factory=dict, description="dotted scenario path -> values")
+    mode: Literal["grid", "zip"] = Field("grid", description="grid: all combinations; zip: axes side by side")
+    replicates: int = Field(1, ge=1, description="runs per point, each with its own seed")
+    seed: int = Field(0, ge=0, description="root seed of the per-run seeds (SeedSequence)")
+    observables: list[str] = Field(["cmc_steady", "speed_mean_um_s"], min_length=1,
+                                   description="observables to collect (microswim.sweep.observables)")
+
+    @field_validator("axes")
+    @classmethod
+    def _paths(cls, v):
+        out = {}
+        for path, axis in v.items():
+            try:
+                key = canonical(path)
+            except PathError as e:
+                raise ValueError(f"axis {path!r}: {e}") from None
+            if key in out:
+                raise ValueError(f"axis {path!r} is given twice (as {key!r})")
+            out[key] = axis
+        return out
+
+    @field_validator("observables")
+    @classmethod
+    def _observables(cls, v):
+        check_observables(v)
+        return v
+
+    def groups(self) -> list[list[str]]:
+        """Axis paths, grouped: each group is zipped, the groups form a grid."""
+        if self.mode == "zip":
+            return [list(self.axes)] if self.axes else []
+        groups: dict[str, list[str]] = {}
+        for path, axis in self.axes.items():
+            groups.setdefault(axis.group or f"\0{path}", []).append(path)
+        return list(groups.values())
+
+
+@dataclass(frozen=True)
+class Point:
+    """One run of a sweep: a point of the grid and one replicate.
+
+    ``params`` maps each axis path to its value here; ``identity`` is the hash of the full
+    scenario, seed included (``Scenario.identity``), which names the point's file.
+    """
+
+    index: int
+    params: dict[str, Any]
+    replicate: int
+    seed: int
+    scenario: Scenario = field(repr=False)
+
+    @property
+    def identity(self) -> str:
+        return self.scenario.identity()
+
+
+def spawn_seeds(root: int, n: int) -> list[int]:
+    """``n`` independent 63-bit seeds from ``numpy.random.SeedSequence(root).spawn(n)``."""
+    return [int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))
+            for c in np.random.SeedSequence(int(root)).spawn(n)]
+
+
+def error_text(err: ValidationError, source: str, what: str, allowed: dict[tuple, list[str]]) -> str:
+    """A user-facing message for a pydantic error in a sweep or study file."""
+    lines = []
+    for e in err.errors():
+        loc = tuple(p for p in e["loc"] if not (isinstance(p, str) and ("[" in p or p in ("str", "list"))))
+        if len(loc) >= 2 and loc[0] in ("axes", "params"):
+            where = f"{loc[0]}.{json.dumps(loc[1])}" + "".join(f".{p}" for p in loc[2:])
+            key = (loc[0], "*", *loc[2:-1])
+        else:
+            where = ".".join(str(p) for p in loc) or "(top level)"
+            key = loc[:-1]
+        if e["type"] == "extra_forbidden":
+            keys = allowed.get(key)
+            msg = "unknown key" + (f"; allowed here: {', '.join(keys)}" if keys else "")
+        else:
+            msg = e["msg"].removeprefix("Value error, ")
+            if "input" in e and not isinstance(e["input"], dict) and e["type"] != "missing":
+                msg += f" (got {e['input']!r})"
+        lines.append(f"  {where}: {msg}")
+    return f"invalid {what} {source}:\n" + "\n".join(dict.fromkeys(lines))
+
+
+_ALLOWED = {(): list(SweepSpec.model_fields), ("axes", "*"): list(Axis.model_fields)}
+
+
+def resolve_base(base: str | dict[str, Any], folder: Path | None, source: str) -> Scenario:
+    """The base scenario of a sweep or study: a scenario file (relative to ``folder``) or a table."""
+    try:
+        if isinstance(base, str):
+            p = Path(base)
+            if not p.is_absolute() and folder is not None:
+                p = folder / p
+            return load_scenario(p)
+        return scenario_from_dict(base, source=f"{source} [base]")
+    except ScenarioError as e:
+        raise SweepError(f"base scenario of {source}: {e}") from None
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A sweep ready to run: the spec, its base scenario and every point, each validated."""
+
+    spec: SweepSpec
+    base: Scenario
+    points: tuple[Point, ...]
+    source: str = "(dict)"
+
+    @property
+    def axes(self) -> list[str]:
+        return list(self.spec.axes)
+
+    def plan(self) -> dict[str, Any]:
+        """A JSON-able record of the sweep: spec, base scenario and every point's seed."""
+        return {
+            "name": self.spec.name,
+            "source": self.source,
+            "spec": self.spec.model_dump(mode="json"),
+            "axes": {p: {"values": a.expand(), "log": a.log, "group": g}
+                     for g, paths in enumerate(self.spec.groups()) for p in paths
+                     for a in [self.spec.axes[p]]},
+            "observables": list(self.spec.observables),
+            "base": self.base.to_dict(),
+            "points": [{"index": p.index, "replicate": p.replicate, "seed": p.seed,
+                        "identity": p.identity, "params": p.params} for p in self.points],
+        }
+
+
+def _combinations(spec: SweepSpec, source: str) -> list[dict[str, Any]]:
+    per_group = []
+    for paths in spec.groups():
+        vals = {p: spec.axes[p].expand() for p in paths}
+        lengths = {p: len(v) for p, v in vals.items()}
+        if len(set(lengths.values())) > 1:
+            what = "mode = 'zip'" if spec.mode == "zip" else f"group {spec.axes[paths[0]].group!r}"
+            raise SweepError(f"{source}: zipped axes ({what}) must have the same number of values, got "
+                             + ", ".join(f"{p!r}: {n}" for p, n in lengths.items()))
+        n = next(iter(lengths.values()))
+        per_group.append([{p: vals[p][i] for p in paths} for i in range(n)])
+    return [dict(kv for d in combo for kv in d.items()) for combo in itertools.product(*per_group)]
+
+
+def point_scenario(base: dict[str, Any], params: dict[str, Any], seed: int | None, source: str) -> Scenario:
+    """Validate the base scenario dict with ``params`` (path -> value) and ``seed`` set.
+
+    Raises :class:`SweepError` naming the axis (and value) that made the scenario invalid.
+    """
+    data = copy.deepcopy(base)
+    for path, value in params.items():
+        try:
+            set_path(data, path, value)
+        except PathError as e:
+            raise SweepError(f"{source}: axis {path!r}: {e}") from None
+    if seed is not None:
+        data.setdefault("simulation", {})["seed"] = seed
+    try:
+        return scenario_from_dict(data, source="")
+    except ScenarioError as e:
+        msg = str(e).replace("invalid scenario :", "invalid scenario:")
+        blamed = [p for p in params if f"  {scenario_location(p)}" in msg
+                  or f"  {scenario_location(p)}." in msg or f"  {scenario_location(p)}[" in msg]
+        who = ", ".join(f"axis {p!r} = {params[p]!r}" for p in (blamed or params)) or "the base scenario"
+        raise SweepError(f"{source}: {who}: {msg}") from None
+
+
+def sweep_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path | None = None) -> Sweep:
+    """Validate a sweep given as a dict (the parsed TOML) and every scenario it makes.
+
+    Every point is validated as a full scenario here, before anything runs, so a bad axis
+    value is reported up front with its axis name. Raises :class:`SweepError`.
+    """
+    try:
+        spec = SweepSpec.model_validate(data)
+    except ValidationError as err:
+        raise SweepError(error_text(err, source, "sweep", _ALLOWED)) from None
+    base = resolve_base(spec.base, folder, source)
+    check_observables(spec.observables, base, source)
+    combos = _combinations(spec, source)
+    seeds = spawn_seeds(spec.seed, len(combos) * spec.replicates)
+    base_dict = base.to_dict()
+    points = []
+    for i, params in enumerate(combos):
+        for r in range(spec.replicates):
+            seed = seeds[i * spec.replicates + r]
+            points.append(Point(i, params, r, seed, point_scenario(base_dict, params, seed, source)))
+    return Sweep(spec, base, tuple(points), source)
+
+
+def load_sweep(path: str | Path, **overrides) -> Sweep:
+    """Read and validate a sweep file; ``overrides`` go to :func:`with_overrides`."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise SweepError(f"sweep file not found: {path}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise SweepError(f"invalid TOML in {path}: {e}") from None
+    data = with_overrides(data, path.parent, **overrides) if overrides else data
+    return sweep_from_dict(data, source=str(path), folder=path.parent)
+
+
+def with_overrides(data: dict[str, Any], folder: Path | None = None, *, set_base: dict[str, Any] | None = None,
+                   replicates: int | None = None, max_values: int | None = None) -> dict[str, Any]:
+    """A copy of a sweep (or study) dict with its base scenario inlined and changed.
+
+    set_base: dotted scenario path -> value, applied to the base (e.g. a smaller ``count``
+    or ``simulation.duration`` for a quick trial). replicates: replaces the number of
+    replicates. max_values: keep only the first ``max_values`` values of every axis (a
+    range becomes its first values). Used by the CLI's ``--set`` and by the tests.
+    """
+    data = copy.deepcopy(data)
+    if set_base:
+        base = data.get("base")
+        if isinstance(base, str):
+            p = Path(base) if Path(base).is_absolute() or folder is None else folder / base
+            try:
+                base = tomllib.loads(p.read_text())
+            except (OSError, tomllib.TOMLDecodeError) as e:
+                raise SweepError(f"cannot read base scenario {p}: {e}") from None
+        if not isinstance(base, dict):
+            raise SweepError("the file has no 'base' scenario to override")
+        for k, v in set_base.items():
+            try:
+                set_path(base, k, v)
+            except PathError as e:
+                raise SweepError(f"--set {k}: {e}") from None
+        data["base"] = base
+    if replicates is not None:
+        data["replicates"] = replicates
+    if max_values is not None:
+        for k, ax in list(data.get("axes", {}).items()):
+            try:
+                vals = Axis.model_validate(ax).expand()
+            except ValidationError:
+                continue  # reported by the full validation
+            data["axes"][k] = {"values": vals[:max_values],
+                               **{f: ax[f] for f in ("group",) if isinstance(ax, dict) and f in ax}}
+    return data
