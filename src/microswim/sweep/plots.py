@@ -1,0 +1,124 @@
+"""Plots of a finished sweep: every observable against every axis.
+
+Each point of a plot is the mean over the replicates of a grid point (runs with status
+"ok" and a finite value); its error bar is the sample standard deviation over those
+replicates (s.d., ddof = 1; none with a single replicate). With more than one axis the
+other axes' values (of the axes not zipped with the plotted one) label one line each; with
+more than :data:`MAX_LINES` combinations the plot pools them (mean and s.d. over all runs
+at that value) and says so. An axis spanning two decades or more of positive values, or
+a ``log = true`` range, is drawn on a log scale; an axis of non-numbers is categorical.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .observables import units
+from .spec import SweepError
+
+__all__ = ["plot_sweep", "MAX_LINES", "ERROR_BARS"]
+
+MAX_LINES = 6
+#: what the error bars show
+ERROR_BARS = "s.d. over replicates"
+
+
+def _label(path: str, unit: str | None = None) -> str:
+    return path if not unit or unit == "1" else f"{path} ({unit})"
+
+
+def _safe(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).replace(".", "_")
+
+
+def _numeric(col: pd.Series) -> bool:
+    return pd.api.types.is_numeric_dtype(col) and not pd.api.types.is_bool_dtype(col)
+
+
+def _stats(df: pd.DataFrame, x: str, obs: str) -> pd.DataFrame:
+    g = df.groupby(x, sort=True)[obs]
+    return pd.DataFrame({"mean": g.mean(), "sd": g.std(ddof=1), "n": g.count()}).reset_index()
+
+
+def _errorbars(ax, st: pd.DataFrame, x: str, label: str | None, numeric: bool) -> None:
+    xs = st[x].to_numpy() if numeric else np.arange(len(st))
+    ax.errorbar(xs, st["mean"], yerr=st["sd"].fillna(0.0), marker="o", capsize=3, label=label)
+    if not numeric:
+        ax.set_xticks(xs, [str(v) for v in st[x]], rotation=30, ha="right")
+
+
+def read_sweep_dir(out_dir: str | Path) -> tuple[dict, pd.DataFrame]:
+    """The plan (``sweep.json``) and results table (``results.parquet``) of a sweep directory."""
+    out = Path(out_dir)
+    try:
+        plan = json.loads((out / "sweep.json").read_text())
+        df = pd.read_parquet(out / "results.parquet")
+    except FileNotFoundError as e:
+        raise SweepError(f"{out} is not a sweep directory (missing {Path(e.filename).name}); "
+                         f"run 'microswim sweep SWEEP.toml -o {out}' first") from None
+    return plan, df
+
+
+def plot_sweep(out_dir: str | Path, plot_dir: str | Path | None = None) -> list[Path]:
+    """Draw ``<observable>__vs__<axis>.png`` for every observable and axis of a sweep.
+
+    Parameters
+    ----------
+    out_dir : a sweep's output directory (``sweep.json``, ``results.parquet``).
+    plot_dir : where to write the PNGs (default ``out_dir/plots``).
+
+    Returns the paths written. Raises :class:`SweepError` if the directory holds no sweep or
+    no run finished ok.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    plan, df = read_sweep_dir(out_dir)
+    dest = Path(plot_dir) if plot_dir is not None else Path(out_dir) / "plots"
+    dest.mkdir(parents=True, exist_ok=True)
+    ok = df[df["status"] == "ok"]
+    if ok.empty:
+        raise SweepError(f"no run of the sweep in {out_dir} finished ok; nothing to plot")
+    axes = plan["axes"]
+    obs_units = units(plan["observables"])
+    n_rep = int(df["replicate"].max()) + 1
+    paths = []
+    for obs in plan["observables"]:
+        for x, info in axes.items():
+            others = [a for a, i in axes.items() if i["group"] != info["group"]]
+            data = ok[[x, *others, obs]].dropna(subset=[obs])
+            numeric = _numeric(df[x])
+            fig, ax = plt.subplots(figsize=(5.5, 4), constrained_layout=True)
+            pooled = bool(others) and data[others].drop_duplicates().shape[0] > MAX_LINES
+            if pooled or not others:
+                _errorbars(ax, _stats(data, x, obs), x, None, numeric)
+            else:
+                for key, sub in data.groupby(others, sort=True):
+                    key = key if isinstance(key, tuple) else (key,)
+                    label = ", ".join(f"{a} = {v:g}" if isinstance(v, float) else f"{a} = {v}"
+                                      for a, v in zip(others, key))
+                    _errorbars(ax, _stats(sub, x, obs), x, label, numeric)
+                ax.legend(fontsize=7)
+            vals = pd.to_numeric(df[x], errors="coerce") if numeric else None
+            if numeric and (info.get("log") or (vals.min() > 0 and vals.max() / vals.min() >= 100)):
+                ax.set_xscale("log")
+            ax.set_xlabel(x)
+            ax.set_ylabel(_label(obs, obs_units[obs]))
+            note = f"mean +- {ERROR_BARS} (n <= {n_rep})"
+            if pooled:
+                note += f"; pooled over {', '.join(others)}"
+            ax.set_title(f"{plan['name']}: {obs}\n{note}", fontsize=8)
+            if obs.startswith("cmc"):
+                ax.axhline(0.0, color="0.7", lw=0.8, zorder=0)
+            path = dest / f"{_safe(obs)}__vs__{_safe(x)}.png"
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+            paths.append(path)
+    return paths
