@@ -157,7 +157,7 @@ class Study:
     source: str = "(dict)"
 
     def scenario(self, params: dict[str, Any], seed: int) -> Scenario:
-        return point_scenario(self.base.to_dict(), params, seed, self.source)
+        return point_scenario(self.base.to_dict(), params, seed, self.source, what="parameter")
 
 
 def study_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path | None = None) -> Study:

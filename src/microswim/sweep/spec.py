@@ -268,17 +268,19 @@ def _combinations(spec: SweepSpec, source: str) -> list[dict[str, Any]]:
     return [dict(kv for d in combo for kv in d.items()) for combo in itertools.product(*per_group)]
 
 
-def point_scenario(base: dict[str, Any], params: dict[str, Any], seed: int | None, source: str) -> Scenario:
+def point_scenario(base: dict[str, Any], params: dict[str, Any], seed: int | None, source: str,
+                   what: str = "axis") -> Scenario:
     """Validate the base scenario dict with ``params`` (path -> value) and ``seed`` set.
 
-    Raises :class:`SweepError` naming the axis (and value) that made the scenario invalid.
+    Raises :class:`SweepError` naming the ``what`` (axis, parameter) and value that made the
+    scenario invalid.
     """
     data = copy.deepcopy(base)
     for path, value in params.items():
         try:
             set_path(data, path, value)
         except PathError as e:
-            raise SweepError(f"{source}: axis {path!r}: {e}") from None
+            raise SweepError(f"{source}: {what} {path!r}: {e}") from None
     if seed is not None:
         data.setdefault("simulation", {})["seed"] = seed
     try:
@@ -287,7 +289,7 @@ def point_scenario(base: dict[str, Any], params: dict[str, Any], seed: int | Non
         msg = str(e).replace("invalid scenario :", "invalid scenario:")
         blamed = [p for p in params if f"  {scenario_location(p)}" in msg
                   or f"  {scenario_location(p)}." in msg or f"  {scenario_location(p)}[" in msg]
-        who = ", ".join(f"axis {p!r} = {params[p]!r}" for p in (blamed or params)) or "the base scenario"
+        who = ", ".join(f"{what} {p!r} = {params[p]!r}" for p in (blamed or params)) or "the base scenario"
         raise SweepError(f"{source}: {who}: {msg}") from None
 
 
