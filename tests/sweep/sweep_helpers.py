@@ -55,3 +55,17 @@ class FailingSimulator:
         if scenario.microswimmers[0].radius == self.bad_radius:
             raise FloatingPointError(f"engine blew up at radius {self.bad_radius} um")
         return simulate(scenario, threads=1)
+
+
+class InterruptingSimulator:
+    """Simulate ``n_ok`` runs, then raise KeyboardInterrupt (Ctrl-C) on the next."""
+
+    def __init__(self, n_ok: int):
+        self.n_ok = n_ok
+        self.calls = 0
+
+    def __call__(self, scenario):
+        self.calls += 1
+        if self.calls > self.n_ok:
+            raise KeyboardInterrupt
+        return simulate(scenario, threads=1)

@@ -103,9 +103,12 @@ def test_optimize_cli_with_tpe(tmp_path):
                  '[constraint]\nobservable = "speed_mean_um_s"\nmin = 1.0\n'
                  '[params]\n"microswimmers.0.tilt_max_deg" = { low = 0.0, high = 30.0 }\n'
                  '"microswimmers.0.bacteria" = { choices = [3, 6] }\n' + dumps_toml({"base": _base()}))
-    r = CliRunner().invoke(optimize_cli, [str(f), "-o", str(tmp_path / "out"), "--workers", "0", "--no-progress"])
+    r = CliRunner().invoke(optimize_cli, [str(f), "-o", str(tmp_path / "out"), "--workers", "0", "--no-progress",
+                                          "--set", "microswimmers.0.count=3", "--replicates", "1"])
     assert r.exit_code == 0, r.output
     assert "2/2 trials evaluated" in r.output
+    recs = [json.loads(p.read_text()) for p in (tmp_path / "out" / "points").glob("*.json")]
+    assert len(recs) == 2 and all(r["scenario"]["microswimmers"][0]["count"] == 3 for r in recs)  # --set
     for name in ("study.db", "trials.csv", "best.json", "best.csv", "tradeoff.png"):
         assert (tmp_path / "out" / name).exists()
     f.write_text(f.read_text().replace("min = 1.0", "min = 1.0\nmax = 2.0"))

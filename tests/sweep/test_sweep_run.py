@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from click.testing import CliRunner
-from sweep_helpers import BASE, OBS, CountingSimulator, FailingSimulator, sweep_dict
+from sweep_helpers import BASE, OBS, CountingSimulator, FailingSimulator, InterruptingSimulator, sweep_dict
 
 from microswim.sweep import SweepError, run_point, run_sweep, sweep_from_dict
 from microswim.sweep.cli import sweep as sweep_cli
@@ -97,6 +97,19 @@ def test_failed_point_recorded_and_sweep_goes_on(tmp_path):
     assert run_sweep(sw, tmp_path, workers=0, progress=False).computed == 0
     retry = run_sweep(sw, tmp_path, workers=0, progress=False, retry_failed=True)
     assert retry.computed == 2 and retry.failed == 0
+
+
+def test_interrupt_keeps_finished_points(done, tmp_path):
+    sw, out, res = done
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(sw, tmp_path, workers=0, progress=False, simulator=InterruptingSimulator(3))
+    table = pd.read_parquet(tmp_path / "results.parquet")  # written on the way out
+    assert table["status"].tolist() == ["ok"] * 3 + ["missing"] * 5
+    assert len(list((tmp_path / "points").glob("*.json"))) == 3
+    log = tmp_path / "calls.log"
+    again = run_sweep(sw, tmp_path, workers=0, progress=False, simulator=CountingSimulator(log))
+    assert (again.computed, again.skipped) == (5, 3) and len(log.read_text().split()) == 5
+    pd.testing.assert_frame_equal(again.table, res.table)
 
 
 def test_run_point_records_observable_errors():

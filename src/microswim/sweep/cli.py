@@ -67,6 +67,10 @@ _pool_options = [
     click.option("--scheduler", metavar="ADDRESS", default=None,
                  help="Dask scheduler address (e.g. tcp://host:8786); runs on that cluster instead"),
     click.option("--no-progress", is_flag=True, help="no progress bar"),
+    click.option("--set", "set_", multiple=True, metavar="PATH=VALUE",
+                 help="override a field of the base scenario (repeatable; VALUE in TOML), "
+                      "e.g. --set microswimmers.0.count=10"),
+    click.option("--replicates", type=click.IntRange(min=1), help="override the number of replicates"),
 ]
 
 
@@ -90,10 +94,7 @@ def sweep():
 @click.argument("sweep_file", type=click.Path(dir_okay=False, path_type=Path))
 @_with_pool_options
 @click.option("--retry-failed", is_flag=True, help="run again the points recorded as failed")
-@click.option("--set", "set_", multiple=True, metavar="PATH=VALUE",
-              help="override a field of the base scenario (repeatable), e.g. --set microswimmers.0.count=10")
-@click.option("--replicates", type=click.IntRange(min=1), help="override the number of replicates")
-def run_cmd(sweep_file, out_dir, workers, scheduler, no_progress, retry_failed, set_, replicates):
+def run_cmd(sweep_file, out_dir, workers, scheduler, no_progress, set_, replicates, retry_failed):
     """Run SWEEP_FILE into DIR: point files as they finish, then results.parquet and results.csv."""
     from .runner import run_sweep
     from .spec import load_sweep
@@ -133,7 +134,7 @@ def plot_cmd(out_dir, plot_dir):
 @click.argument("study_file", type=click.Path(dir_okay=False, path_type=Path))
 @_with_pool_options
 @click.option("--trials", "n_trials", type=click.IntRange(min=1), help="total trials (default: the file's n_trials)")
-def optimize(study_file, out_dir, workers, scheduler, no_progress, n_trials):
+def optimize(study_file, out_dir, workers, scheduler, no_progress, set_, replicates, n_trials):
     """Search a design space (STUDY_FILE) for the best chemotactic guidability at a minimum speed.
 
     Optuna study stored in DIR/study.db (a rerun resumes it); writes DIR/trials.csv,
@@ -145,7 +146,8 @@ def optimize(study_file, out_dir, workers, scheduler, no_progress, n_trials):
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     try:
-        res = run_study(load_study(study_file), out_dir, workers=workers, scheduler=scheduler,
+        study = load_study(study_file, set_base=_parse_set(set_) or None, replicates=replicates)
+        res = run_study(study, out_dir, workers=workers, scheduler=scheduler,
                         progress=not no_progress, n_trials=n_trials)
     except SweepError as e:
         _fail(str(e))

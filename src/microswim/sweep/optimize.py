@@ -45,7 +45,6 @@ queued again.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Literal, Union
@@ -59,7 +58,7 @@ from .observables import check_observables
 from .paths import PathError, canonical
 from .pool import open_pool
 from .runner import run_points, write_json
-from .spec import SweepError, error_text, point_scenario, resolve_base
+from .spec import SweepError, error_text, point_scenario, read_toml, resolve_base
 
 __all__ = ["StudySpec", "Study", "load_study", "study_from_dict", "run_study", "StudyResult"]
 
@@ -176,16 +175,11 @@ def study_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path |
     return study
 
 
-def load_study(path: str | Path) -> Study:
-    """Read and validate a study file; raise :class:`SweepError`."""
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise SweepError(f"study file not found: {path}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise SweepError(f"invalid TOML in {path}: {e}") from None
-    return study_from_dict(data, source=str(path), folder=path.parent)
+def load_study(path: str | Path, **overrides) -> Study:
+    """Read and validate a study file (``overrides``: ``set_base``, ``replicates``, see
+    :func:`microswim.sweep.spec.with_overrides`); raise :class:`SweepError`."""
+    data = read_toml(path, "study", **overrides)
+    return study_from_dict(data, source=str(path), folder=Path(path).parent)
 
 
 def trial_seeds(root: int, number: int, replicates: int) -> list[int]:

@@ -53,7 +53,8 @@ from .observables import check_observables
 from .paths import PathError, canonical, scenario_location, set_path
 
 __all__ = ["SweepError", "Axis", "SweepSpec", "Point", "Sweep", "load_sweep", "sweep_from_dict",
-           "spawn_seeds", "with_overrides", "error_text", "resolve_base"]
+           "spawn_seeds", "with_overrides", "error_text", "resolve_base", "read_toml",
+           "point_scenario"]
 
 
 class SweepError(ValueError):
@@ -316,22 +317,31 @@ def sweep_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path |
     return Sweep(spec, base, tuple(points), source)
 
 
-def load_sweep(path: str | Path, **overrides) -> Sweep:
-    """Read and validate a sweep file; ``overrides`` go to :func:`with_overrides`."""
+def read_toml(path: str | Path, what: str = "sweep", **overrides) -> dict[str, Any]:
+    """Parse the TOML file ``path`` (a ``what`` file), applying :func:`with_overrides`;
+    raise :class:`SweepError` if it is missing or not TOML."""
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text())
     except FileNotFoundError:
-        raise SweepError(f"sweep file not found: {path}") from None
+        raise SweepError(f"{what} file not found: {path}") from None
+    except OSError as e:
+        raise SweepError(f"cannot read {what} file {path}: {e.strerror}") from None
     except tomllib.TOMLDecodeError as e:
         raise SweepError(f"invalid TOML in {path}: {e}") from None
-    data = with_overrides(data, path.parent, **overrides) if overrides else data
-    return sweep_from_dict(data, source=str(path), folder=path.parent)
+    return with_overrides(data, path.parent, **overrides) if overrides else data
+
+
+def load_sweep(path: str | Path, **overrides) -> Sweep:
+    """Read and validate a sweep file; ``overrides`` go to :func:`with_overrides`."""
+    data = read_toml(path, "sweep", **overrides)
+    return sweep_from_dict(data, source=str(path), folder=Path(path).parent)
 
 
 def with_overrides(data: dict[str, Any], folder: Path | None = None, *, set_base: dict[str, Any] | None = None,
                    replicates: int | None = None, max_values: int | None = None) -> dict[str, Any]:
-    """A copy of a sweep (or study) dict with its base scenario inlined and changed.
+    """A copy of a sweep (or study) dict with its base scenario inlined and changed
+    (only where something is given: ``None`` leaves it).
 
     set_base: dotted scenario path -> value, applied to the base (e.g. a smaller ``count``
     or ``simulation.duration`` for a quick trial). replicates: replaces the number of
@@ -342,11 +352,8 @@ def with_overrides(data: dict[str, Any], folder: Path | None = None, *, set_base
     if set_base:
         base = data.get("base")
         if isinstance(base, str):
-            p = Path(base) if Path(base).is_absolute() or folder is None else folder / base
-            try:
-                base = tomllib.loads(p.read_text())
-            except (OSError, tomllib.TOMLDecodeError) as e:
-                raise SweepError(f"cannot read base scenario {p}: {e}") from None
+            base = read_toml(Path(base) if Path(base).is_absolute() or folder is None else folder / base,
+                             "base scenario")
         if not isinstance(base, dict):
             raise SweepError("the file has no 'base' scenario to override")
         for k, v in set_base.items():
