@@ -69,3 +69,10 @@ class InterruptingSimulator:
         if self.calls > self.n_ok:
             raise KeyboardInterrupt
         return simulate(scenario, threads=1)
+
+
+def interrupted_simulator(scenario):
+    """What the engine raises when Ctrl-C reaches a worker mid-run."""
+    from microswim.runner import RunInterrupted
+
+    raise RunInterrupted(Path("run.nc"), 1.5)

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 from click.testing import CliRunner
-from sweep_helpers import BASE, OBS, CountingSimulator, FailingSimulator, InterruptingSimulator, sweep_dict
+from sweep_helpers import (BASE, OBS, CountingSimulator, FailingSimulator, InterruptingSimulator, interrupted_simulator,
+                           sweep_dict)
 
 from microswim.sweep import SweepError, run_point, run_sweep, sweep_from_dict
 from microswim.sweep.cli import sweep as sweep_cli
@@ -110,6 +111,20 @@ def test_interrupt_keeps_finished_points(done, tmp_path):
     again = run_sweep(sw, tmp_path, workers=0, progress=False, simulator=CountingSimulator(log))
     assert (again.computed, again.skipped) == (5, 3) and len(log.read_text().split()) == 5
     pd.testing.assert_frame_equal(again.table, res.table)
+
+
+def test_worker_interruption_travels_back_by_pickle(done, tmp_path):
+    import pickle
+
+    from microswim.sweep.runner import PointInterrupted, _task
+
+    sw, out, res = done
+    with pytest.raises(PointInterrupted) as e:
+        run_point(_task(sw.points[0], OBS), interrupted_simulator)
+    assert "interrupted at t = 1.5 s" in str(pickle.loads(pickle.dumps(e.value)))
+    with pytest.raises(KeyboardInterrupt):  # the sweep stops; nothing is recorded for the run
+        run_sweep(sw, tmp_path, workers=0, progress=False, simulator=interrupted_simulator)
+    assert not list((tmp_path / "points").glob("*.json"))
 
 
 def test_run_point_records_observable_errors():

@@ -7,7 +7,8 @@ result at once and can stop at any time, losing only the tasks in flight.
 - ``workers=0``: in the calling process, one task at a time (debugging).
 - default: ``concurrent.futures.ProcessPoolExecutor`` with ``workers`` processes (default
   the number of cores), started with the ``spawn`` method (numba's OpenMP threads do not
-  survive ``fork``).
+  survive ``fork``). Idle workers ignore SIGINT, so Ctrl-C reaches the parent, which drops
+  the queued runs; the runs in flight stop at their next recording point and are not written.
 - ``scheduler``: a Dask scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
   Every worker needs ``microswim`` installed; nothing else is shared (results travel back to
   the client, which writes the files). Each point runs single-threaded, so start the
@@ -19,10 +20,17 @@ from __future__ import annotations
 import concurrent.futures as cf
 import multiprocessing
 import os
+import signal
 from contextlib import contextmanager
 from typing import Any, Callable, Iterable, Iterator
 
 __all__ = ["Pool", "open_pool", "stream"]
+
+
+def _ignore_sigint() -> None:
+    """Worker initializer: an idle worker ignores Ctrl-C (the parent handles it); a running
+    simulation installs its own handler and stops at its next recording point."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class Pool:
@@ -82,13 +90,14 @@ def open_pool(workers: int | None = None, scheduler: Any = None) -> Iterator[Poo
         yield Pool("serial", None, 1, "this process")
         return
     n = workers or os.cpu_count() or 1
-    ex = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"))
+    ex = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
+                                initializer=_ignore_sigint)
     try:
         yield Pool("processes", ex, 2 * n, f"{n} local worker process(es)")
-    except BaseException:
-        ex.shutdown(wait=False, cancel_futures=True)
-        raise
-    ex.shutdown(wait=True)
+    finally:
+        # after Ctrl-C: queued runs are dropped, running ones stop at their next recording
+        # point (they got the signal too) or, if only this process was signalled, finish
+        ex.shutdown(wait=True, cancel_futures=True)
 
 
 def stream(pool: Pool, fn: Callable, tasks: Iterable, *args) -> Iterator[tuple[Any, Any]]:

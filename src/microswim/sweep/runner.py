@@ -34,8 +34,13 @@ from .observables import compute_observables
 from .pool import open_pool, stream
 from .spec import Point, Sweep, SweepError, load_sweep
 
-__all__ = ["SweepResult", "run_point", "run_sweep", "results_table", "default_simulator",
+__all__ = ["PointInterrupted", "SweepResult", "run_point", "run_sweep", "results_table", "default_simulator",
            "write_json", "read_point", "run_points"]
+
+
+class PointInterrupted(Exception):
+    """A run stopped by Ctrl-C in a worker (sent back in place of the engine's
+    ``RunInterrupted``, which does not survive pickling); the run is not recorded."""
 
 
 def default_simulator(scenario):
@@ -51,7 +56,7 @@ def run_point(task: dict[str, Any], simulator: Callable | None = None) -> dict[s
     ``task`` holds ``scenario`` (a scenario dict), ``observables`` and the point's metadata
     (copied into the record). ``simulator(scenario) -> xarray.Dataset`` defaults to
     :func:`default_simulator`. Any exception of the simulation becomes ``status = "failed"``
-    with its message; an interruption (Ctrl-C) propagates.
+    with its message; an interruption (Ctrl-C) raises :class:`PointInterrupted`.
     """
     from ..config import scenario_from_dict
     from ..runner import RunInterrupted
@@ -63,8 +68,8 @@ def run_point(task: dict[str, Any], simulator: Callable | None = None) -> dict[s
     t0 = time.perf_counter()
     try:
         ds = simulator(scenario_from_dict(task["scenario"]))
-    except RunInterrupted:
-        raise
+    except RunInterrupted as e:
+        raise PointInterrupted(str(e)) from None
     except Exception as e:  # noqa: BLE001 - recorded as a failed point; the sweep goes on
         rec.update(status="failed", error=f"{type(e).__name__}: {e}",
                    observables={n: math.nan for n in task["observables"]})
@@ -124,12 +129,10 @@ def run_points(pool, tasks: Iterable[dict], points_dir: Path, simulator, on_reco
     pool stops the run with :class:`SweepError` (what finished is kept)."""
     from concurrent.futures.process import BrokenProcessPool
 
-    from ..runner import RunInterrupted
-
     fn = functools.partial(run_point, simulator=simulator) if simulator else run_point
     for task, fut in stream(pool, fn, tasks):
         err = fut.exception()
-        if isinstance(err, (RunInterrupted, KeyboardInterrupt)):
+        if isinstance(err, (PointInterrupted, KeyboardInterrupt)):
             raise KeyboardInterrupt
         if isinstance(err, BrokenProcessPool):
             raise SweepError(f"a worker process died ({err}); finished points are saved in {points_dir}, "
