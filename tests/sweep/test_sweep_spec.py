@@ -47,6 +47,8 @@ def test_paths_parse_both_spellings():
     ({"environment.ligand.gradient": {"start": 2.0, "stop": 1.0, "step": 0.5}}, ["stop (1.0) must be >= start"]),
     ({"environment.ligand.gradient": {"start": 1.0, "stop": 2.0, "num": 0}}, ["num: Input should be greater than or equal to 1"]),
     ({"environment.ligand.gradient": {"values": [1.0], "num": 2}}, ["either 'values' or a range"]),
+    ({"microswimmers[0].radius": {"start": 1.0}}, ['axes."microswimmers[0].radius": an axis needs']),
+    ({"microswimmers[0].radius": 3.0}, ['axes."microswimmers[0].radius": an axis is a list of values or a table']),
     ({"environment.ligand.gradient": {"values": [1.0], "spacing": 2}}, ['axes."environment.ligand.gradient".spacing: unknown key',
                                                                         "allowed here: values, start"]),
 ])

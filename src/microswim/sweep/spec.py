@@ -65,13 +65,10 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-Value = Union[bool, int, float, str, list[Any]]
-
-
 class Axis(_Model):
     """The values one scenario field takes (see the module docstring)."""
 
-    values: list[Value] | None = Field(None, description="explicit values, in the field's unit")
+    values: list[Any] | None = Field(None, description="explicit values (numbers, strings, lists, tables), in the field's unit")
     start: float | None = Field(None, description="range: first value")
     stop: float | None = Field(None, description="range: last value (included when reached)")
     num: int | None = Field(None, ge=1, description="range: number of values")
@@ -83,7 +80,11 @@ class Axis(_Model):
     @model_validator(mode="before")
     @classmethod
     def _short(cls, v):
-        return {"values": v} if isinstance(v, list) else v
+        if isinstance(v, list):
+            return {"values": v}
+        if not isinstance(v, dict):
+            raise ValueError(f"an axis is a list of values or a table (values = [...], or start, stop and num or step), got {v!r}")
+        return v
 
     @model_validator(mode="after")
     def _one_form(self) -> "Axis":
@@ -190,10 +191,15 @@ def spawn_seeds(root: int, n: int) -> list[int]:
 
 def error_text(err: ValidationError, source: str, what: str, allowed: dict[tuple, list[str]]) -> str:
     """A user-facing message for a pydantic error in a sweep or study file."""
+    def tag(p):  # the union-branch names pydantic adds to a location ('str', 'list[any]', ...)
+        return isinstance(p, str) and (p in ("bool", "int", "float", "str") or "[" in p)
+
     lines = []
     for e in err.errors():
-        loc = tuple(p for p in e["loc"] if not (isinstance(p, str) and ("[" in p or p in ("str", "list"))))
-        if len(loc) >= 2 and loc[0] in ("axes", "params"):
+        raw = e["loc"]
+        keyed = len(raw) >= 2 and raw[0] in ("axes", "params")  # loc[1] is a user's dotted path
+        loc = raw[:2] + tuple(p for p in raw[2:] if not tag(p)) if keyed else tuple(p for p in raw if not tag(p))
+        if keyed:
             where = f"{loc[0]}.{json.dumps(loc[1])}" + "".join(f".{p}" for p in loc[2:])
             key = (loc[0], "*", *loc[2:-1])
         else:
