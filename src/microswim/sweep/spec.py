@@ -210,7 +210,7 @@ def error_text(err: ValidationError, source: str, what: str, allowed: dict[tuple
             msg = "unknown key" + (f"; allowed here: {', '.join(keys)}" if keys else "")
         else:
             msg = e["msg"].removeprefix("Value error, ")
-            if "input" in e and not isinstance(e["input"], dict) and e["type"] != "missing":
+            if "input" in e and not isinstance(e["input"], dict) and e["type"] != "missing" and "got " not in msg:
                 msg += f" (got {e['input']!r})"
         lines.append(f"  {where}: {msg}")
     return f"invalid {what} {source}:\n" + "\n".join(dict.fromkeys(lines))
