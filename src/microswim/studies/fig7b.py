@@ -1,0 +1,59 @@
+"""Figure 7b: CMC and speed against the bead diameter (paper 2.5, Figure 7b).
+
+Setup: beads of diameter d carrying n = round(pi d^2 / 7) bacteria (one per 7 um^2 of
+surface, the paper's density), 0.1 mM/mm, one simulation per diameter (:mod:`.design`).
+
+Scale (MODEL.md section 1): n randomly oriented forces of 0.3 pN add up to ~0.3 sqrt(n p_run)
+pN, and n grows like d^2, so the force grows like d while the drag 6 pi eta R also grows like
+d: the speed should stay roughly constant with d.
+"""
+
+from __future__ import annotations
+
+from . import common, design
+
+NAME = "fig7b"
+TITLE = "Microswimmer CMC and speed against bead diameter (1 bacterium per 7 um^2)"
+KEYS = ("diameter_um", "bacteria", "cmc", "cmc_err", "speed_um_s")
+
+DIAMETERS_FULL = (2.0, 3.0, 5.0, 7.0, 9.0, 11.0)
+DIAMETERS_QUICK = (2.0, 5.0)
+
+
+def run(ctx: common.Context) -> dict:
+    ds = ctx.pick(DIAMETERS_FULL, DIAMETERS_QUICK)
+    ns = [common.bacteria_for_diameter(d) for d in ds]
+    ctx.sizes.update(diameters_um=list(ds), bacteria_per_bead=ns,
+                     gradient_mM_mm=common.DEFAULT_GRADIENT)
+    pts = design.sweep(ctx, [(d / 2, n, common.DEFAULT_GRADIENT) for d, n in zip(ds, ns)],
+                       count_full=80, count_quick=20, dur_quick=30.0)
+    s = design.numbers(pts, "diameter_um", ds)
+    s["bacteria"] = ns
+    design.plot(ctx, s, pts, "diameter_um", "bead diameter (um)", "b")
+    return s
+
+
+def report(s: dict) -> list:
+    from .report import fmt, trend
+
+    c, v = s["cmc"], s["speed_um_s"]
+    falls = trend(c, rising=False, tol=0.03)
+    rows = [("CMC against diameter", ", ".join(f"{d:g} um: {fmt(x, 2)}" for d, x in
+                                              zip(s["diameter_um"], c)),
+             "falls, ~0 above 9 um", "-", "agrees" if falls and c[-1] < 0.05 else
+             ("falls, but not to ~0" if falls else "differs")),
+            ("speed against diameter (um/s)", ", ".join(fmt(x) for x in v),
+             "barely changes", "-",
+             "agrees" if max(v) <= 1.5 * min(v) else "differs"),
+            ("bacteria per bead", ", ".join(str(n) for n in s["bacteria"]), "1 per 7 um^2",
+             "-", "-")]
+    notes = (
+        "Speed: n ~ d^2 random forces sum to ~ sqrt(n) ~ d, and the Stokes drag grows like d, "
+        "so the speed stays within a narrow band, as the paper finds. CMC: the paper's "
+        "explanation for its fall (bacteria far apart on a big bead sense different "
+        "concentrations, so their pathways desynchronise; Figure S3) is weak in this model: "
+        "across even an 11 um bead L differs by ~1 uM at 0.1 mM/mm, small against L itself; "
+        "see Figure S3 for the synchrony we measure. Bigger beads with more cells also average "
+        "out individual tumbles: a tumble of one of n cells changes the force by ~1/n, so "
+        "their runs are more persistent and they reach the walls sooner.")
+    return rows, notes

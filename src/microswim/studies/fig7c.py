@@ -1,0 +1,52 @@
+"""Figure 7c: CMC and speed against the number of bacteria (paper 2.5, Figure 7c).
+
+Setup: 3 um beads with n = 1, 2, 3, 5, 8, 12 bacteria, 0.1 mM/mm, one simulation per n
+(:mod:`.design`).
+
+Scale (MODEL.md section 1): the sum of n randomly oriented unit forces has an RMS length
+sqrt(n), so with p_run the running fraction the speed should grow like sqrt(n p_run), not n.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import common, design
+
+NAME = "fig7c"
+TITLE = "Microswimmer CMC and speed against the number of bacteria (3 um beads)"
+KEYS = ("bacteria", "cmc", "cmc_err", "speed_um_s", "speed_exponent")
+
+COUNTS_FULL = (1, 2, 3, 5, 8, 12)
+COUNTS_QUICK = (1, 5)
+
+
+def run(ctx: common.Context) -> dict:
+    ns = ctx.pick(COUNTS_FULL, COUNTS_QUICK)
+    ctx.sizes.update(bacteria_per_bead=list(ns), bead_diameter_um=2 * common.DEFAULT_RADIUS_UM,
+                     gradient_mM_mm=common.DEFAULT_GRADIENT)
+    pts = design.sweep(ctx, [(common.DEFAULT_RADIUS_UM, n, common.DEFAULT_GRADIENT) for n in ns])
+    s = design.numbers(pts, "bacteria", ns)
+    s["speed_exponent"] = float(np.polyfit(np.log(ns), np.log(s["speed_um_s"]), 1)[0])
+    design.plot(ctx, s, pts, "bacteria", "bacteria per bead", "c")
+    return s
+
+
+def report(s: dict) -> list:
+    from .report import fmt
+
+    c, v, k = s["cmc"], s["speed_um_s"], s["speed_exponent"]
+    rows = [("CMC against n", ", ".join(f"{n}: {fmt(x, 2)}" for n, x in zip(s["bacteria"], c)),
+             "insensitive", "-", "agrees" if np.ptp(c) < 0.1 else "varies"),
+            ("speed against n (um/s)", ", ".join(f"{n}: {fmt(x)}" for n, x in
+                                                zip(s["bacteria"], v)),
+             "rises ~linearly", "-", "rises" if v[-1] > v[0] else "differs"),
+            ("speed exponent, v ~ n^k", fmt(k, 2), "~1 (linear)", "-",
+             "agrees" if k > 0.75 else "differs: sub-linear")]
+    notes = (
+        f"The speed grows like n^{k:.2f}: the sum of n randomly oriented forces has an RMS "
+        "length sqrt(n) (and only the running cells push), so the model as specified gives "
+        "v ~ sqrt(n), not the paper's near-linear rise. A linear rise would need the cells "
+        "to be aligned (e.g. patterned attachment), which the random design of the paper does "
+        "not have. The CMC depends little on n in the model too.")
+    return rows, notes

@@ -1,0 +1,89 @@
+"""REPORT.md: every figure's numbers beside the paper's, a verdict in words, and why.
+
+The report is built from the ``DIR/FIGURE/summary.json`` files present, so figures run
+separately (``microswim reproduce fig3 -o DIR`` then ``... fig5 -o DIR``) end up in one
+report. Each figure module supplies ``report(summary) -> (rows, notes)``: rows of
+(quantity, reproduction, paper simulation, paper experiment, verdict) and a paragraph.
+The paper's values are those of ``REFERENCE.md`` (Zhuang, Park and Sitti 2017).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+#: Relative difference within which a number "agrees" with the paper's.
+AGREE_RTOL = 0.25
+
+
+def fmt(x, digits: int = 1) -> str:
+    """A number for the report ("n/a" for None or NaN)."""
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "n/a"
+    if isinstance(x, int):
+        return str(x)
+    return f"{x:.{digits}f}" if abs(x) >= 10 ** -digits or x == 0 else f"{x:.2g}"
+
+
+def compare(ours, paper, rtol: float = AGREE_RTOL) -> str:
+    """A verdict on a number against the paper's: agrees within ``rtol``, or the ratio."""
+    if ours is None or not math.isfinite(ours):
+        return "not computed"
+    r = ours / paper
+    if abs(r - 1) <= rtol:
+        return f"agrees (within {100 * rtol:.0f}%)"
+    return f"differs (x{r:.2g} the paper's)"
+
+
+def trend(values, *, rising: bool, tol: float = 0.0) -> bool:
+    """Whether a sequence goes (weakly, within ``tol`` per step) up or down overall: its
+    last value beyond its first and no step against the direction by more than ``tol``."""
+    v = [x for x in values if x is not None and math.isfinite(x)]
+    if len(v) < 2:
+        return False
+    s = 1 if rising else -1
+    return s * (v[-1] - v[0]) > 0 and all(s * (b - a) >= -tol for a, b in zip(v, v[1:]))
+
+
+def _table(rows) -> str:
+    head = ("| quantity | reproduction | paper: simulation | paper: experiment | verdict |\n"
+            "|---|---|---|---|---|")
+    return "\n".join([head] + [f"| {' | '.join(str(c) for c in r)} |" for r in rows])
+
+
+def _sizes(sizes: dict) -> str:
+    return ", ".join(f"{k} = {v}" for k, v in sizes.items())
+
+
+def write_report(out: Path, figures, module, *, command: str = "") -> Path:
+    """Write ``out/REPORT.md`` from the summaries of ``figures`` found under ``out``;
+    ``module(name)`` gives a figure's module."""
+    out = Path(out)
+    parts = ["# Reproduction of Zhuang, Park and Sitti, Adv. Sci. 2017, 4, 1700109", ""]
+    found = [(f, json.loads((out / f / "summary.json").read_text())) for f in figures
+             if (out / f / "summary.json").exists()]
+    total = sum(s.get("wall_time_s", 0.0) for _, s in found)
+    quick = any(s.get("quick") for _, s in found)
+    parts += [
+        f"Made by `{command or 'microswim reproduce'}`"
+        + (" (**--quick**: shrunken sizes, numbers are noisy)" if quick else "") + ". "
+        f"Sum of the figures' wall times: {total / 60:.1f} min "
+        f"({', '.join(str(s.get('workers')) for _, s in found[:1])} worker processes). "
+        "Each figure's folder holds `figure.png` and `summary.json` (every number with its "
+        "unit in its name, the seed, the sizes simulated and the wall time). The paper's "
+        "values are from `REFERENCE.md`; CMC is on the paper's scale, -0.5..0.5. A number "
+        f"'agrees' when within {100 * AGREE_RTOL:.0f}% of the paper's; shapes are judged "
+        "in words. Nothing was tuned to the paper's numbers: every parameter is the paper's "
+        "or the documented default (beta = 5.18 uM, L_low = 0 mM, 3 s wall residence of "
+        "free cells).", ""]
+    for name, s in found:
+        rows, notes = module(name).report(s)
+        parts += [f"## {name}: {module(name).TITLE}", "",
+                  f"![{name}]({name}/figure.png)", "",
+                  f"Seed {s.get('seed')}; {_sizes(s.get('sizes', {}))}; "
+                  f"wall time {s.get('wall_time_s', 0.0):.0f} s.", "",
+                  _table(rows), "", notes, ""]
+    path = out / "REPORT.md"
+    path.write_text("\n".join(parts))
+    return path

@@ -1,0 +1,86 @@
+"""Run figure reproductions: one folder per figure with ``figure.png`` and ``summary.json``,
+then ``REPORT.md`` (see :mod:`microswim.studies.report`).
+
+Independent simulations of a figure (replicates, gradient points, bead sizes) go to one
+process pool shared by all figures (``workers`` processes, numba on one thread each); with
+``workers = 1`` they run here in turn, numba using every core.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import platform
+from pathlib import Path
+
+import numpy as np
+
+from . import common, report
+
+#: Figure names, in the paper's order; module names are these in lower case.
+FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7a", "fig7b", "fig7c",
+           "figS2", "figS3", "figS4")
+
+
+def module(name: str):
+    """The module of a figure (``figS2`` -> :mod:`microswim.studies.figs2`)."""
+    if name not in FIGURES:
+        raise ValueError(f"unknown figure {name!r}; choose from {', '.join(FIGURES)}")
+    return importlib.import_module(f"{__package__}.{name.lower()}")
+
+
+def _jsonable(v):
+    if isinstance(v, dict):
+        return {str(k): _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v) if math.isfinite(v) else None
+    return v
+
+
+def run_figure(name: str, out: Path, *, quick: bool, seed: int, workers: int, executor) -> dict:
+    """Run one figure into ``out/name``; return its summary (as written)."""
+    mod = module(name)
+    ctx = common.Context(out=Path(out) / name, quick=quick, seed=seed,
+                         offset=100 * (FIGURES.index(name) + 1), executor=executor)
+    ctx.out.mkdir(parents=True, exist_ok=True)
+    timer = common.Timer()
+    numbers = mod.run(ctx)
+    summary = {"figure": name, "title": mod.TITLE, **numbers, "seed": seed, "quick": quick,
+               "workers": workers, "sizes": ctx.sizes, "wall_time_s": timer(),
+               "machine": f"{platform.machine()}, {common.default_workers()} cores"}
+    summary = _jsonable(summary)
+    (ctx.out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False))
+    return summary
+
+
+def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None,
+              command="") -> dict:
+    """Run ``figures`` (names of :data:`FIGURES`, or "all") into ``out``; write REPORT.md.
+
+    Returns {figure: summary}.
+    """
+    names = list(FIGURES) if "all" in figures else list(dict.fromkeys(figures))
+    for n in names:
+        module(n)
+    workers = workers or common.default_workers()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    done = {}
+    pool = common.make_pool(workers)
+    try:
+        for n in names:
+            done[n] = run_figure(n, out, quick=quick, seed=seed, workers=workers, executor=pool)
+            if echo:
+                echo(f"{n}: {done[n]['wall_time_s']:.1f} s -> {out / n}")
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    report.write_report(out, FIGURES, module, command=command)
+    return done
