@@ -172,3 +172,15 @@ def test_fig7_axes_follow_the_paper():
     assert c.base.microswimmers[0].radius == 1.5 and c.base.environment.ligand.gradient == 0.1
     assert sorted({p.params["microswimmers.0.bacteria"] for p in c.points}) == list(range(1, 11))
     assert tomllib.loads((EXAMPLES / "fig7a_gradient.toml").read_text())["base"]["microswimmers"][0]["radius"] == 1.5
+
+
+def test_observables_are_analysis_summary_names():
+    from microswim.analysis import MEASURES
+    from microswim.analysis.summary import UNITS
+    from microswim.sweep import OBSERVABLES
+
+    assert set(OBSERVABLES) <= set(UNITS)  # named as the analysis summary names them
+    assert set(OBSERVABLES.values()) <= set(MEASURES)
+    for name in ("cmc_steady", "speed_mean_um_s", "diffusion_um2_s", "tau_R_s", "speed_ballistic_um_s",
+                 "reversal_bias", "drift_um_s"):
+        assert name in OBSERVABLES
