@@ -16,7 +16,29 @@ def _fail(msg: str, code: int = 2):
     sys.exit(code)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class LazyGroup(click.Group):
+    """A group whose heavier subcommands are imported only when used (click docs, "Lazily Loading Subcommands")."""
+
+    lazy = {
+        "analyze": "microswim.analysis.cli:analyze",
+        "sweep": "microswim.sweep.cli:sweep",
+        "optimize": "microswim.sweep.cli:optimize",
+        "reproduce": "microswim.studies.cli:reproduce",
+    }
+
+    def list_commands(self, ctx):
+        return sorted(set(super().list_commands(ctx)) | set(self.lazy))
+
+    def get_command(self, ctx, name):
+        if name in self.lazy:
+            import importlib
+
+            module, attr = self.lazy[name].split(":")
+            return getattr(importlib.import_module(module), attr)
+        return super().get_command(ctx, name)
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="microswim")
 def main():
     """Simulate bacteria-driven microswimmers and chemotactic E. coli (Zhuang, Park, Sitti 2017)."""
@@ -115,16 +137,6 @@ def plot(result, output, max_bodies):
         _fail(str(e))
     click.echo(f"wrote {output}")
 
-
-def _register_optional():
-    try:
-        from .analysis.cli import analyze
-    except ImportError:  # analysis not installed in this build
-        return
-    main.add_command(analyze)
-
-
-_register_optional()
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -9,12 +9,13 @@ Order of one step of length dt, for every bacterium then every body:
 
 1. a sticky-held body whose residence time is over is released;
 2. each bacterium senses L at its lab position, computes a(m, L), steps m by Euler
-   (dm = dt (K_R (1 - a) - K_B a)) and switches its motor with probability 1 - exp(-k dt);
+   (dm = dt (K_R (1 - a) - K_B a)) and spends k dt of its switching hazard, switching when
+   the hazard is used up (the law of switching with probability 1 - exp(-k dt) per step);
 3. microswimmers: the force and torque of every attached cell in its new state (with the
    oscillation) are summed in the body frame (Eq. 1-2), turned into v and omega (Eq. 3-4),
    and the bead moves by the exact screw motion over dt and rotates by exp(omega dt);
    free cells: a run->tumble switch turns the heading by a tumble angle, a running cell's
-   heading diffuses, and the cell moves by speed * e * dt;
+   heading turns by the rotational-diffusion angle, and the cell moves by speed * e * dt;
 4. walls.
 """
 
@@ -31,7 +32,7 @@ from .fields import encode_field, ligand
 from .mobility import rotational_mobility, translational_mobility
 from .rng import run_key, stream_start
 from .rotations import random_quaternions, rotate
-from .state import PPAR_SIZE, FreeCells, Params, State, Swimmers
+from .state import GPAR_SIZE, PPAR_SIZE, FreeCells, Params, State, Swimmers
 from .walls import STICKY, encode_box, encode_walls
 
 EVENT_DTYPE = np.dtype([("time", "f8"), ("body", "i8"), ("face", "i1"), ("code", "i1")])
@@ -53,13 +54,20 @@ def make_params(scenario: Scenario) -> Params:
         walls_free = encode_walls(box.free_bacteria_walls or box.walls)
     else:
         walls_swim = walls_free = encode_walls(Walls())  # unused without a box
-    res_min = min([r for rules, res, _ in (walls_swim, walls_free) for c, r in zip(rules, res) if c == STICKY] or [math.inf])
-    slots = 4 + (4 * math.ceil(sim.record_interval / res_min) if math.isfinite(res_min) else 0)
-    gpar = np.array(
-        [[g.run_speed, g.tumble_speed, g.rotational_diffusion, math.radians(g.tumble_angle_mean_deg), math.radians(g.tumble_angle_sd_deg)] for g in scenario.free_bacteria]
-        or np.zeros((0, 5))
-    ).reshape(-1, 5)
-    return Params(sim.dt, run_key(sim.seed), pathway_array(scenario), encode_field(scenario), has_box, low, high, walls_swim, walls_free, gpar, slots)
+    # shortest hold on a sticky wall (for an exponential one, a tenth of its mean): sizes the event buffers
+    holds = [r if d == 0 else 0.1 * r for rules, res, dist in (walls_swim, walls_free) for c, r, d in zip(rules, res, dist) if c == STICKY]
+    res_min = min(holds or [math.inf])
+    gpar = np.array([_free_group(g, sim.dt) for g in scenario.free_bacteria] or np.zeros((0, GPAR_SIZE))).reshape(-1, GPAR_SIZE)
+    return Params(sim.dt, run_key(sim.seed), pathway_array(scenario), encode_field(scenario), has_box, low, high, walls_swim, walls_free, gpar, res_min)
+
+
+def _free_group(g: FreeBacteria, dt: float) -> list[float]:
+    """Row of gpar. Rotational diffusion turns the heading each running step by the fixed angle
+    theta = arccos(exp(-2 D_r dt)) about a uniformly random azimuth, so that the heading
+    correlation decays exactly as <e(t).e(0)> = exp(-2 D_r t) at the step times."""
+    theta = math.acos(math.exp(-2.0 * g.rotational_diffusion * dt))
+    return [g.run_speed, g.tumble_speed, g.rotational_diffusion, math.radians(g.tumble_angle_mean_deg),
+            math.radians(g.tumble_angle_sd_deg), math.cos(theta), math.sin(theta)]
 
 
 def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
@@ -71,15 +79,17 @@ def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
     return np.broadcast_to(arr, (n, 3)).copy() if arr.ndim == 1 else arr.copy()
 
 
-def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Adapted methylation (a = a0 at the local L) and motor states (stationary draw, or fixed)."""
+def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Adapted methylation (a = a0 at the local L), motor states (stationary draw, or fixed),
+    activity a0 and the switching hazard left, Exp(1) (see pathway.spend_hazard)."""
     N, alpha, m0, K_i, K_a, K_R, K_B, beta, _, g0, g1, K_D = params.ppar
     a0 = pw.adapted_activity(K_R, K_B)
     m = pw.adapted_methylation(L, N, alpha, m0, K_i, K_a, a0)
     bias = pw.tumble_bias(beta * a0, g0, g1, K_D)
     drawn = (rng.random(L.shape) < bias).astype(np.int8)
     motor = np.where(initial_motor < 0, drawn, initial_motor).astype(np.int8)
-    return m, motor, np.full(L.shape, a0)
+    hazard = -np.log1p(-rng.random(L.shape))  # -ln(1 - U), U in [0, 1): Exp(1)
+    return m, motor, np.full(L.shape, a0), hazard
 
 
 _MOTOR_CODE = {"stationary": -1, "run": 0, "tumble": 1}
@@ -115,11 +125,11 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
     owner = np.repeat(np.arange(S), counts)
     lab = pos[owner] + rotate(quat[owner], r) if len(r) else np.zeros((0, 3))
     L = ligand(params.fpar, lab[:, 0], lab[:, 1], lab[:, 2])
-    m, motor, a = _initial_pathway(rng, params, L, cat(init_motor, (0,)).astype(np.int64))
+    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,)).astype(np.int64))
     sw = Swimmers(
         pos=pos, quat=quat, radius=radius, mu_t=translational_mobility(eta, radius), mu_r=rotational_mobility(eta, radius),
         prop=cat(prop, (0, 6)), offsets=offsets, trap=np.zeros(S, np.int8), trap_face=np.zeros(S, np.int8), release=np.zeros(S),
-        r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, start=np.zeros(len(m), np.uint64),
+        r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(len(m), np.uint64),
     )
     return sw, counts
 
@@ -137,10 +147,10 @@ def _init_free(rng, scenario: Scenario, params: Params) -> FreeCells:
     cat = lambda xs, shape, dt=float: np.concatenate(xs) if xs else np.zeros(shape, dt)  # noqa: E731
     pos = cat(pos, (0, 3))
     L = ligand(params.fpar, pos[:, 0], pos[:, 1], pos[:, 2])
-    m, motor, a = _initial_pathway(rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64))
+    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64))
     return FreeCells(
         pos=pos, e=cat(e, (0, 3)), group=cat(group, (0,), np.int16), trap=np.zeros(F, np.int8), trap_face=np.zeros(F, np.int8),
-        release=np.zeros(F), m=m, motor=motor, a=a, start=np.zeros(F, np.uint64),
+        release=np.zeros(F), m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(F, np.uint64),
     )
 
 

@@ -47,8 +47,10 @@ def encode_field(scenario: Scenario) -> np.ndarray:
 
 @register_jitable
 def ligand(fpar, x, y, z):
-    """Ligand concentration (mM) at lab positions x, y, z (um); arrays or, compiled, scalars."""
-    if fpar[0] == LINEAR:
-        s = fpar[3] * (x - fpar[6]) + fpar[4] * (y - fpar[7]) + fpar[5] * (z - fpar[8])
-        return np.maximum(0.0, fpar[1] + fpar[2] * s)
-    return fpar[1] + 0.0 * x
+    """Ligand concentration (mM) at lab positions x, y, z (um); arrays or, compiled, scalars.
+
+    Uniform and linear fields share one branch-free formula (a uniform field is the linear one
+    with gradient 0), so that the kernels' loops over it vectorise.
+    """
+    s = fpar[3] * (x - fpar[6]) + fpar[4] * (y - fpar[7]) + fpar[5] * (z - fpar[8])
+    return np.maximum(0.0, fpar[1] + fpar[2] * s)

@@ -15,34 +15,21 @@ import numpy as np
 from numba import njit, prange
 
 from .engine import EVENT_DTYPE
-from .fields import ligand
+from .fields import UNIFORM, ligand
 from .mobility import screw_displacement
-from .pathway import activity, methylation_rate, switch_probability, switching_rates
+from .pathway import ligand_energy, methylation_rate, motor_free_energy
 from .propulsion import TUMBLE, cross, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, SLOTS, normal_pair, uniform
 from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
 from .state import (
-    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
+    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
     P_KB, P_KD, P_KI, P_KR, P_M0, P_N, P_OMEGA0, T_RUN, T_TUMBLE, Params, State,
 )
+from .vecmath import sincos_2pi, vexp, vlog
 from .walls import EVENT_RELEASE, EVENT_TRAP, EXPONENTIAL, HELD, NONE, REFLECT, STICKY, STUCK, TRAP
 
 _NSLOT = np.uint64(SLOTS)
 _OPTS = dict(cache=True, nogil=True, error_model="numpy")
-
-
-@njit(**_OPTS)
-def _pathway_step(i, m, motor, a, start, L, ppar, dt, c):
-    """Sense L, update a and m (Euler), maybe switch the motor of bacterium i. Returns True on run->tumble."""
-    ai = activity(m[i], L, ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KI], ppar[P_KA])
-    a[i] = ai
-    m[i] += dt * methylation_rate(ai, ppar[P_KR], ppar[P_KB])
-    k_plus, k_minus = switching_rates(ppar[P_BETA] * ai, ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD])
-    rate = k_plus if motor[i] == TUMBLE else k_minus
-    if uniform(start[i], c + np.uint64(SLOT_SWITCH)) <= switch_probability(rate, dt):
-        motor[i] = 1 - motor[i]
-        return motor[i] == TUMBLE
-    return False
 
 
 @njit(**_OPTS)
@@ -57,169 +44,298 @@ def _log_event(b, t, face, code, ev_t, ev_face, ev_code, ev_n):
 
 @njit(**_OPTS)
 def _walls(b, p, hd, radius, low, high, rules, res, dist, trap, trap_face, release, t, u_res, ev_t, ev_face, ev_code, ev_n, free_cell):
-    """Apply the six faces to body b at position p (3-array, in place); hd the heading (free cells)."""
+    """Apply the six faces to body b at position p (3 scalars); hd the heading (free cells).
+
+    Returns the new position and heading as two 3-tuples."""
+    px, py, pz = p
+    hx, hy, hz = hd
     for axis in range(3):
         for side in range(2):
             face = 2 * axis + side
+            x = px if axis == 0 else (py if axis == 1 else pz)
             if side == 0:
                 bound = low[axis] + radius
-                out = p[axis] < bound
+                out = x < bound
             else:
                 bound = high[axis] - radius
-                out = p[axis] > bound
+                out = x > bound
             if not out:
                 continue
+            flip = False
             if trap[b] != NONE:
-                p[axis] = bound
-                continue
-            rule = rules[face]
-            if rule == REFLECT:
-                x = 2.0 * bound - p[axis]
-                p[axis] = min(max(x, low[axis] + radius), high[axis] - radius)
-                if free_cell:
-                    hd[axis] = -hd[axis]
+                x = bound
+            elif rules[face] == REFLECT:
+                x = min(max(2.0 * bound - x, low[axis] + radius), high[axis] - radius)
+                flip = free_cell
             else:
-                p[axis] = bound
-                trap[b] = HELD if rule == TRAP else STUCK
+                x = bound
+                trap[b] = HELD if rules[face] == TRAP else STUCK
                 trap_face[b] = face
-                if rule == STICKY:
+                if rules[face] == STICKY:
                     release[b] = t + (-res[face] * math.log(u_res) if dist[face] == EXPONENTIAL else res[face])
                 _log_event(b, t, face, EVENT_TRAP, ev_t, ev_face, ev_code, ev_n)
+            if axis == 0:
+                px = x
+                hx = -hx if flip else hx
+            elif axis == 1:
+                py = x
+                hy = -hy if flip else hy
+            else:
+                pz = x
+                hz = -hz if flip else hz
+    return (px, py, pz), (hx, hy, hz)
+
+
+BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectorised passes
 
 
 @njit(parallel=True, **_OPTS)
 def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist,
-                     pos, quat, mu_t, mu_r, radius, prop, offsets, trap, trap_face, release,
-                     r, e, u, w, m, motor, a, start, ev_t, ev_face, ev_code, ev_n):
-    """Advance S microswimmers by n_steps (see engine.py for the order of a step)."""
-    S = pos.shape[0]
-    for s in prange(S):
-        p = pos[s].copy()
-        qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
-        fr, ft, tr, tt, osc_f, osc_t = prop[s, F_RUN], prop[s, F_TUMBLE], prop[s, T_RUN], prop[s, T_TUMBLE], prop[s, OSC_F], prop[s, OSC_T]
-        i0, i1 = offsets[s], offsets[s + 1]
+                     pos, quat, mu_t, mu_r, radius, bprop, offsets, blocks, trap, trap_face, release,
+                     r, e, u, w, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n):
+    """Advance S microswimmers by n_steps (see engine.py for the order of a step).
+
+    Work is split into blocks of whole beads (``blocks``: bead boundaries, about BLOCK bacteria
+    each), fixed by the population, not by the thread count. Within a block each step runs
+    passes over contiguous arrays that vectorise (the pathway, the random draws, Box-Muller and
+    the oscillated forces, with vecmath's exp/log/sincos), then a scalar pass over the beads.
+    """
+    N, alpha, m0, K_R, K_B, beta = ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA]
+    omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
+    uniform_field = fpar[0] == UNIFORM
+    lig0 = ligand_energy(fpar[1], K_i, K_a)
+    for j in prange(blocks.shape[0] - 1):
+        s0, s1 = blocks[j], blocks[j + 1]
+        b0, b1 = offsets[s0], offsets[s1]
+        nb = b1 - b0
+        lig = np.full(nb, lig0)
+        # views of the block: loops indexed from 0 over views vectorise, offset loops do not
+        mm, aa, hh, mo, st = m[b0:b1], a[b0:b1], hazard[b0:b1], motor[b0:b1], start[b0:b1]
+        # constant during the call: the geometry and propulsion of each cell as the rows of one
+        # array (component-contiguous), and the per-cell force/torque as the rows of another;
+        # strided loads and many distinct arrays (runtime alias checks) stop the vectoriser
+        geo = np.empty((18, nb))
+        for q in range(nb):
+            for d in range(3):
+                geo[d, q] = e[b0 + q, d]
+                geo[3 + d, q] = u[b0 + q, d]
+                geo[6 + d, q] = w[b0 + q, d]
+                geo[9 + d, q] = r[b0 + q, d]
+            for d in range(6):
+                geo[12 + d, q] = bprop[b0 + q, d]
+        ft = np.empty((6, nb))
+        z = np.empty((4, nb))
         for k in range(n_steps):
             step = step0 + k
             t0 = step * dt
             c = np.uint64(step) * _NSLOT
-            if trap[s] == STUCK and t0 >= release[s] - 0.5 * dt:
-                trap[s] = NONE
-                _log_event(s, t0, trap_face[s], EVENT_RELEASE, ev_t, ev_face, ev_code, ev_n)
-            Fx = Fy = Fz = 0.0
-            Tx = Ty = Tz = 0.0
-            for i in range(i0, i1):
-                lx, ly, lz = quat_rotate(qw, qx, qy, qz, r[i, 0], r[i, 1], r[i, 2])
-                L = ligand(fpar, p[0] + lx, p[1] + ly, p[2] + lz)
-                _pathway_step(i, m, motor, a, start, L, ppar, dt, c)
-                if motor[i] == TUMBLE:
-                    fmag, tsig = ft, -tt
-                else:
-                    fmag, tsig = fr, tr
-                if fmag > 0.0:
-                    dx, dy, dz = e[i, 0], e[i, 1], e[i, 2]
-                    if osc_f > 0.0:
-                        z1, z2 = normal_pair(uniform(start[i], c + np.uint64(SLOT_FORCE)), uniform(start[i], c + np.uint64(SLOT_FORCE + 1)))
-                        dx, dy, dz = wobble(dx, dy, dz, u[i, 0], u[i, 1], u[i, 2], w[i, 0], w[i, 1], w[i, 2], z1, z2, osc_f)
-                    Fx += fmag * dx
-                    Fy += fmag * dy
-                    Fz += fmag * dz
-                    cx, cy, cz = cross(r[i, 0], r[i, 1], r[i, 2], fmag * dx, fmag * dy, fmag * dz)
-                    Tx += cx
-                    Ty += cy
-                    Tz += cz
-                if tsig != 0.0:
-                    dx, dy, dz = e[i, 0], e[i, 1], e[i, 2]
-                    if osc_t > 0.0:
-                        z1, z2 = normal_pair(uniform(start[i], c + np.uint64(SLOT_TORQUE)), uniform(start[i], c + np.uint64(SLOT_TORQUE + 1)))
-                        dx, dy, dz = wobble(dx, dy, dz, u[i, 0], u[i, 1], u[i, 2], w[i, 0], w[i, 1], w[i, 2], z1, z2, osc_t)
-                    Tx += tsig * dx
-                    Ty += tsig * dy
-                    Tz += tsig * dz
-            if trap[s] != NONE:
-                continue
-            vx, vy, vz = quat_rotate(qw, qx, qy, qz, Fx, Fy, Fz)
-            ox, oy, oz = quat_rotate(qw, qx, qy, qz, Tx, Ty, Tz)
-            vx, vy, vz = mu_t[s] * vx, mu_t[s] * vy, mu_t[s] * vz
-            ox, oy, oz = mu_r[s] * ox, mu_r[s] * oy, mu_r[s] * oz
-            ddx, ddy, ddz = screw_displacement(vx, vy, vz, ox, oy, oz, dt)
-            p[0] += ddx
-            p[1] += ddy
-            p[2] += ddz
-            dw, dxq, dyq, dzq = quat_from_rotvec(ox * dt, oy * dt, oz * dt)
-            qw, qx, qy, qz = quat_normalize(*quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
-            if has_box:
-                _walls(s, p, p, radius[s], low, high, rules, res, dist, trap, trap_face, release, (step + 1) * dt,
-                       uniform(start[i0], c + np.uint64(SLOT_EXTRA)), ev_t, ev_face, ev_code, ev_n, False)
-        pos[s, 0], pos[s, 1], pos[s, 2] = p[0], p[1], p[2]
-        quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = qw, qx, qy, qz
+            # pass 0: releases, and the ligand at each cell's lab position
+            for s in range(s0, s1):
+                if trap[s] == STUCK and t0 >= release[s] - 0.5 * dt:
+                    trap[s] = NONE
+                    _log_event(s, t0, trap_face[s], EVENT_RELEASE, ev_t, ev_face, ev_code, ev_n)
+            if not uniform_field:
+                for s in range(s0, s1):
+                    qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
+                    for i in range(offsets[s], offsets[s + 1]):
+                        lx, ly, lz = quat_rotate(qw, qx, qy, qz, r[i, 0], r[i, 1], r[i, 2])
+                        L = ligand(fpar, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz)
+                        lig[i - b0] = (1.0 + L / K_i) / (1.0 + L / K_a)
+                for q in range(nb):
+                    lig[q] = vlog(lig[q])
+            # pass 1: the pathway (vectorised)
+            for q in range(nb):
+                ai = 1.0 / (1.0 + vexp(N * (alpha * (m0 - mm[q]) + lig[q])))
+                aa[q] = ai
+                mm[q] += dt * methylation_rate(ai, K_R, K_B)
+                dG = motor_free_energy(beta * ai, g0, g1, K_D)
+                hh[q] -= dt * omega0 * vexp((2.0 * mo[q] - 1.0) * dG)
+            # pass 1': switches (rare)
+            for q in range(nb):
+                if hh[q] <= 0.0:
+                    hh[q] = -math.log(uniform(st[q], c + np.uint64(SLOT_SWITCH)))
+                    mo[q] = 1 - mo[q]
+            # pass 2: Box-Muller normals of the force and torque wobbles (vectorised)
+            for q in range(nb):
+                sq = st[q]
+                rad = math.sqrt(-2.0 * vlog(uniform(sq, c + np.uint64(SLOT_FORCE))))
+                sn, cs = sincos_2pi(uniform(sq, c + np.uint64(SLOT_FORCE + 1)))
+                z[0, q] = rad * cs
+                z[1, q] = rad * sn
+                rad = math.sqrt(-2.0 * vlog(uniform(sq, c + np.uint64(SLOT_TORQUE))))
+                sn, cs = sincos_2pi(uniform(sq, c + np.uint64(SLOT_TORQUE + 1)))
+                z[2, q] = rad * cs
+                z[3, q] = rad * sn
+            # pass 2': the oscillated force and torque of every cell, body frame
+            for q in range(nb):
+                tb = np.float64(mo[q])  # 0 run, 1 tumble: blends, not branches
+                fmag = (1.0 - tb) * geo[12 + F_RUN, q] + tb * geo[12 + F_TUMBLE, q]
+                tsig = (1.0 - tb) * geo[12 + T_RUN, q] - tb * geo[12 + T_TUMBLE, q]
+                osc_f, osc_t = geo[12 + OSC_F, q], geo[12 + OSC_T, q]
+                ex, ey, ez = geo[0, q], geo[1, q], geo[2, q]
+                ux, uy, uz, wx, wy, wz = geo[3, q], geo[4, q], geo[5, q], geo[6, q], geo[7, q], geo[8, q]
+                dx, dy, dz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, z[0, q], z[1, q], osc_f)
+                kf = np.float64(osc_f == 0.0)  # no oscillation: exactly e
+                dx, dy, dz = kf * ex + (1.0 - kf) * dx, kf * ey + (1.0 - kf) * dy, kf * ez + (1.0 - kf) * dz
+                qx, qy, qz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, z[2, q], z[3, q], osc_t)
+                kt = np.float64(osc_t == 0.0)
+                qx, qy, qz = kt * ex + (1.0 - kt) * qx, kt * ey + (1.0 - kt) * qy, kt * ez + (1.0 - kt) * qz
+                dx, dy, dz = fmag * dx, fmag * dy, fmag * dz
+                cx, cy, cz = cross(geo[9, q], geo[10, q], geo[11, q], dx, dy, dz)
+                ft[0, q], ft[1, q], ft[2, q] = dx, dy, dz
+                ft[3, q], ft[4, q], ft[5, q] = cx + tsig * qx, cy + tsig * qy, cz + tsig * qz
+            # pass 3: the beads
+            for s in range(s0, s1):
+                Fx = Fy = Fz = Tx = Ty = Tz = 0.0
+                for q in range(offsets[s] - b0, offsets[s + 1] - b0):
+                    Fx += ft[0, q]
+                    Fy += ft[1, q]
+                    Fz += ft[2, q]
+                    Tx += ft[3, q]
+                    Ty += ft[4, q]
+                    Tz += ft[5, q]
+                if trap[s] != NONE:
+                    continue
+                qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
+                vx, vy, vz = quat_rotate(qw, qx, qy, qz, Fx, Fy, Fz)
+                ox, oy, oz = quat_rotate(qw, qx, qy, qz, Tx, Ty, Tz)
+                vx, vy, vz = mu_t[s] * vx, mu_t[s] * vy, mu_t[s] * vz
+                ox, oy, oz = mu_r[s] * ox, mu_r[s] * oy, mu_r[s] * oz
+                ddx, ddy, ddz = screw_displacement(vx, vy, vz, ox, oy, oz, dt)
+                px, py, pz = pos[s, 0] + ddx, pos[s, 1] + ddy, pos[s, 2] + ddz
+                dw, dxq, dyq, dzq = quat_from_rotvec(ox * dt, oy * dt, oz * dt)
+                quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(*quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
+                R = radius[s]
+                if has_box and not (low[0] + R <= px <= high[0] - R and low[1] + R <= py <= high[1] - R and low[2] + R <= pz <= high[2] - R):
+                    (px, py, pz), _ = _walls(s, (px, py, pz), (0.0, 0.0, 0.0), R, low, high, rules, res, dist, trap, trap_face, release,
+                                             (step + 1) * dt, uniform(start[offsets[s]], c + np.uint64(SLOT_EXTRA)), ev_t, ev_face, ev_code, ev_n, False)
+                pos[s, 0], pos[s, 1], pos[s, 2] = px, py, pz
 
 
 @njit(parallel=True, **_OPTS)
 def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist, gpar,
-                 pos, hd, group, trap, trap_face, release, m, motor, a, start, ev_t, ev_face, ev_code, ev_n):
-    """Advance F free bacteria by n_steps (see engine.py for the order of a step)."""
+                 pos, hd, group, trap, trap_face, release, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n):
+    """Advance F free bacteria by n_steps (see engine.py for the order of a step).
+
+    Blocks of BLOCK cells; per step a vectorised pass for the pathway, a scalar pass for the
+    (rare) switches and tumble turns, a vectorised pass for rotational diffusion and the move,
+    and a scalar pass for the cells that reached a wall.
+    """
+    N, alpha, m0, K_R, K_B, beta = ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA]
+    omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
+    uniform_field = fpar[0] == UNIFORM
+    lig0 = ligand_energy(fpar[1], K_i, K_a)
     F = pos.shape[0]
-    for b in prange(F):
-        p = pos[b].copy()
-        h = hd[b].copy()
-        g = group[b]
-        v_run, v_tumble, Dr = gpar[g, G_V_RUN], gpar[g, G_V_TUMBLE], gpar[g, G_DR]
-        ang_mean, ang_sd = gpar[g, G_ANGLE_MEAN], gpar[g, G_ANGLE_SD]
-        sigma = math.sqrt(2.0 * Dr * dt)
+    for j in prange((F + BLOCK - 1) // BLOCK):
+        b0 = j * BLOCK
+        b1 = min(F, b0 + BLOCK)
+        nb = b1 - b0
+        # views of the block: loops indexed from 0 over views vectorise, offset loops do not
+        pp, hh_, gg, tr, tf, rl = pos[b0:b1], hd[b0:b1], group[b0:b1], trap[b0:b1], trap_face[b0:b1], release[b0:b1]
+        mm, aa, hz_, mo, st = m[b0:b1], a[b0:b1], hazard[b0:b1], motor[b0:b1], start[b0:b1]
+        lig = np.full(nb, lig0)
+        # each cell's swimming constants as rows (constant during the call; no gathers in the loops)
+        cp = np.empty((5, nb))
+        for q in range(nb):
+            g = gg[q]
+            cp[0, q] = gpar[g, G_V_RUN]
+            cp[1, q] = gpar[g, G_V_TUMBLE]
+            cp[2, q] = 1.0 if gpar[g, G_DR] > 0.0 else 0.0
+            cp[3, q] = gpar[g, G_DIFF_COS]
+            cp[4, q] = gpar[g, G_DIFF_SIN]
+        az = np.empty((2, nb))
         for k in range(n_steps):
             step = step0 + k
             t0 = step * dt
             c = np.uint64(step) * _NSLOT
-            if trap[b] == STUCK and t0 >= release[b] - 0.5 * dt:
-                trap[b] = NONE
-                f = trap_face[b]
-                ax = f // 2
-                h[ax] = abs(h[ax]) if f % 2 == 0 else -abs(h[ax])
-                _log_event(b, t0, f, EVENT_RELEASE, ev_t, ev_face, ev_code, ev_n)
-            L = ligand(fpar, p[0], p[1], p[2])
-            if _pathway_step(b, m, motor, a, start, L, ppar, dt, c):
-                z1, z2 = normal_pair(uniform(start[b], c + np.uint64(SLOT_TORQUE)), uniform(start[b], c + np.uint64(SLOT_TORQUE + 1)))
-                theta = abs(ang_mean + ang_sd * z1) % (2.0 * math.pi)
+            # pass 0: releases from sticky walls (heading turned away from the wall)
+            for q in range(nb):
+                if tr[q] == STUCK and t0 >= rl[q] - 0.5 * dt:
+                    tr[q] = NONE
+                    f = tf[q]
+                    ax = f // 2
+                    hh_[q, ax] = abs(hh_[q, ax]) if f % 2 == 0 else -abs(hh_[q, ax])
+                    _log_event(b0 + q, t0, f, EVENT_RELEASE, ev_t, ev_face, ev_code, ev_n)
+            # pass 1: the ligand energy and the pathway (vectorised)
+            if not uniform_field:
+                for q in range(nb):
+                    L = ligand(fpar, pp[q, 0], pp[q, 1], pp[q, 2])
+                    lig[q] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
+            for q in range(nb):
+                ai = 1.0 / (1.0 + vexp(N * (alpha * (m0 - mm[q]) + lig[q])))
+                aa[q] = ai
+                mm[q] += dt * methylation_rate(ai, K_R, K_B)
+                dG = motor_free_energy(beta * ai, g0, g1, K_D)
+                hz_[q] -= dt * omega0 * vexp((2.0 * mo[q] - 1.0) * dG)
+            # pass 1': switches, and the turn of a run -> tumble switch (rare)
+            for q in range(nb):
+                if hz_[q] > 0.0:
+                    continue
+                hz_[q] = -math.log(uniform(st[q], c + np.uint64(SLOT_SWITCH)))
+                mo[q] = 1 - mo[q]
+                if mo[q] != TUMBLE:
+                    continue
+                g = gg[q]
+                z1, _ = normal_pair(uniform(st[q], c + np.uint64(SLOT_TORQUE)), uniform(st[q], c + np.uint64(SLOT_TORQUE + 1)))
+                theta = abs(gpar[g, G_ANGLE_MEAN] + gpar[g, G_ANGLE_SD] * z1) % (2.0 * math.pi)
                 if theta > math.pi:
                     theta = 2.0 * math.pi - theta
-                phi = 2.0 * math.pi * uniform(start[b], c + np.uint64(SLOT_EXTRA))
-                ux, uy, uz, wx, wy, wz = perpendicular_basis(h[0], h[1], h[2])
-                h[0], h[1], h[2] = turn(h[0], h[1], h[2], ux, uy, uz, wx, wy, wz, math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi))
-            if motor[b] == TUMBLE:
-                speed = v_tumble
-            else:
-                speed = v_run
-                if sigma > 0.0:
-                    z1, z2 = normal_pair(uniform(start[b], c + np.uint64(SLOT_FORCE)), uniform(start[b], c + np.uint64(SLOT_FORCE + 1)))
-                    th = sigma * math.sqrt(z1 * z1 + z2 * z2)
-                    ux, uy, uz, wx, wy, wz = perpendicular_basis(h[0], h[1], h[2])
-                    h[0], h[1], h[2] = turn(h[0], h[1], h[2], ux, uy, uz, wx, wy, wz, math.cos(th), sigma * np.sinc(th / math.pi), z1, z2)
-            nrm = 1.0 / math.sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2])
-            h[0] *= nrm
-            h[1] *= nrm
-            h[2] *= nrm
-            if trap[b] == HELD:
+                phi = 2.0 * math.pi * uniform(st[q], c + np.uint64(SLOT_EXTRA))
+                hx, hy, hz = hh_[q, 0], hh_[q, 1], hh_[q, 2]
+                ux, uy, uz, wx, wy, wz = perpendicular_basis(hx, hy, hz)
+                hh_[q, 0], hh_[q, 1], hh_[q, 2] = turn(hx, hy, hz, ux, uy, uz, wx, wy, wz, math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi))
+            # pass 2: azimuths of the rotational-diffusion turns (vectorised)
+            for q in range(nb):
+                az[0, q], az[1, q] = sincos_2pi(uniform(st[q], c + np.uint64(SLOT_FORCE)))
+            # pass 2': rotational diffusion while running, renormalise, move
+            for q in range(nb):
+                hx, hy, hz = hh_[q, 0], hh_[q, 1], hh_[q, 2]
+                tb = np.float64(mo[q])  # 0 run, 1 tumble: blends, not branches
+                ux, uy, uz, wx, wy, wz = perpendicular_basis(hx, hy, hz)
+                nx, ny, nz = turn(hx, hy, hz, ux, uy, uz, wx, wy, wz, cp[3, q], cp[4, q], az[1, q], az[0, q])
+                kd = (1.0 - tb) * cp[2, q]
+                hx, hy, hz = kd * nx + (1.0 - kd) * hx, kd * ny + (1.0 - kd) * hy, kd * nz + (1.0 - kd) * hz
+                nrm = 1.0 / math.sqrt(hx * hx + hy * hy + hz * hz)
+                hx, hy, hz = hx * nrm, hy * nrm, hz * nrm
+                hh_[q, 0], hh_[q, 1], hh_[q, 2] = hx, hy, hz
+                tq = tr[q]
+                speed = ((1.0 - tb) * cp[0, q] + tb * cp[1, q]) * np.float64(tq != HELD) * dt
+                ax = tf[q] // 2
+                stuck = tq == STUCK
+                pp[q, 0] += speed * hx * np.float64(not (stuck and ax == 0))
+                pp[q, 1] += speed * hy * np.float64(not (stuck and ax == 1))
+                pp[q, 2] += speed * hz * np.float64(not (stuck and ax == 2))
+            # pass 3: walls, for the cells outside the box's interior
+            if not has_box:
                 continue
-            dx, dy, dz = speed * h[0] * dt, speed * h[1] * dt, speed * h[2] * dt
-            if trap[b] == STUCK:
-                ax = trap_face[b] // 2
-                if ax == 0:
-                    dx = 0.0
-                elif ax == 1:
-                    dy = 0.0
-                else:
-                    dz = 0.0
-            p[0] += dx
-            p[1] += dy
-            p[2] += dz
-            if has_box:
-                _walls(b, p, h, 0.0, low, high, rules, res, dist, trap, trap_face, release, (step + 1) * dt,
-                       uniform(start[b], c + np.uint64(SLOT_EXTRA + 1)), ev_t, ev_face, ev_code, ev_n, True)
-        pos[b, 0], pos[b, 1], pos[b, 2] = p[0], p[1], p[2]
-        hd[b, 0], hd[b, 1], hd[b, 2] = h[0], h[1], h[2]
+            for q in range(nb):
+                px, py, pz = pp[q, 0], pp[q, 1], pp[q, 2]
+                if low[0] <= px <= high[0] and low[1] <= py <= high[1] and low[2] <= pz <= high[2]:
+                    continue
+                (px, py, pz), (hx, hy, hz) = _walls(b0 + q, (px, py, pz), (hh_[q, 0], hh_[q, 1], hh_[q, 2]), 0.0, low, high, rules, res, dist, trap,
+                                                    trap_face, release, (step + 1) * dt, uniform(st[q], c + np.uint64(SLOT_EXTRA + 1)),
+                                                    ev_t, ev_face, ev_code, ev_n, True)
+                pp[q, 0], pp[q, 1], pp[q, 2] = px, py, pz
+                hh_[q, 0], hh_[q, 1], hh_[q, 2] = hx, hy, hz
+
+
+def swimmer_blocks(offsets: np.ndarray, target: int = BLOCK) -> np.ndarray:
+    """Bead boundaries of blocks of whole beads with about ``target`` bacteria each."""
+    counts = np.diff(offsets)
+    bounds = [0]
+    acc = 0
+    for s, n in enumerate(counts):
+        if acc and acc + n > target:
+            bounds.append(s)
+            acc = 0
+        acc += n
+    bounds.append(len(counts))
+    return np.array(bounds, dtype=np.int64)
 
 
 def _collect(ev_t, ev_face, ev_code, ev_n, offset: int) -> np.ndarray:
+    if not ev_n.any():
+        return np.empty(0, EVENT_DTYPE)
     lost = int(np.maximum(ev_n - ev_t.shape[1], 0).sum())
     if lost:
         import warnings
@@ -227,7 +343,7 @@ def _collect(ev_t, ev_face, ev_code, ev_n, offset: int) -> np.ndarray:
         warnings.warn(f"{lost} wall events did not fit the event buffer and were not logged", RuntimeWarning, stacklevel=3)
     n = np.minimum(ev_n, ev_t.shape[1])
     rows = np.repeat(np.arange(len(n)), n)
-    cols = np.concatenate([np.arange(k) for k in n]) if len(n) else np.zeros(0, int)
+    cols = np.arange(len(rows)) - np.repeat(np.cumsum(n) - n, n)
     out = np.empty(len(rows), EVENT_DTYPE)
     out["time"] = ev_t[rows, cols]
     out["body"] = rows + offset
@@ -236,27 +352,48 @@ def _collect(ev_t, ev_face, ev_code, ev_n, offset: int) -> np.ndarray:
     return out
 
 
+# the same kernels without threads, for populations of one block (no thread start-up per call)
+advance_swimmers_serial = njit(**_OPTS)(advance_swimmers.py_func)
+advance_free_serial = njit(**_OPTS)(advance_free.py_func)
+
+
+def _scratch(state: State, key: str, make):
+    """Arrays derived from the constant parts of the state, made once per run and kept with it."""
+    if key not in state.scratch:
+        state.scratch[key] = make()
+    return state.scratch[key]
+
+
+def _event_buffer(state: State, key: str, n: int, K: int):
+    buf = state.scratch.get(key)
+    if buf is None or buf[0].shape[1] < K:
+        buf = state.scratch[key] = (np.zeros((n, K)), np.zeros((n, K), np.int8), np.zeros((n, K), np.int8), np.zeros(n, np.int64))
+    ev_t, ev_face, ev_code, ev_n = buf
+    ev_n[:] = 0  # slots below ev_n are written before they are read
+    return ev_t, ev_face, ev_code, ev_n
+
+
 def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
     """Run both kernels for n_steps from state.step; return the wall events (unsorted)."""
     sw, fr = state.swimmers, state.free
     out = []
-    K = params.event_slots
+    K = params.event_slots(n_steps)
     if len(sw.radius):
-        S = len(sw.radius)
-        ev_t, ev_face, ev_code, ev_n = np.zeros((S, K)), np.zeros((S, K), np.int8), np.zeros((S, K), np.int8), np.zeros(S, np.int64)
-        rules, res, dist = params.walls_swim
-        advance_swimmers(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
-                         rules, res, dist, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, sw.prop, sw.offsets, sw.trap,
-                         sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.start,
-                         ev_t, ev_face, ev_code, ev_n)
-        out.append(_collect(ev_t, ev_face, ev_code, ev_n, 0))
+        ev = _event_buffer(state, "swimmer_events", len(sw.radius), K)
+        bprop = _scratch(state, "bprop", lambda: np.ascontiguousarray(sw.prop[sw.owner]))
+        blocks = _scratch(state, "blocks", lambda: swimmer_blocks(sw.offsets))
+        kernel = advance_swimmers if len(blocks) > 2 else advance_swimmers_serial
+        kernel(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
+               *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, bprop, sw.offsets, blocks, sw.trap,
+               sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev)
+        out.append(_collect(*ev, 0))
     if len(fr.m):
-        F = len(fr.m)
-        # a free cell logs few events per chunk; keep the buffer small (memory per cell)
-        ev_t, ev_face, ev_code, ev_n = np.zeros((F, K)), np.zeros((F, K), np.int8), np.zeros((F, K), np.int8), np.zeros(F, np.int64)
-        rules, res, dist = params.walls_free
-        advance_free(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
-                     rules, res, dist, params.gpar, fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m,
-                     fr.motor, fr.a, fr.start, ev_t, ev_face, ev_code, ev_n)
-        out.append(_collect(ev_t, ev_face, ev_code, ev_n, len(sw.radius)))
+        ev = _event_buffer(state, "free_events", len(fr.m), K)
+        kernel = advance_free if len(fr.m) > BLOCK else advance_free_serial
+        kernel(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
+               *params.walls_free, params.gpar, fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m,
+               fr.motor, fr.a, fr.hazard, fr.start, *ev)
+        out.append(_collect(*ev, len(sw.radius)))
+    if len(out) == 1:
+        return out[0]
     return np.concatenate(out) if out else np.empty(0, EVENT_DTYPE)

@@ -14,21 +14,32 @@ from numba.extending import register_jitable
 
 
 @register_jitable
+def ligand_energy(L, K_i, K_a):
+    """Ligand part of the receptor free energy, kT: ln(1 + L/K_i) - ln(1 + L/K_a), as one log."""
+    return np.log((1.0 + L / K_i) / (1.0 + L / K_a))
+
+
+@register_jitable
 def free_energy(m, L, alpha, m0, K_i, K_a):
     """MWC free-energy difference (active - inactive) of one receptor, kT (paper Eq. 5, MODEL.md).
 
         F(m, L) = alpha (m0 - m) + ln(1 + L/K_i) - ln(1 + L/K_a)
 
     With K_i < K_a an attractant raises F (lowers the activity); methylation lowers F.
-    The two logarithms are taken as one: ln((1 + L/K_i) / (1 + L/K_a)).
     """
-    return alpha * (m0 - m) + np.log((1.0 + L / K_i) / (1.0 + L / K_a))
+    return alpha * (m0 - m) + ligand_energy(L, K_i, K_a)
+
+
+@register_jitable
+def activity_from_energy(m, lig, N, alpha, m0):
+    """a = 1 / (1 + exp(N F)), F = alpha (m0 - m) + lig, lig = :func:`ligand_energy` (paper Eq. 6)."""
+    return 1.0 / (1.0 + np.exp(N * (alpha * (m0 - m) + lig)))
 
 
 @register_jitable
 def activity(m, L, N, alpha, m0, K_i, K_a):
     """Kinase activity of a cluster of N receptors, a = 1 / (1 + exp(N F(m, L))) (paper Eq. 6)."""
-    return 1.0 / (1.0 + np.exp(N * free_energy(m, L, alpha, m0, K_i, K_a)))
+    return activity_from_energy(m, ligand_energy(L, K_i, K_a), N, alpha, m0)
 
 
 @register_jitable
@@ -85,6 +96,27 @@ def tumble_bias(Yp, g0, g1, K_D):
 
 
 @register_jitable
+def leaving_rate(Yp, motor, omega0, g0, g1, K_D):
+    """Rate of leaving the current motor state (0 run, 1 tumble), 1/s, with one exp.
+
+    k_minus = omega0 exp(-dG) from a run, k_plus = omega0 exp(+dG) from a tumble: omega0 exp((2 motor - 1) dG).
+    """
+    return omega0 * np.exp((2.0 * motor - 1.0) * motor_free_energy(Yp, g0, g1, K_D))
+
+
+@register_jitable
 def switch_probability(rate, dt):
     """Probability of at least one switch in a step of length dt at a constant rate: 1 - exp(-k dt)."""
     return -np.expm1(-rate * dt)
+
+
+@register_jitable
+def spend_hazard(hazard, rate, dt):
+    """Integrated-hazard switching: subtract k dt from the hazard left before the next switch.
+
+    The hazard left is drawn as -ln(u) (an Exp(1) variable) at each switch; the motor switches in
+    the first step that takes it to <= 0. Then P(no switch over steps 1..n) = exp(-sum k_j dt),
+    the same law as switching with probability 1 - exp(-k dt) in each step, for one uniform
+    draw (and one log) per switch instead of one per step.
+    """
+    return hazard - rate * dt

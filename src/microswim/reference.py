@@ -12,12 +12,12 @@ import numpy as np
 from .engine import EVENT_DTYPE
 from .fields import ligand
 from .mobility import screw_displacement
-from .pathway import activity, methylation_rate, switch_probability, switching_rates
+from .pathway import activity, leaving_rate, methylation_rate, spend_hazard
 from .propulsion import RUN, TUMBLE, cross, nominal, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, counter, normal_pair, uniform
 from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
 from .state import (
-    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
+    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
     P_KB, P_KD, P_KI, P_KR, P_M0, P_N, P_OMEGA0, T_RUN, T_TUMBLE, FreeCells, Params, Swimmers, State,
 )
 from .walls import EVENT_RELEASE, HELD, NONE, STUCK, apply_walls
@@ -27,14 +27,14 @@ def _draw(start, step, slot):
     return uniform(start, np.full(1, counter(step, slot)))  # an array: wrapping uint64 arithmetic, no scalar overflow warning
 
 
-def _pathway(m, motor, a, start, L, ppar, dt, step):
+def _pathway(m, motor, a, hazard, start, L, ppar, dt, step):
     """Vectorised pathway step in place; returns the mask of run->tumble switches."""
     ai = activity(m, L, ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KI], ppar[P_KA])
     a[:] = ai
     m += dt * methylation_rate(ai, ppar[P_KR], ppar[P_KB])
-    k_plus, k_minus = switching_rates(ppar[P_BETA] * ai, ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD])
-    rate = np.where(motor == TUMBLE, k_plus, k_minus)
-    switch = _draw(start, step, SLOT_SWITCH) <= switch_probability(rate, dt)
+    hazard[:] = spend_hazard(hazard, leaving_rate(ppar[P_BETA] * ai, motor, ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD]), dt)
+    switch = hazard <= 0.0
+    hazard[switch] = -np.log(_draw(start[switch], step, SLOT_SWITCH))
     motor[switch] = 1 - motor[switch]
     return switch & (motor == TUMBLE)
 
@@ -54,7 +54,7 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     q = sw.quat[owner]
     lab = np.stack(quat_rotate(q[:, 0], q[:, 1], q[:, 2], q[:, 3], sw.r[:, 0], sw.r[:, 1], sw.r[:, 2]), 1) + sw.pos[owner]
     L = ligand(p.fpar, lab[:, 0], lab[:, 1], lab[:, 2])
-    _pathway(sw.m, sw.motor, sw.a, sw.start, L, p.ppar, dt, step)
+    _pathway(sw.m, sw.motor, sw.a, sw.hazard, sw.start, L, p.ppar, dt, step)
     prop = sw.prop[owner]
     fmag, tsig = nominal(sw.motor, prop[:, F_RUN], prop[:, F_TUMBLE], prop[:, T_RUN], prop[:, T_TUMBLE])
     e, u, w = sw.e, sw.u, sw.w
@@ -100,7 +100,7 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
         h = np.abs(fr.e[rows, axis])
         fr.e[rows, axis] = np.where(low_face, h, -h)
     L = ligand(p.fpar, fr.pos[:, 0], fr.pos[:, 1], fr.pos[:, 2])
-    tumbled = _pathway(fr.m, fr.motor, fr.a, fr.start, L, p.ppar, dt, step)
+    tumbled = _pathway(fr.m, fr.motor, fr.a, fr.hazard, fr.start, L, p.ppar, dt, step)
     g = p.gpar[fr.group]
     e = fr.e
     # tumble: turn by a folded-normal angle about a uniform azimuth
@@ -111,14 +111,12 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
     b = perpendicular_basis(e[:, 0], e[:, 1], e[:, 2])
     turned = np.stack(turn(e[:, 0], e[:, 1], e[:, 2], *b, np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)), 1)
     e[tumbled] = turned[tumbled]
-    # rotational diffusion while running
+    # rotational diffusion while running: a fixed angle about a random azimuth (engine._free_group)
     running = fr.motor == RUN
-    sigma = np.sqrt(2.0 * g[:, G_DR] * dt)
-    z1, z2 = normal_pair(_draw(fr.start, step, SLOT_FORCE), _draw(fr.start, step, SLOT_FORCE + 1))
-    th = sigma * np.sqrt(z1 * z1 + z2 * z2)
+    phi = 2 * np.pi * _draw(fr.start, step, SLOT_FORCE)
     b = perpendicular_basis(e[:, 0], e[:, 1], e[:, 2])
-    diffused = np.stack(turn(e[:, 0], e[:, 1], e[:, 2], *b, np.cos(th), sigma * np.sinc(th / np.pi), z1, z2), 1)
-    e[:] = np.where((running & (sigma > 0))[:, None], diffused, e)
+    diffused = np.stack(turn(e[:, 0], e[:, 1], e[:, 2], *b, g[:, G_DIFF_COS], g[:, G_DIFF_SIN], np.cos(phi), np.sin(phi)), 1)
+    e[:] = np.where((running & (g[:, G_DR] > 0))[:, None], diffused, e)
     e /= np.linalg.norm(e, axis=1, keepdims=True)
     speed = np.where(running, g[:, G_V_RUN], g[:, G_V_TUMBLE])
     d = speed[:, None] * e * dt

@@ -100,8 +100,13 @@ def random_quaternions(rng: np.random.Generator, n: int) -> np.ndarray:
 def shortest_arc(v: np.ndarray) -> np.ndarray:
     """Unit quaternions (n, 4) rotating the body x axis onto the unit vectors v (n, 3)."""
     v = np.asarray(v, dtype=float)
-    w = 1.0 + v[:, 0]
-    q = np.stack([w, np.zeros_like(w), -v[:, 2], v[:, 1]], axis=1)
-    anti = w < 1e-12  # v = -x: any half turn about an axis perpendicular to x
+    q = np.empty((len(v), 4))
+    q[:, 0] = 1.0 + v[:, 0]
+    q[:, 1] = 0.0
+    q[:, 2] = -v[:, 2]
+    q[:, 3] = v[:, 1]
+    anti = q[:, 0] < 1e-12  # v = -x: any half turn about an axis perpendicular to x
     q[anti] = (0.0, 0.0, 0.0, 1.0)
-    return q / np.linalg.norm(q, axis=1, keepdims=True)
+    # |q|^2 = (1 + v_x)^2 + v_y^2 + v_z^2 = 2 (1 + v_x) for a unit v
+    q /= np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
+    return q

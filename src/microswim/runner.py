@@ -29,6 +29,9 @@ class RunInterrupted(Exception):
         self.path = path
         self.time = time
 
+    def __reduce__(self):  # picklable, so that it can cross a process pool
+        return (type(self), (self.path, self.time))
+
 
 @contextmanager
 def _stop_on_signals():

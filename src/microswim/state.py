@@ -12,7 +12,7 @@ bacteria are the B attached cells then the F free cells.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -21,8 +21,10 @@ P_N, P_ALPHA, P_M0, P_KI, P_KA, P_KR, P_KB, P_BETA, P_OMEGA0, P_G0, P_G1, P_KD =
 PPAR_SIZE = 12
 # indices into the per-bead propulsion array ``prop`` (S, 6)
 F_RUN, F_TUMBLE, T_RUN, T_TUMBLE, OSC_F, OSC_T = range(6)
-# indices into the per-group free-swimming array ``gpar`` (G, 5)
-G_V_RUN, G_V_TUMBLE, G_DR, G_ANGLE_MEAN, G_ANGLE_SD = range(5)
+# indices into the per-group free-swimming array ``gpar`` (G, 7): speeds, D_r, turn angle
+# mean and s.d., and cos/sin of the per-step rotational-diffusion angle (see engine.py)
+G_V_RUN, G_V_TUMBLE, G_DR, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN = range(7)
+GPAR_SIZE = 7
 
 
 @dataclass
@@ -46,6 +48,7 @@ class Swimmers:
     m: np.ndarray  # (B,) methylation level
     motor: np.ndarray  # (B,) int8 0 = run, 1 = tumble
     a: np.ndarray  # (B,) kinase activity of the last step
+    hazard: np.ndarray  # (B,) integrated switching hazard left before the next switch
     start: np.ndarray  # (B,) uint64 start state of each bacterium's random stream
 
     @property
@@ -67,12 +70,13 @@ class FreeCells:
     m: np.ndarray  # (F,)
     motor: np.ndarray  # (F,) int8
     a: np.ndarray  # (F,)
+    hazard: np.ndarray  # (F,)
     start: np.ndarray  # (F,) uint64
 
 
 DYNAMIC = {
-    "Swimmers": ("pos", "quat", "trap", "trap_face", "release", "m", "motor", "a"),
-    "FreeCells": ("pos", "e", "trap", "trap_face", "release", "m", "motor", "a"),
+    "Swimmers": ("pos", "quat", "trap", "trap_face", "release", "m", "motor", "a", "hazard"),
+    "FreeCells": ("pos", "e", "trap", "trap_face", "release", "m", "motor", "a", "hazard"),
 }
 
 
@@ -89,8 +93,18 @@ class Params:
     high: np.ndarray  # (3,) um
     walls_swim: tuple[np.ndarray, np.ndarray, np.ndarray]  # rules, residence, distribution
     walls_free: tuple[np.ndarray, np.ndarray, np.ndarray]
-    gpar: np.ndarray  # (G, 5) free-swimming parameters per group
-    event_slots: int  # events a body can log between two recording points
+    gpar: np.ndarray  # (G, GPAR_SIZE) free-swimming parameters per group
+    shortest_hold: float  # s, shortest sticky-wall hold (inf without sticky walls)
+
+    def event_slots(self, n_steps: int) -> int:
+        """Events one body can log in n_steps: a trap and a release per hold, plus a trap.
+
+        Exact for fixed holds; for exponential holds (sized at a tenth of the mean) an overflow
+        is possible and is reported with a warning.
+        """
+        if not np.isfinite(self.shortest_hold):
+            return 2
+        return 4 + 2 * int(np.ceil(n_steps * self.dt / self.shortest_hold))
 
 
 @dataclass
@@ -98,6 +112,9 @@ class State:
     swimmers: Swimmers
     free: FreeCells
     step: int = 0  # global step index: time = step * dt
+    # arrays derived from the constant parts (per-cell propulsion, work blocks, event buffers),
+    # made by the kernels' driver on first use; not part of the state proper (not copied, not saved)
+    scratch: dict = field(default_factory=dict, repr=False, compare=False)
 
     def copy(self) -> "State":
         return State(

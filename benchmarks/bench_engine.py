@@ -1,0 +1,192 @@
+"""Engine benchmark: bacterium-steps per second of the full model, on 1 and 2 threads.
+
+Full model: pathway, oscillation noise, switching, the 500 x 500 x 250 um channel with its
+walls (x walls trap microswimmers; sticky 3 s for free cells), a 0.1 mM/mm gradient along x,
+and recording every 0.1 s (a frame of positions and orientations copied out each interval).
+
+    python benchmarks/bench_engine.py            # table (a few minutes)
+    python benchmarks/bench_engine.py --quick    # smaller cases, under a minute
+    python benchmarks/bench_engine.py --json     # the same as a list of records
+    python benchmarks/bench_engine.py --plot scaling.png   # cost against swimmers and bacteria per swimmer
+
+Each case runs in a fresh subprocess per thread count (numba's thread count and the
+compile-time measurement need a fresh process). ``compile_s`` is the time of the first
+kernel call minus that of a warm one: with the on-disk cache warm it is loading, not
+compiling. ``peak_memory_mb`` is the peak of traced (NumPy) allocations during the run;
+``state_bytes_per_bacterium`` counts the state arrays only. Machines here are shared and noisy:
+compare ratios within one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+CHANNEL = {
+    "box": {"high": [500.0, 500.0, 250.0], "walls": {"x_low": "trap", "x_high": "trap"},
+            "free_bacteria_walls": {"x_low": {"rule": "sticky", "residence_time": 3.0}, "x_high": {"rule": "sticky", "residence_time": 3.0}}},
+    "ligand": {"kind": "linear", "gradient": 0.1},
+}
+
+
+def case_scenario(kind: str, swimmers: int, bacteria: int, dt: float) -> dict:
+    sim = {"duration": 1.0, "dt": dt, "record_interval": 0.1, "seed": 1, "record": ["position", "orientation"]}
+    if kind == "free":
+        return {"simulation": sim, "environment": CHANNEL, "free_bacteria": [{"count": swimmers}]}
+    env = CHANNEL if kind == "swarm" else {}
+    return {"simulation": sim, "environment": env,
+            "microswimmers": [{"count": swimmers, "radius": 1.5 if kind == "swarm" else 1.1, "bacteria": bacteria}]}
+
+
+def worker(spec: dict) -> dict:
+    """Run one case in this process (called in a subprocess)."""
+    import tracemalloc
+
+    import numba
+
+    numba.set_num_threads(spec["threads"])
+    from microswim.config import scenario_from_dict
+    from microswim.engine import advance, init
+    from microswim.io import frame
+
+    sc = scenario_from_dict(case_scenario(spec["kind"], spec["swimmers"], spec["bacteria"], spec["dt"]))
+    params, state = init(sc)
+    spr = sc.simulation.steps_per_record
+    t = time.perf_counter()
+    advance(params, state, 1)
+    first = time.perf_counter() - t
+    t = time.perf_counter()
+    advance(params, state, 1)
+    warm = time.perf_counter() - t
+    tracemalloc.start()
+    steps = spec["steps"]
+    done = 0
+    t = time.perf_counter()
+    while done < steps:
+        n = min(spr, steps - done)
+        advance(params, state, n)
+        frame(state, sc.simulation.record)
+        done += n
+    el = time.perf_counter() - t
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    nb = state.n_bacteria
+    state_bytes = sum(getattr(obj, f).nbytes for obj in (state.swimmers, state.free) for f in obj.__dataclass_fields__)
+    return {"case": spec["case"], "threads": spec["threads"], "swimmers": spec["swimmers"] if spec["kind"] != "free" else 0,
+            "bacteria_per_swimmer": spec["bacteria"] if spec["kind"] != "free" else 0, "free_bacteria": spec["swimmers"] if spec["kind"] == "free" else 0,
+            "steps": steps, "bacterium_steps_per_s": nb * steps / el, "ns_per_bacterium_step": el / (nb * steps) * 1e9,
+            "wall_s": el, "peak_memory_mb": peak / 2**20, "compile_s": max(0.0, first - warm),
+            "state_bytes_per_bacterium": state_bytes / nb}
+
+
+def naive_worker(spec: dict) -> dict:
+    sys.path.insert(0, str(HERE))
+    from naive import naive_swarm
+
+    t = time.perf_counter()
+    naive_swarm(spec["swimmers"], spec["bacteria"], spec["steps"])
+    el = time.perf_counter() - t
+    nb = spec["swimmers"] * spec["bacteria"]
+    return {"case": "naive", "threads": 1, "swimmers": spec["swimmers"], "bacteria_per_swimmer": spec["bacteria"], "free_bacteria": 0,
+            "steps": spec["steps"], "bacterium_steps_per_s": nb * spec["steps"] / el, "ns_per_bacterium_step": el / (nb * spec["steps"]) * 1e9,
+            "wall_s": el, "peak_memory_mb": float("nan"), "compile_s": 0.0, "state_bytes_per_bacterium": float("nan")}
+
+
+def run_isolated(spec: dict) -> dict:
+    env = {**os.environ, "NUMBA_NUM_THREADS": str(max(2, spec["threads"]))}
+    code = f"import json, sys; sys.path.insert(0, {str(HERE)!r}); import bench_engine as b; print(json.dumps(b.{spec.get('fn', 'worker')}(json.loads(sys.argv[1]))))"
+    out = subprocess.run([sys.executable, "-c", code, json.dumps(spec)], capture_output=True, text=True, env=env)
+    if out.returncode:
+        raise RuntimeError(out.stderr)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def cases(quick: bool) -> list[dict]:
+    k = 0.2 if quick else 1.0
+    main = [
+        ("swarm_100x5", "swarm", 100, 5, 0.002, int(5000 * k)),
+        ("swarm_1000x36", "swarm", 1000, 36, 0.002, int(300 * k)),
+        ("single_swimmer_1x3", "single", 1, 3, 0.001, int(100000 * k)),
+        ("free_channel_1e6", "free", 1_000_000 if not quick else 200_000, 0, 0.01, 100 if not quick else 50),
+    ]
+    out = []
+    for name, kind, s, n, dt, steps in main:
+        for threads in (1, 2):
+            out.append({"case": name, "kind": kind, "swimmers": s, "bacteria": n, "dt": dt, "steps": steps, "threads": threads})
+    return out
+
+
+def scaling_cases(quick: bool) -> list[dict]:
+    out = []
+    budget = 2e6 if quick else 2e7  # bacterium-steps per point
+    for s in ([1, 10, 100, 1000, 10000] if quick else [1, 10, 100, 1000, 10000, 100000]):
+        out.append({"case": f"scale_swimmers_{s}x5", "kind": "swarm", "swimmers": s, "bacteria": 5, "dt": 0.002,
+                    "steps": max(50, int(budget / (5 * s))), "threads": 2, "axis": "swimmers"})
+    for n in [1, 2, 5, 10, 20, 50]:
+        out.append({"case": f"scale_bacteria_1000x{n}", "kind": "swarm", "swimmers": 1000, "bacteria": n, "dt": 0.002,
+                    "steps": max(50, int(budget / (1000 * n))), "threads": 2, "axis": "bacteria"})
+    return out
+
+
+def table(rows: list[dict]) -> str:
+    head = f"{'case':26s} {'thr':>3s} {'bacteria':>9s} {'bact-steps/s':>13s} {'ns/b-step':>10s} {'peak MB':>8s} {'compile s':>9s} {'B/bact':>7s} {'x naive':>8s}"
+    lines = [head, "-" * len(head)]
+    naive = next((r for r in rows if r["case"] == "naive"), None)
+    for r in rows:
+        nb = r["swimmers"] * r["bacteria_per_swimmer"] + r["free_bacteria"]
+        speedup = r["bacterium_steps_per_s"] / naive["bacterium_steps_per_s"] if naive else float("nan")
+        lines.append(f"{r['case']:26s} {r['threads']:3d} {nb:9d} {r['bacterium_steps_per_s']:13.3e} {r['ns_per_bacterium_step']:10.1f} "
+                     f"{r['peak_memory_mb']:8.1f} {r['compile_s']:9.2f} {r['state_bytes_per_bacterium']:7.0f} {speedup:8.0f}")
+    return "\n".join(lines)
+
+
+def plot(rows: list[dict], out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, key, xlabel in ((axes[0], "swimmers", "swimmers (5 bacteria each)"), (axes[1], "bacteria_per_swimmer", "bacteria per swimmer (1000 swimmers)")):
+        sel = [r for r in rows if r.get("axis") == ("swimmers" if key == "swimmers" else "bacteria")]
+        ax.plot([r[key] for r in sel], [r["bacterium_steps_per_s"] for r in sel], "o-")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("bacterium-steps per second (2 threads)")
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle("microswim engine: full model, channel, gradient, recording every 0.1 s")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
+    ap.add_argument("--json", action="store_true", help="print a JSON list of records instead of a table")
+    ap.add_argument("--plot", type=Path, help="also measure the scaling and plot it to this PNG")
+    args = ap.parse_args()
+    rows = [run_isolated(c) for c in cases(args.quick)]
+    rows.append(run_isolated({"fn": "naive_worker", "swimmers": 10, "bacteria": 5, "steps": 40 if args.quick else 200, "threads": 1}))
+    if args.plot:
+        scale = [dict(run_isolated(c), axis=c["axis"]) for c in scaling_cases(args.quick)]
+        rows += scale
+        plot(scale, args.plot)
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        print(table(rows))
+        free = [r for r in rows if r["case"] == "free_channel_1e6" and r["threads"] == 2]
+        if free and not args.quick:
+            r = free[0]
+            print(f"\none simulated second (100 steps of 10 ms) of {r['free_bacteria']:,} free bacteria in the channel: {r['wall_s']:.2f} s wall on 2 threads")
+
+
+if __name__ == "__main__":
+    main()
