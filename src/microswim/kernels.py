@@ -16,11 +16,11 @@ from numba import njit, prange
 
 from .engine import EVENT_DTYPE
 from .fields import UNIFORM, ligand
-from .mobility import screw_displacement
+from .mobility import screw_motion
 from .pathway import ligand_energy, methylation_rate, motor_free_energy
 from .propulsion import TUMBLE, cross, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, SLOTS, normal_pair, uniform
-from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
+from .rotations import perpendicular_basis, quat_mul, quat_normalize, quat_rotate, turn
 from .state import (
     F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
     P_KB, P_KD, P_KI, P_KR, P_M0, P_N, P_OMEGA0, T_RUN, T_TUMBLE, Params, State,
@@ -201,9 +201,8 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 ox, oy, oz = quat_rotate(qw, qx, qy, qz, Tx, Ty, Tz)
                 vx, vy, vz = mu_t[s] * vx, mu_t[s] * vy, mu_t[s] * vz
                 ox, oy, oz = mu_r[s] * ox, mu_r[s] * oy, mu_r[s] * oz
-                ddx, ddy, ddz = screw_displacement(vx, vy, vz, ox, oy, oz, dt)
+                ddx, ddy, ddz, dw, dxq, dyq, dzq = screw_motion(vx, vy, vz, ox, oy, oz, dt)
                 px, py, pz = pos[s, 0] + ddx, pos[s, 1] + ddy, pos[s, 2] + ddz
-                dw, dxq, dyq, dzq = quat_from_rotvec(ox * dt, oy * dt, oz * dt)
                 quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(*quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
                 R = radius[s]
                 if has_box and not (low[0] + R <= px <= high[0] - R and low[1] + R <= py <= high[1] - R and low[2] + R <= pz <= high[2] - R):

@@ -23,30 +23,36 @@ def rotational_mobility(eta, R):
 
 
 @register_jitable
-def screw_displacement(vx, vy, vz, wx, wy, wz, dt):
-    """Displacement over dt of a body whose body-frame velocity is constant while it spins at omega.
+def screw_motion(vx, vy, vz, wx, wy, wz, dt):
+    """Exact rigid motion over dt of a body with constant body-frame velocity v and spin omega.
 
-    The lab velocity turns with the body, v(s) = exp(s [omega]x) v, so the exact displacement is
+    Returns the displacement (dx, dy, dz) and the unit quaternion (qw, qx, qy, qz) of the
+    rotation exp(omega dt), from one sine and cosine of h = |omega| dt / 2. The lab velocity turns
+    with the body, v(s) = exp(s [omega]x) v, so
 
-        d = dt [A v + B dt (omega x v) + C dt^2 omega (omega . v)],
-        A = sin(th)/th, B = (1 - cos(th))/th^2, C = (1 - A)/th^2, th = |omega| dt.
+        d = dt [A v + B dt (omega x v) + (1 - A) k (k . v)],  k = omega / |omega|,
+        A = sin(th)/th = cos(h) sin(h)/h,  B = (1 - cos th)/th^2 = (sin(h)/h)^2 / 2,  th = 2h,
+        q = (cos h, (sin(h)/h) omega dt / 2).
 
-    This makes a bacterium with constant force and torque trace its helix exactly, at any dt.
+    A bacterium with constant force and torque therefore traces its helix exactly, at any dt.
     """
-    th2 = (wx * wx + wy * wy + wz * wz) * dt * dt
-    th = np.sqrt(th2)
-    A = np.sinc(th / np.pi)
-    half = np.sinc(th / (2.0 * np.pi))
-    B = 0.5 * half * half
-    C = (1.0 - A) / np.maximum(th2, 1e-300)
+    w2 = wx * wx + wy * wy + wz * wz
+    h = 0.5 * np.sqrt(w2) * dt
+    sh = np.sin(h)
+    ch = np.cos(h)
+    soh = sh / np.maximum(h, 1e-300)  # sin(h)/h; at h = 0 the terms it multiplies vanish
+    A = ch * soh
+    B = 0.5 * soh * soh
     cx = wy * vz - wz * vy
     cy = wz * vx - wx * vz
     cz = wx * vy - wy * vx
-    wv = (wx * vx + wy * vy + wz * vz) * C * dt * dt
+    par = (1.0 - A) * (wx * vx + wy * vy + wz * vz) / np.maximum(w2, 1e-300)
+    half = 0.5 * dt * soh
     return (
-        dt * (A * vx + B * dt * cx + wv * wx),
-        dt * (A * vy + B * dt * cy + wv * wy),
-        dt * (A * vz + B * dt * cz + wv * wz),
+        dt * (A * vx + B * dt * cx + par * wx),
+        dt * (A * vy + B * dt * cy + par * wy),
+        dt * (A * vz + B * dt * cz + par * wz),
+        ch, half * wx, half * wy, half * wz,
     )
 
 

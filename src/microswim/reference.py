@@ -11,11 +11,11 @@ import numpy as np
 
 from .engine import EVENT_DTYPE
 from .fields import ligand
-from .mobility import screw_displacement
+from .mobility import screw_motion
 from .pathway import activity, leaving_rate, methylation_rate, spend_hazard
 from .propulsion import RUN, TUMBLE, cross, nominal, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, counter, normal_pair, uniform
-from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
+from .rotations import perpendicular_basis, quat_mul, quat_normalize, quat_rotate, turn
 from .state import (
     F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
     P_KB, P_KD, P_KI, P_KR, P_M0, P_N, P_OMEGA0, T_RUN, T_TUMBLE, FreeCells, Params, Swimmers, State,
@@ -73,8 +73,9 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     Q = sw.quat
     v = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], F[:, 0], F[:, 1], F[:, 2]), 1) * sw.mu_t[:, None]
     om = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], T[:, 0], T[:, 1], T[:, 2]), 1) * sw.mu_r[:, None]
-    d = np.stack(screw_displacement(v[:, 0], v[:, 1], v[:, 2], om[:, 0], om[:, 1], om[:, 2], dt), 1)
-    dq = quat_from_rotvec(om[:, 0] * dt, om[:, 1] * dt, om[:, 2] * dt)
+    motion = screw_motion(v[:, 0], v[:, 1], v[:, 2], om[:, 0], om[:, 1], om[:, 2], dt)
+    d = np.stack(motion[:3], 1)
+    dq = motion[3:]
     qn = np.stack(quat_normalize(*quat_mul(*dq, Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3])), 1)
     sw.pos[mobile] += d[mobile]
     sw.quat[mobile] = qn[mobile]
