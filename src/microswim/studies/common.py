@@ -192,7 +192,8 @@ def channel_result(ds, *, snapshots_s=(), reversal=False, smoothing_s=1.0) -> di
     ``cmc_steady_err``, ``cmc_steady_t_start_s`` (analysis.steady_state; NaN if the run
     never settles),
     ``cmc_final`` and ``cmc_final_sem`` (last frame; :func:`cmc_sem`), ``trapped_final``
-    (fraction of bodies on an x wall at the end), ``speed_um_s`` (mean chord speed over the
+    (fraction of bodies on an x wall at the end), ``t_trap_s`` (each body's trap time, s;
+    inf if never), ``speed_um_s`` (mean chord speed over the
     recording interval, before trapping), ``x_snapshots`` ({t: x positions, um}) and, with
     ``reversal``, ``rates`` (analysis.reversal_rates of the free parts of the tracks).
     """
@@ -210,7 +211,7 @@ def channel_result(ds, *, snapshots_s=(), reversal=False, smoothing_s=1.0) -> di
            "cmc_steady": res["cmc_steady"], "cmc_steady_err": res["cmc_steady_err"],
            "cmc_steady_t_start_s": res["cmc_steady_t_start_s"],
            "cmc_final": float(c["cmc"].iloc[-1]), "cmc_final_sem": cmc_sem(x[-1]),
-           "trapped_final": float(np.mean(t_trap <= t[-1])),
+           "trapped_final": float(np.mean(t_trap <= t[-1])), "t_trap_s": t_trap,
            "speed_um_s": analyze(free, what=["speed"])["speed_mean_um_s"],
            "x_snapshots": {float(s): x[int(np.argmin(np.abs(t - s)))].copy() for s in snapshots_s}}
     if reversal:
@@ -219,11 +220,26 @@ def channel_result(ds, *, snapshots_s=(), reversal=False, smoothing_s=1.0) -> di
     return out
 
 
+def finite_min(x) -> float:
+    """Smallest finite value (NaN if none), without numpy's all-NaN warning."""
+    x = np.asarray(x, float)
+    return float(x[np.isfinite(x)].min()) if np.isfinite(x).any() else math.nan
+
+
 def cmc_value(r: dict) -> float:
     """The CMC a design study reports: the steady-state value (analysis.steady_state), or the
     last frame's when the run has not settled."""
     v = r["cmc_steady"]
     return float(v) if np.isfinite(v) else r["cmc_final"]
+
+
+def plateau_start(values, cmc, err) -> float:
+    """The smallest parameter value whose CMC is within two errors of the largest CMC
+    (errors combined in quadrature; a missing error counts as 0)."""
+    c, e = np.asarray(cmc, float), np.nan_to_num(np.asarray(err, float))
+    k = int(np.nanargmax(c))
+    tol = 2 * np.hypot(e, e[k])
+    return float(np.asarray(values, float)[np.flatnonzero(c >= c[k] - tol)[0]])
 
 
 # ------------------------------------------------------------------------------------------
@@ -241,7 +257,7 @@ def figure(ncols: int, nrows: int = 1, *, size=(4.2, 3.4)):
 
 def label(ax, letter: str, title: str) -> None:
     """Panel letter and title, like the paper's panels."""
-    ax.set_title(f"{letter}) {title}", loc="left", fontsize=10)
+    ax.set_title(f"{letter}) {title}" if letter else title, loc="left", fontsize=10)
 
 
 def save(fig, ctx: Context) -> Path:

@@ -8,7 +8,8 @@ k dt <= 0.03), positions every 1 s; cells start uniformly at random, adapted.
 
 Measures (microswim.analysis): CMC(t) = mean_i (x_i - x0) / w (scale -0.5..0.5) and its
 steady state (analysis.steady_state, the paper's Figure 2d shading); Figure 2c is the steady
-CMC against g, with the steady window's standard error.
+CMC against g, with the steady window's standard error (where no window passes the test: the
+last frame's CMC and its sampling error over cells, common.cmc_sem).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from . import common
 NAME = "fig2"
 TITLE = "Free E. coli: steady-state CMC against the L-aspartate gradient"
 KEYS = ("gradient_mM_mm", "cmc", "cmc_err", "cmc_steady_t_start_s", "best_gradient_mM_mm",
-        "cmc_at_0p1")
+        "plateau_from_mM_mm", "cmc_at_0p1")
 
 DT_S, RECORD_S = 0.01, 1.0
 
@@ -43,7 +44,8 @@ def run(ctx: common.Context) -> dict:
                      record_interval_s=RECORD_S, run_speed_um_s=20.0, L_low_mM=common.L_LOW_MM)
     res = ctx.map(_point, [(g, cells, dur, s) for g, s in zip(gs, ctx.seeds(len(gs)))])
     cmc = [common.cmc_value(r) for r in res]
-    err = [float(r["cmc_steady_err"]) for r in res]
+    err = [float(r["cmc_steady_err"]) if np.isfinite(r["cmc_steady"]) else r["cmc_final_sem"]
+           for r in res]
     k01 = int(np.argmin(np.abs(np.log(np.asarray(gs) / common.DEFAULT_GRADIENT))))
     r01 = res[k01]
 
@@ -76,29 +78,30 @@ def run(ctx: common.Context) -> dict:
     return {"gradient_mM_mm": list(gs), "cmc": cmc, "cmc_err": err,
             "cmc_steady_t_start_s": [r["cmc_steady_t_start_s"] for r in res],
             "best_gradient_mM_mm": gs[best], "cmc_at_0p1": cmc[k01],
+            "plateau_from_mM_mm": common.plateau_start(gs, cmc, err),
             "cmc_t_s": r01["t_s"], "cmc_t_at_0p1": r01["cmc"]}
 
 
 def report(s: dict) -> list:
-    from .report import fmt
+    from .report import fmt, gradient_rows
 
     g, c = s["gradient_mM_mm"], s["cmc"]
     lo = [x for x, gg in zip(c, g) if gg <= 0.011]
-    rows = [("steady CMC at 0.1 mM/mm", fmt(s["cmc_at_0p1"], 3), "(Fig. 2c; value not printed)",
-             "measured", "-"),
-            ("CMC over the gradients", ", ".join(f"{gg:g}: {fmt(x, 2)}" for gg, x in zip(g, c)),
-             "rises, best near 0.1 mM/mm, falls", "same shape", "see notes"),
-            ("gradient of the largest CMC (mM/mm)", f"{s['best_gradient_mM_mm']:g}", "~0.1",
-             "~0.1", "agrees" if 0.03 <= s["best_gradient_mM_mm"] <= 0.3 else "differs"),
-            ("K_R = K_B (1/s)", "0.008 (paper's fitted value, used as is)", "0.008", "-", "-")]
+    rows = [("steady CMC at 0.1 mM/mm", fmt(s["cmc_at_0p1"], 3), "(value not printed)",
+             "(value not printed)", "-"),
+            *gradient_rows(s, "rises, best near 0.1 mM/mm, falls", "same shape"),
+            ("K_R = K_B (1/s)", "0.008 (the paper's fitted value, used as is)", "0.008", "-",
+             "-")]
+    starts = ", ".join(fmt(t, 0) for t in s["cmc_steady_t_start_s"])
     notes = (
-        "Free cells respond over the whole range and settle within minutes (steady windows "
-        f"start at {', '.join(fmt(t, 0) for t in s['cmc_steady_t_start_s'])} s). The response "
-        f"is weak at the smallest gradients ({', '.join(fmt(x, 3) for x in lo)} at <= 0.01 "
-        "mM/mm), where L stays far below K_i = 18.2 uM and the relative gradient is g / K_i. "
-        "Above ~0.1 mM/mm our profile has a plateau more than a peak: with L = g x and "
+        f"Free cells settle within minutes (steady windows start at {starts} s; n/a: no "
+        "window passed the slope test, and the last frame's CMC is used). The response is weak "
+        f"at the smallest gradients ({', '.join(fmt(x, 3) for x in lo)} at <= 0.01 mM/mm), "
+        "where L stays far below K_i = 18.2 uM and the relative gradient is g / K_i. From "
+        "~0.1 mM/mm on our profile is a plateau more than a peak: with L = g x and "
         "K_i << L << K_a the receptors sense d ln L / dx = 1/x, which does not depend on g, "
-        "until L approaches K_a = 3 mM (10 mM/mm reaches 5 mM at the far wall) and the receptors "
-        "saturate. Where the paper's curve falls above 0.1 mM/mm, its (unprinted) L_low or "
-        "K_i/K_a shifts may differ from our L_low = 0; we fitted nothing.")
+        "until L approaches K_a = 3 mM (10 mM/mm reaches 5 mM at the far wall) and the "
+        "receptors saturate, so the CMC falls a little at the largest gradients. A sharper "
+        "peak near 0.1 mM/mm, as in the paper, would need a concentration offset L_low or "
+        "K_i/K_a shifts that the paper does not print; we fitted nothing.")
     return rows, notes

@@ -78,7 +78,7 @@ def run(ctx: common.Context) -> dict:
     ax2.set_ylabel("y (um)")
     ax2.set_aspect("equal", adjustable="datalim")
     lag, m = em["lag_s"].to_numpy(), em["msd_um2"].to_numpy()
-    short = lag <= max(1.0, tau / 3) * 1.5
+    short = lag <= tau
     axb.plot(lag[short], m[short], "k.", ms=3, label="simulation")
     axb.plot(lag[short], res["speed_ballistic_um_s"] ** 2 * lag[short] ** 2, "r-",
              label=f"v^2 t^2, v = {res['speed_ballistic_um_s']:.1f} um/s")

@@ -8,7 +8,11 @@ use 40 (the first eight of them plotted) for steadier statistics.
 
 Measure (microswim.analysis.kinase_synchrony): the Pearson correlation of two bacteria's
 activity traces a_i(t), averaged over pairs on the same bead (sync_within) and on different
-beads (sync_between, the baseline).
+beads (sync_between, the baseline). A bead trapped on an x wall senses a constant L from
+then on and its cells all relax together to the adapted activity, which would inflate the
+synchrony; so each bead's sync_within is taken over the frames before it was trapped, for
+beads free at least 10 s (:func:`free_synchrony`), and sync_between over the beads that
+stay free; ``sync_within_all_frames`` keeps every frame.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ KEYS = ("sync_within", "sync_between", "sync_within_per_bead", "activity_sd", "b
 
 DT_S, RECORD_S = 0.002, 0.1
 N_SHOWN = 8
+MIN_FREE_S = 10.0
 
 
 def activity_run(count, radius_um, bacteria, duration_s, seed, gradient=common.DEFAULT_GRADIENT):
@@ -37,12 +42,33 @@ def activity_run(count, radius_um, bacteria, duration_s, seed, gradient=common.D
             ds["bacterium_body"].values, common.trap_times(ds))
 
 
-def _run(item):
+def free_synchrony(t, a, body, t_trap) -> dict:
+    """Synchrony over the free part of each bead's record (module doc).
+
+    Returns dict ``per_bead`` ((beads,) sync_within of each bead, NaN if free < 10 s),
+    ``sync_within`` (mean over beads), ``sync_between`` (beads free to the end; NaN if
+    fewer than two), ``sync_within_all_frames``.
+    """
     from ..analysis import kinase_synchrony
 
+    per = np.full(len(t_trap), np.nan)
+    for b in range(len(t_trap)):
+        sel = t < t_trap[b]
+        if sel.sum() >= 3 and t[sel][-1] - t[0] >= MIN_FREE_S:
+            cells = a[sel][:, body == b]
+            per[b] = kinase_synchrony(cells, np.zeros(cells.shape[1], int))["sync_within"]
+    free = np.flatnonzero(~np.isfinite(t_trap))
+    keep = np.isin(body, free)
+    between = (kinase_synchrony(a[:, keep], body[keep])["sync_between"] if len(free) > 1
+               else np.nan)
+    return {"per_bead": per, "sync_within": float(np.nanmean(per)) if np.isfinite(per).any()
+            else np.nan, "sync_between": between,
+            "sync_within_all_frames": kinase_synchrony(a, body)["sync_within"]}
+
+
+def _run(item):
     t, a, body, t_trap = activity_run(*item)
-    sy = kinase_synchrony(a, body)
-    return t, a, body, t_trap, sy
+    return t, a, body, t_trap, free_synchrony(t, a, body, t_trap)
 
 
 def run(ctx: common.Context) -> dict:
@@ -52,7 +78,7 @@ def run(ctx: common.Context) -> dict:
                      gradient_mM_mm=common.DEFAULT_GRADIENT)
     t, a, body, t_trap, sy = ctx.map(_run, [(beads, common.DEFAULT_RADIUS_UM, 5, dur,
                                              ctx.seeds(1)[0])])[0]
-    per = sy["per_body"]["sync_within"].to_numpy()
+    per = sy["per_bead"]
 
     fig = common.figure(4, 2, size=(3.2, 2.3))
     for k in range(min(N_SHOWN, beads)):
@@ -61,7 +87,7 @@ def run(ctx: common.Context) -> dict:
         if np.isfinite(t_trap[k]):
             ax.axvline(t_trap[k], color="0.5", ls=":", lw=1)
         ax.set_ylim(0, 1)
-        ax.set_title(f"microswimmer {k + 1}: sync {per[k]:.3f}", fontsize=8)
+        ax.set_title(f"microswimmer {k + 1}: sync {per[k]:.3f} (while free)", fontsize=8)
         if k >= 4:
             ax.set_xlabel("time (s)")
         if k % 4 == 0:
@@ -70,7 +96,9 @@ def run(ctx: common.Context) -> dict:
                  "(dotted: bead trapped on an x wall)", fontsize=9)
     common.save(fig, ctx)
     return {"sync_within": sy["sync_within"], "sync_between": sy["sync_between"],
-            "sync_within_per_bead": per[:N_SHOWN], "sync_within_min": float(np.nanmin(per)),
+            "sync_within_all_frames": sy["sync_within_all_frames"],
+            "sync_within_per_bead": per[:N_SHOWN], "sync_within_min": common.finite_min(per),
+            "beads_free_10s": int(np.isfinite(per).sum()),
             "activity_sd": float(np.std(a)), "trapped_fraction": float(np.mean(t_trap <= t[-1])),
             "beads": beads}
 
@@ -78,9 +106,12 @@ def run(ctx: common.Context) -> dict:
 def report(s: dict) -> list:
     from .report import fmt
 
-    rows = [("activity correlation, same bead", fmt(s["sync_within"], 3), "highly synchronised",
-             "-", "agrees" if s["sync_within"] > 0.9 else "differs"),
-            ("activity correlation, different beads", fmt(s["sync_between"], 3), "-", "-", "-"),
+    rows = [("activity correlation, same bead, while free", fmt(s["sync_within"], 3),
+             "highly synchronised", "-", "agrees" if s["sync_within"] > 0.9 else "differs"),
+            ("the same over all frames (trapped beads too)",
+             fmt(s["sync_within_all_frames"], 3), "-", "-", "-"),
+            ("activity correlation, different beads (free ones)", fmt(s["sync_between"], 3),
+             "-", "-", "-"),
             ("lowest per-bead synchrony", fmt(s["sync_within_min"], 3), "-", "-", "-"),
             ("s.d. of the activity", fmt(s["activity_sd"], 3), "-", "-", "-")]
     notes = (

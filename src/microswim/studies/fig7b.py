@@ -14,7 +14,7 @@ from . import common, design
 
 NAME = "fig7b"
 TITLE = "Microswimmer CMC and speed against bead diameter (1 bacterium per 7 um^2)"
-KEYS = ("diameter_um", "bacteria", "cmc", "cmc_err", "speed_um_s")
+KEYS = ("diameter_um", "bacteria", "cmc", "cmc_err", "speed_um_s", "travel_speed_um_s")
 
 DIAMETERS_FULL = (2.0, 3.0, 5.0, 7.0, 9.0, 11.0)
 DIAMETERS_QUICK = (2.0, 5.0)
@@ -25,9 +25,9 @@ def run(ctx: common.Context) -> dict:
     ns = [common.bacteria_for_diameter(d) for d in ds]
     ctx.sizes.update(diameters_um=list(ds), bacteria_per_bead=ns,
                      gradient_mM_mm=common.DEFAULT_GRADIENT)
-    pts = design.sweep(ctx, [(d / 2, n, common.DEFAULT_GRADIENT) for d, n in zip(ds, ns)],
-                       count_full=80, count_quick=20, dur_quick=30.0)
-    s = design.numbers(pts, "diameter_um", ds)
+    s, pts = design.study(ctx, "diameter_um", ds,
+                          [(d / 2, n, common.DEFAULT_GRADIENT) for d, n in zip(ds, ns)],
+                          count_full=150, count_quick=20, dur_quick=30.0)
     s["bacteria"] = ns
     design.plot(ctx, s, pts, "diameter_um", "bead diameter (um)", "b")
     return s
@@ -43,17 +43,23 @@ def report(s: dict) -> list:
              "falls, ~0 above 9 um", "-", "agrees" if falls and c[-1] < 0.05 else
              ("falls, but not to ~0" if falls else "differs")),
             ("speed against diameter (um/s)", ", ".join(fmt(x) for x in v),
-             "barely changes", "-",
-             "agrees" if max(v) <= 1.5 * min(v) else "differs"),
+             "barely changes", "-", "agrees" if max(v) <= 1.5 * min(v) else "differs"),
+            ("travel speed, 0.2 s chords (um/s)",
+             ", ".join(fmt(x) for x in s["travel_speed_um_s"]), "-", "-", "-"),
+            ("beads on a wall after 60 s",
+             ", ".join(f"{100 * x:.0f}%" for x in s["trapped_60s"]), "-", "-", "-"),
             ("bacteria per bead", ", ".join(str(n) for n in s["bacteria"]), "1 per 7 um^2",
              "-", "-")]
     notes = (
         "Speed: n ~ d^2 random forces sum to ~ sqrt(n) ~ d, and the Stokes drag grows like d, "
-        "so the speed stays within a narrow band, as the paper finds. CMC: the paper's "
-        "explanation for its fall (bacteria far apart on a big bead sense different "
-        "concentrations, so their pathways desynchronise; Figure S3) is weak in this model: "
-        "across even an 11 um bead L differs by ~1 uM at 0.1 mM/mm, small against L itself; "
-        "see Figure S3 for the synchrony we measure. Bigger beads with more cells also average "
-        "out individual tumbles: a tumble of one of n cells changes the force by ~1/n, so "
-        "their runs are more persistent and they reach the walls sooner.")
+        "so the speed stays in a narrow band, as the paper finds. CMC: the paper explains its "
+        "fall by desynchronised pathways (cells far apart on a big bead sense different "
+        "concentrations; Figure S3). In this model that effect is weak: across even an 11 um "
+        "bead L differs by ~1 uM at 0.1 mM/mm, and the within-bead correlation stays high "
+        "(Figure S3). What changes with size is the steering: a tumble of one of n cells "
+        "changes the force by ~1/n and a big bead turns slowly (omega ~ T / R^3), so big "
+        "beads run straighter, reach the trapping walls after fewer reorientations "
+        "(see the wall arrival row) and have less time to bias their walk. "
+        + ("The CMC falls with size, but stays well above 0 at 11 um."
+           if falls and c[-1] >= 0.05 else ""))
     return rows, notes

@@ -4,7 +4,8 @@ Setup: 3 um beads with n = 1, 2, 3, 5, 8, 12 bacteria, 0.1 mM/mm, one simulation
 (:mod:`.design`).
 
 Scale (MODEL.md section 1): the sum of n randomly oriented unit forces has an RMS length
-sqrt(n), so with p_run the running fraction the speed should grow like sqrt(n p_run), not n.
+sqrt(n), so with p_run the running fraction the speed should grow like sqrt(n p_run), not n;
+``speed_exponent`` is the least-squares slope k of ln v against ln n.
 """
 
 from __future__ import annotations
@@ -15,19 +16,24 @@ from . import common, design
 
 NAME = "fig7c"
 TITLE = "Microswimmer CMC and speed against the number of bacteria (3 um beads)"
-KEYS = ("bacteria", "cmc", "cmc_err", "speed_um_s", "speed_exponent")
+KEYS = ("bacteria", "cmc", "cmc_err", "speed_um_s", "travel_speed_um_s", "speed_exponent")
 
 COUNTS_FULL = (1, 2, 3, 5, 8, 12)
 COUNTS_QUICK = (1, 5)
+
+
+def _exponent(n, v) -> float:
+    return float(np.polyfit(np.log(n), np.log(v), 1)[0])
 
 
 def run(ctx: common.Context) -> dict:
     ns = ctx.pick(COUNTS_FULL, COUNTS_QUICK)
     ctx.sizes.update(bacteria_per_bead=list(ns), bead_diameter_um=2 * common.DEFAULT_RADIUS_UM,
                      gradient_mM_mm=common.DEFAULT_GRADIENT)
-    pts = design.sweep(ctx, [(common.DEFAULT_RADIUS_UM, n, common.DEFAULT_GRADIENT) for n in ns])
-    s = design.numbers(pts, "bacteria", ns)
-    s["speed_exponent"] = float(np.polyfit(np.log(ns), np.log(s["speed_um_s"]), 1)[0])
+    s, pts = design.study(ctx, "bacteria", ns,
+                          [(common.DEFAULT_RADIUS_UM, n, common.DEFAULT_GRADIENT) for n in ns])
+    s["speed_exponent"] = _exponent(ns, s["speed_um_s"])
+    s["travel_speed_exponent"] = _exponent(ns, s["travel_speed_um_s"])
     design.plot(ctx, s, pts, "bacteria", "bacteria per bead", "c")
     return s
 
@@ -37,16 +43,24 @@ def report(s: dict) -> list:
 
     c, v, k = s["cmc"], s["speed_um_s"], s["speed_exponent"]
     rows = [("CMC against n", ", ".join(f"{n}: {fmt(x, 2)}" for n, x in zip(s["bacteria"], c)),
-             "insensitive", "-", "agrees" if np.ptp(c) < 0.1 else "varies"),
+             "insensitive", "-", "agrees" if np.ptp(c) < 0.1 else
+             f"{'falls' if c[-1] < c[0] else 'rises'} mildly ({fmt(c[0], 2)} -> {fmt(c[-1], 2)})"),
             ("speed against n (um/s)", ", ".join(f"{n}: {fmt(x)}" for n, x in
                                                 zip(s["bacteria"], v)),
              "rises ~linearly", "-", "rises" if v[-1] > v[0] else "differs"),
             ("speed exponent, v ~ n^k", fmt(k, 2), "~1 (linear)", "-",
-             "agrees" if k > 0.75 else "differs: sub-linear")]
+             "agrees" if k > 0.75 else "differs: sub-linear"),
+            ("travel speed (0.2 s chords) and its exponent",
+             ", ".join(fmt(x) for x in s["travel_speed_um_s"])
+             + f"; k = {fmt(s['travel_speed_exponent'], 2)}", "-", "-", "-")]
     notes = (
         f"The speed grows like n^{k:.2f}: the sum of n randomly oriented forces has an RMS "
         "length sqrt(n) (and only the running cells push), so the model as specified gives "
         "v ~ sqrt(n), not the paper's near-linear rise. A linear rise would need the cells "
-        "to be aligned (e.g. patterned attachment), which the random design of the paper does "
-        "not have. The CMC depends little on n in the model too.")
+        "aligned (e.g. patterned attachment), which the random design of the paper does not "
+        "have. The travel speed grows even less, because the more cells, the faster the bead "
+        "spins and the more of its velocity goes round the helix instead of along its axis. "
+        "The CMC depends little on n; its mild decline with n has the same cause as the "
+        "decline with size in Figure 7b (many cells average out single tumbles, so the walk "
+        "is steered less).")
     return rows, notes

@@ -6,7 +6,8 @@ synchronization"; Figure S3 is only described in words).
 Setup (assumed, since the paper gives none): the Figure 7b designs (diameter d, one
 bacterium per 7 um^2) in the channel at 0.1 mM/mm, activity every 0.1 s for 2 min, dt 2 ms.
 Measure: analysis.kinase_synchrony (mean Pearson correlation of the activity traces of two
-cells on the same bead; between beads as the baseline), per diameter.
+cells on the same bead), over the frames before each bead was trapped
+(:func:`.fig6.free_synchrony`), per diameter; between free beads as the baseline.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ KEYS = ("diameter_um", "bacteria", "sync_within", "sync_between", "sync_within_m
 def run(ctx: common.Context) -> dict:
     ds = ctx.pick(DIAMETERS_FULL, DIAMETERS_QUICK)
     ns = [common.bacteria_for_diameter(d) for d in ds]
-    count, dur = ctx.pick(10, 4), ctx.pick(120.0, 20.0)
+    count, dur = ctx.pick(20, 4), ctx.pick(180.0, 20.0)
     ctx.sizes.update(diameters_um=list(ds), bacteria_per_bead=ns, beads_per_size=count,
                      duration_s=dur, dt_s=fig6.DT_S, record_interval_s=fig6.RECORD_S,
                      gradient_mM_mm=common.DEFAULT_GRADIENT)
@@ -32,7 +33,7 @@ def run(ctx: common.Context) -> dict:
     res = ctx.map(fig6._run, items, cost=ns)
     sy = [r[4] for r in res]
     within = [s["sync_within"] for s in sy]
-    per = [s["per_body"]["sync_within"].to_numpy() for s in sy]
+    per = [s["per_bead"] for s in sy]
 
     fig = common.figure(2, size=(4.4, 3.5))
     ax = fig.add_subplot(1, 2, 1)
@@ -40,20 +41,22 @@ def run(ctx: common.Context) -> dict:
     ax.plot(ds, [s["sync_between"] for s in sy], "s--", color="0.5", label="different beads")
     for d, p in zip(ds, per):
         ax.plot(np.full(len(p), d), p, ".", color="tab:blue", alpha=0.3, ms=3)
-    common.label(ax, "", "activity correlation between cells")
+    common.label(ax, "", "activity correlation between cells (while free)")
     ax.set_xlabel("bead diameter (um)")
     ax.set_ylabel("mean pairwise correlation")
     ax.legend(fontsize=7)
-    t, a, body = res[-1][0], res[-1][1], res[-1][2]
+    t, a, body, t_trap = res[-1][:4]
+    b = int(np.argmax(t_trap))  # the bead free longest
     ax = fig.add_subplot(1, 2, 2)
-    ax.plot(t, a[:, body == 0], lw=0.5)
+    ax.plot(t, a[:, body == b], lw=0.5)
     common.label(ax, "", f"activity on one {ds[-1]:g} um bead ({ns[-1]} cells)")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("kinase activity a")
     common.save(fig, ctx)
     return {"diameter_um": list(ds), "bacteria": ns, "sync_within": within,
             "sync_between": [s["sync_between"] for s in sy],
-            "sync_within_min": [float(np.nanmin(p)) for p in per]}
+            "sync_within_min": [common.finite_min(p) for p in per],
+            "beads_free_10s": [int(np.isfinite(p).sum()) for p in per]}
 
 
 def report(s: dict) -> list:

@@ -46,6 +46,24 @@ def trend(values, *, rising: bool, tol: float = 0.0) -> bool:
     return s * (v[-1] - v[0]) > 0 and all(s * (b - a) >= -tol for a, b in zip(v, v[1:]))
 
 
+def gradient_rows(s: dict, paper_sim: str, paper_exp: str | None) -> list:
+    """Rows of a CMC-vs-gradient study (Figures 2c, 7a): the profile, the largest CMC and
+    where the plateau starts, against the paper's optimum near 0.1 mM/mm."""
+    g, c, best, start = (s["gradient_mM_mm"], s["cmc"], s["best_gradient_mM_mm"],
+                         s["plateau_from_mM_mm"])
+    near = 0.03 <= start <= 0.3
+    exp_opt = "-" if paper_exp is None else "~0.1"
+    return [("CMC over the gradients (mM/mm: CMC)",
+             ", ".join(f"{gg:g}: {fmt(x, 2)}" for gg, x in zip(g, c)), paper_sim,
+             paper_exp or "-",
+             "same rise; plateau, no clear peak"),
+            ("gradient of the largest CMC (mM/mm)", f"{best:g}", "~0.1", exp_opt,
+             "within the plateau"),
+            ("smallest gradient within 2 errors of the largest CMC (mM/mm)", f"{start:g}",
+             "~0.1 (optimum)", "-",
+             "agrees: strong response from ~0.1 mM/mm" if near else "differs")]
+
+
 def _table(rows) -> str:
     head = ("| quantity | reproduction | paper: simulation | paper: experiment | verdict |\n"
             "|---|---|---|---|---|")
