@@ -18,7 +18,7 @@ import json
 import math
 import tomllib
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
@@ -31,6 +31,26 @@ class ScenarioError(ValueError):
 
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    # extension fields (docs/extensions.md): left out of to_dict() at their defaults, so that a
+    # scenario without extensions writes the same TOML and has the same identity() as before them
+    EXTENSIONS: ClassVar[tuple[str, ...]] = ()
+
+
+def _prune_extensions(model: BaseModel, data: Any) -> Any:
+    """Drop extension fields at their default values from ``data`` (model_dump of ``model``)."""
+    if not isinstance(model, _Model) or not isinstance(data, dict):
+        return data
+    for name in type(model).EXTENSIONS:
+        if name in data and getattr(model, name) == type(model).model_fields[name].default:
+            del data[name]
+    for name, value in data.items():
+        sub = getattr(model, name, None)
+        if isinstance(sub, BaseModel):
+            _prune_extensions(sub, value)
+        elif isinstance(sub, tuple) and isinstance(value, list):
+            for m, d in zip(sub, value):
+                _prune_extensions(m, d)
+    return data
 
 
 def _unit_vector(v: Vec3, what: str) -> Vec3:
@@ -111,6 +131,17 @@ class Pathway(_Model):
 
 
 InitialMotor = Literal["stationary", "run", "tumble"]
+Strain = Literal["wild_type", "smooth", "tumbly"]
+_STRAIN_DOC = ("'wild_type' (the pathway switches the motor), 'smooth' (non-tumbling mutant, e.g. cheY: motor locked "
+               "in run) or 'tumbly' (e.g. cheZ with saturating CheY-P: motor locked in tumble); the pathway still runs. "
+               "Extension, docs/extensions.md")
+
+
+def _check_strain(strain: str, initial_motor: str, where: str) -> None:
+    locked = {"smooth": "run", "tumbly": "tumble"}.get(strain)
+    if locked and initial_motor not in ("stationary", locked):
+        raise ValueError(f"{where}strain = '{strain}' locks the motor in {locked}; initial_motor = '{initial_motor}' contradicts it "
+                         f"(leave it out or set '{locked}')")
 
 
 class Propulsion(_Model):
@@ -130,6 +161,8 @@ PositionSpec = Union[Literal["random"], Vec3, list[Vec3]]
 class Microswimmers(_Model):
     """A group of identical-design microswimmers: a bead of radius R with n attached bacteria."""
 
+    EXTENSIONS = ("brownian", "drag_factor_translation", "drag_factor_rotation", "strain", "signalling")
+
     count: int = Field(ge=1, description="number of microswimmers in the group")
     radius: float = Field(1.1, gt=0, description="bead radius R, um (paper Fig. 3: 2.2 um diameter)")
     bacteria: Union[int, tuple[int, int]] = Field(
@@ -143,6 +176,18 @@ class Microswimmers(_Model):
     orientation: Literal["random", "identity"] = Field("random", description="initial body orientation")
     initial_motor: InitialMotor = Field("stationary", description="initial motor state: drawn from the stationary probabilities, or all run / all tumble")
     propulsion: Propulsion = Field(default_factory=Propulsion)
+    # ---- extensions (docs/extensions.md); the defaults are the paper's model ----
+    brownian: bool = Field(False, description="thermal translational and rotational diffusion of the bead, Stokes-Einstein "
+                           "D = kT mu_t, D_r = kT mu_r at fluid.temperature and viscosity (mu including the drag factors); um^2/s, rad^2/s")
+    drag_factor_translation: float = Field(1.0, gt=0, description="translational drag of bead + attached cells relative to the bare "
+                                           "bead's 6 pi eta R (dimensionless; the paper's 'empirical size factor'; 1 = paper)")
+    drag_factor_rotation: float = Field(1.0, gt=0, description="rotational drag relative to the bare bead's 8 pi eta R^3 (dimensionless; 1 = paper)")
+    strain: Strain = Field("wild_type", description="bacterial strain: " + _STRAIN_DOC)
+    signalling: Literal["individual", "shared"] = Field(
+        "individual", description="'individual': each cell's pathway senses at its attachment point (paper); 'shared': one pathway "
+        "state (m, a, CheY-P) per bead sensing at the bead centre, driving every cell's own motor")
+    magnetic_moment: Vec3 | None = Field(None, description="body-frame magnetic moment, pN um / mT (= 1e-15 A m^2); needs "
+                                         "[environment.magnetic_field]; torque m x B")
 
     @field_validator("bacteria")
     @classmethod
@@ -172,6 +217,7 @@ class Microswimmers(_Model):
             raise ValueError("'points' and 'axes' are only allowed with attachment = 'explicit'")
         if isinstance(self.position, list) and len(self.position) != self.count:
             raise ValueError(f"'position' lists {len(self.position)} positions for count = {self.count}")
+        _check_strain(self.strain, self.initial_motor, "")
         return self
 
 
@@ -185,6 +231,8 @@ class FreeBacteria(_Model):
     (Berg, "E. coli in Motion").
     """
 
+    EXTENSIONS = ("brownian", "brownian_radius", "strain")
+
     count: int = Field(ge=1, description="number of free bacteria")
     run_speed: float = Field(20.0, ge=0, description="swimming speed while running, um/s")
     tumble_speed: float = Field(0.0, ge=0, description="speed while tumbling, um/s")
@@ -193,6 +241,17 @@ class FreeBacteria(_Model):
     tumble_angle_sd_deg: float = Field(36.0, ge=0, description="s.d. of the turn angle, degrees")
     position: PositionSpec | None = Field(None, description="as for microswimmers")
     initial_motor: InitialMotor = Field("stationary", description="initial motor state")
+    # ---- extensions (docs/extensions.md); the defaults are the paper's model ----
+    brownian: bool = Field(False, description="thermal translational diffusion of the cell, D = kT / (6 pi eta a), "
+                           "a = brownian_radius, at fluid.temperature and viscosity; um^2/s")
+    brownian_radius: float = Field(1.0, gt=0, description="Stokes radius a of the cell body for its translational diffusion, um "
+                                   "(1 um gives D = 0.21 um^2/s at 20 C in water)")
+    strain: Strain = Field("wild_type", description="bacterial strain: " + _STRAIN_DOC)
+
+    @model_validator(mode="after")
+    def _strain(self) -> "FreeBacteria":
+        _check_strain(self.strain, self.initial_motor, "")
+        return self
 
 
 # --------------------------------------------------------------------------------------------
@@ -272,9 +331,32 @@ class Box(_Model):
         return self
 
 
+class MagneticField(_Model):
+    """Uniform magnetic field B(t) = static + amplitude (cos(2 pi f t) u + sin(2 pi f t) w), (u, w) a basis
+    of the plane perpendicular to ``axis`` (u = normalise(axis x a), a the lab axis least aligned with it)."""
+
+    static: Vec3 = Field((0.0, 0.0, 0.0), description="constant part of B, mT")
+    amplitude: float = Field(0.0, ge=0, description="magnitude of the rotating part of B, mT")
+    frequency: float = Field(0.0, description="rotation frequency of the rotating part, Hz (sign: sense about axis)")
+    axis: Union[Literal["x", "y", "z"], Vec3] = Field("z", description="axis the rotating part turns about")
+
+    @field_validator("axis")
+    @classmethod
+    def _axis(cls, v):
+        return AXES[v] if isinstance(v, str) else _unit_vector(v, "axis")
+
+    @model_validator(mode="after")
+    def _nonzero(self) -> "MagneticField":
+        if self.amplitude == 0 and not any(self.static):
+            raise ValueError("a magnetic_field needs a non-zero 'static' part or 'amplitude' (mT)")
+        return self
+
+
 class Environment(_Model):
     box: Box | None = Field(None, description="bounding box; none = unbounded fluid")
     ligand: LigandField = Field(default_factory=UniformField)
+    magnetic_field: MagneticField | None = Field(None, description="uniform magnetic field acting on microswimmers with a "
+                                                 "magnetic_moment (extension, docs/extensions.md)")
 
 
 # --------------------------------------------------------------------------------------------
@@ -303,10 +385,15 @@ class Scenario(_Model):
                     span = min(h - l for l, h in zip(box.low, box.high))
                     if 2 * g.radius >= span:
                         raise ValueError(f"{kind}[{i}].radius = {g.radius} um does not fit in the box (smallest side {span} um)")
+        magnets = [i for i, g in enumerate(self.microswimmers) if g.magnetic_moment is not None]
+        if magnets and self.environment.magnetic_field is None:
+            raise ValueError(f"microswimmers[{magnets[0]}].magnetic_moment needs an [environment.magnetic_field]")
+        if self.environment.magnetic_field is not None and not magnets:
+            raise ValueError("environment.magnetic_field acts on nothing: no microswimmer group has a magnetic_moment")
         return self
 
     def to_dict(self) -> dict[str, Any]:
-        return self.model_dump(mode="json", exclude_none=True)
+        return _prune_extensions(self, self.model_dump(mode="json", exclude_none=True))
 
     def to_toml(self) -> str:
         return dumps_toml(self.to_dict())

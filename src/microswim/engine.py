@@ -27,8 +27,10 @@ import numpy as np
 
 from . import pathway as pw
 from .bodies import axis_basis, explicit_attachment, random_attachment
+from .brownian import body_streams, thermal_energy
 from .config import FreeBacteria, Microswimmers, Scenario, Walls
 from .fields import encode_field, ligand
+from .magnetic import encode_magnetic
 from .mobility import rotational_mobility, translational_mobility
 from .rng import run_key, stream_start
 from .rotations import random_quaternions, rotate
@@ -57,17 +59,21 @@ def make_params(scenario: Scenario) -> Params:
     # shortest hold on a sticky wall (for an exponential one, a tenth of its mean): sizes the event buffers
     holds = [r if d == 0 else 0.1 * r for rules, res, dist in (walls_swim, walls_free) for c, r, d in zip(rules, res, dist) if c == STICKY]
     res_min = min(holds or [math.inf])
-    gpar = np.array([_free_group(g, sim.dt) for g in scenario.free_bacteria] or np.zeros((0, GPAR_SIZE))).reshape(-1, GPAR_SIZE)
-    return Params(sim.dt, run_key(sim.seed), pathway_array(scenario), encode_field(scenario), has_box, low, high, walls_swim, walls_free, gpar, res_min)
+    kT = thermal_energy(scenario.fluid.temperature)
+    gpar = np.array([_free_group(g, sim.dt, kT, scenario.fluid.viscosity) for g in scenario.free_bacteria] or np.zeros((0, GPAR_SIZE))).reshape(-1, GPAR_SIZE)
+    return Params(sim.dt, run_key(sim.seed), pathway_array(scenario), encode_field(scenario), has_box, low, high, walls_swim, walls_free, gpar, res_min,
+                  encode_magnetic(scenario.environment.magnetic_field))
 
 
-def _free_group(g: FreeBacteria, dt: float) -> list[float]:
+def _free_group(g: FreeBacteria, dt: float, kT: float, eta: float) -> list[float]:
     """Row of gpar. Rotational diffusion turns the heading each running step by the fixed angle
     theta = arccos(exp(-2 D_r dt)) about a uniformly random azimuth, so that the heading
-    correlation decays exactly as <e(t).e(0)> = exp(-2 D_r t) at the step times."""
+    correlation decays exactly as <e(t).e(0)> = exp(-2 D_r t) at the step times. Brownian
+    cells (extension) diffuse with D = kT / (6 pi eta a)."""
     theta = math.acos(math.exp(-2.0 * g.rotational_diffusion * dt))
+    D = kT * translational_mobility(eta, g.brownian_radius) if g.brownian else 0.0
     return [g.run_speed, g.tumble_speed, g.rotational_diffusion, math.radians(g.tumble_angle_mean_deg),
-            math.radians(g.tumble_angle_sd_deg), math.cos(theta), math.sin(theta)]
+            math.radians(g.tumble_angle_sd_deg), math.cos(theta), math.sin(theta), D]
 
 
 def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
@@ -79,9 +85,12 @@ def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
     return np.broadcast_to(arr, (n, 3)).copy() if arr.ndim == 1 else arr.copy()
 
 
-def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarray) -> tuple[np.ndarray, ...]:
+def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarray, locked: np.ndarray) -> tuple[np.ndarray, ...]:
     """Adapted methylation (a = a0 at the local L), motor states (stationary draw, or fixed),
-    activity a0 and the switching hazard left, Exp(1) (see pathway.spend_hazard)."""
+    activity a0 and the switching hazard left, Exp(1) (see pathway.spend_hazard).
+
+    Mutants (``locked``, extension): the motor of a smooth or tumbly cell is fixed by
+    ``initial_motor`` and its hazard is +inf, so that it never switches (inf - k dt = inf)."""
     N, alpha, m0, K_i, K_a, K_R, K_B, beta, _, g0, g1, K_D = params.ppar
     a0 = pw.adapted_activity(K_R, K_B)
     m = pw.adapted_methylation(L, N, alpha, m0, K_i, K_a, a0)
@@ -89,20 +98,34 @@ def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarr
     drawn = (rng.random(L.shape) < bias).astype(np.int8)
     motor = np.where(initial_motor < 0, drawn, initial_motor).astype(np.int8)
     hazard = -np.log1p(-rng.random(L.shape))  # -ln(1 - U), U in [0, 1): Exp(1)
+    hazard[locked] = np.inf
     return m, motor, np.full(L.shape, a0), hazard
 
 
 _MOTOR_CODE = {"stationary": -1, "run": 0, "tumble": 1}
+_STRAIN_MOTOR = {"smooth": 0, "tumbly": 1}
+
+
+def _motor_codes(g, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Initial motor codes and the locked mask of n cells of group g (mutant strains lock the motor)."""
+    code = _STRAIN_MOTOR.get(g.strain, _MOTOR_CODE[g.initial_motor])
+    return np.full(n, code), np.full(n, g.strain in _STRAIN_MOTOR)
 
 
 def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, np.ndarray]:
     eta = scenario.fluid.viscosity
-    pos, quat, radius, prop, counts, r, e, init_motor = [], [], [], [], [], [], [], []
+    kT = thermal_energy(scenario.fluid.temperature)
+    pos, quat, radius, prop, counts, r, e, init_motor, locked = [], [], [], [], [], [], [], [], []
+    mu_t, mu_r, brown, mag, shared = [], [], [], [], []
     for g in scenario.microswimmers:
         g: Microswimmers
         pos.append(_positions(rng, g.position, g.count, params.low, params.high, g.radius))
         quat.append(random_quaternions(rng, g.count) if g.orientation == "random" else np.tile([1.0, 0, 0, 0], (g.count, 1)))
         radius.append(np.full(g.count, g.radius))
+        mu_t.append(np.full(g.count, translational_mobility(eta, g.radius) / g.drag_factor_translation))
+        mu_r.append(np.full(g.count, rotational_mobility(eta, g.radius) / g.drag_factor_rotation))
+        brown.append(np.full(g.count, float(g.brownian)))
+        mag.append(np.tile(g.magnetic_moment or (0.0, 0.0, 0.0), (g.count, 1)))
         p = g.propulsion
         prop.append(np.tile([p.run_force, p.tumble_force, p.run_torque, p.tumble_torque, p.force_oscillation, p.torque_oscillation], (g.count, 1)))
         n = np.full(g.count, g.bacteria) if isinstance(g.bacteria, int) else rng.integers(g.bacteria[0], g.bacteria[1] + 1, g.count)
@@ -114,7 +137,10 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
                 ri, ei = random_attachment(rng, int(k), g.radius, math.radians(g.tilt_max_deg))
             r.append(ri)
             e.append(ei)
-        init_motor.append(np.full(int(n.sum()), _MOTOR_CODE[g.initial_motor]))
+        code, lock = _motor_codes(g, int(n.sum()))
+        init_motor.append(code)
+        locked.append(lock)
+        shared.append(np.full(int(n.sum()), g.signalling == "shared"))
     S = sum(g.count for g in scenario.microswimmers)
     cat = lambda xs, shape: np.concatenate(xs) if xs else np.zeros(shape)  # noqa: E731
     pos, quat, radius = cat(pos, (0, 3)), cat(quat, (0, 4)), cat(radius, (0,))
@@ -123,34 +149,43 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
     r, e = cat(r, (0, 3)), cat(e, (0, 3))
     u, w = axis_basis(e) if len(e) else (np.zeros((0, 3)), np.zeros((0, 3)))
     owner = np.repeat(np.arange(S), counts)
-    lab = pos[owner] + rotate(quat[owner], r) if len(r) else np.zeros((0, 3))
+    # shared signalling (extension): every cell of the bead senses at its centre, so that all its
+    # copies of the pathway start equal and stay equal (one m, a, CheY-P per bead)
+    sense = np.where(cat(shared, (0,)).astype(bool)[:, None], 0.0, r) if len(r) else r
+    lab = pos[owner] + rotate(quat[owner], sense) if len(r) else np.zeros((0, 3))
     L = ligand(params.fpar, lab[:, 0], lab[:, 1], lab[:, 2])
-    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,)).astype(np.int64))
+    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,)).astype(np.int64), cat(locked, (0,)).astype(bool))
+    mu_t, mu_r, brown = cat(mu_t, (0,)), cat(mu_r, (0,)), cat(brown, (0,))
     sw = Swimmers(
-        pos=pos, quat=quat, radius=radius, mu_t=translational_mobility(eta, radius), mu_r=rotational_mobility(eta, radius),
+        pos=pos, quat=quat, radius=radius, mu_t=mu_t, mu_r=mu_r,
         prop=cat(prop, (0, 6)), offsets=offsets, trap=np.zeros(S, np.int8), trap_face=np.zeros(S, np.int8), release=np.zeros(S),
         r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(len(m), np.uint64),
+        sense=np.ascontiguousarray(sense), mag=cat(mag, (0, 3)), diff_t=brown * kT * mu_t, diff_r=brown * kT * mu_r,
+        bstart=np.zeros(S, np.uint64),
     )
     return sw, counts
 
 
 def _init_free(rng, scenario: Scenario, params: Params) -> FreeCells:
-    pos, e, group, init_motor = [], [], [], []
+    pos, e, group, init_motor, locked = [], [], [], [], []
     for gi, g in enumerate(scenario.free_bacteria):
         g: FreeBacteria
         pos.append(_positions(rng, g.position, g.count, params.low, params.high, 0.0))
         d = rng.standard_normal((g.count, 3))
         e.append(d / np.linalg.norm(d, axis=1, keepdims=True))
         group.append(np.full(g.count, gi, np.int16))
-        init_motor.append(np.full(g.count, _MOTOR_CODE[g.initial_motor]))
+        code, lock = _motor_codes(g, g.count)
+        init_motor.append(code)
+        locked.append(lock)
     F = sum(g.count for g in scenario.free_bacteria)
     cat = lambda xs, shape, dt=float: np.concatenate(xs) if xs else np.zeros(shape, dt)  # noqa: E731
     pos = cat(pos, (0, 3))
     L = ligand(params.fpar, pos[:, 0], pos[:, 1], pos[:, 2])
-    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64))
+    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64), cat(locked, (0,), bool))
     return FreeCells(
         pos=pos, e=cat(e, (0, 3)), group=cat(group, (0,), np.int16), trap=np.zeros(F, np.int8), trap_face=np.zeros(F, np.int8),
         release=np.zeros(F), m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(F, np.uint64),
+        bstart=np.zeros(F, np.uint64),
     )
 
 
@@ -168,6 +203,9 @@ def init(scenario: Scenario) -> tuple[Params, State]:
     starts = stream_start(params.key, streams)
     sw.start[:] = starts[: len(sw.m)]
     fr.start[:] = starts[len(sw.m):]
+    S = len(sw.radius)
+    sw.bstart[:] = body_streams(params.key, 0, S)
+    fr.bstart[:] = body_streams(params.key, S, len(fr.m))
     return params, State(sw, fr, 0)
 
 

@@ -14,15 +14,17 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .brownian import kick_normals
 from .engine import EVENT_DTYPE
 from .fields import UNIFORM, ligand
+from .magnetic import field_at
 from .mobility import screw_motion
 from .pathway import ligand_energy, methylation_rate, motor_free_energy
 from .propulsion import TUMBLE, cross, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, SLOTS, normal_pair, uniform
-from .rotations import perpendicular_basis, quat_mul, quat_normalize, quat_rotate, turn
+from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
 from .state import (
-    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
+    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_BROWN, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
     P_KB, P_KD, P_KI, P_KR, P_M0, P_N, P_OMEGA0, T_RUN, T_TUMBLE, Params, State,
 )
 from .vecmath import sincos_2pi, vexp, vlog
@@ -92,8 +94,14 @@ BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectoris
 @njit(parallel=True, **_OPTS)
 def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist,
                      pos, quat, mu_t, mu_r, radius, bprop, offsets, blocks, trap, trap_face, release,
-                     r, e, u, w, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n):
+                     r, e, u, w, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
+                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart):
     """Advance S microswimmers by n_steps (see engine.py for the order of a step).
+
+    Extensions (docs/extensions.md), each behind a flag tested once per bead, off by default:
+    ``sense`` the body-frame sensing points (r, or 0 for shared signalling); ``magnetic``: the
+    torque (R m) x B(t) of the moments ``mag`` in the field ``bfield``; ``brownian``: thermal
+    kicks with the diffusion coefficients ``diff_t``, ``diff_r`` from the bead streams ``bstart``.
 
     Work is split into blocks of whole beads (``blocks``: bead boundaries, about BLOCK bacteria
     each), fixed by the population, not by the thread count. Within a block each step runs
@@ -138,7 +146,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 for s in range(s0, s1):
                     qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
                     for i in range(offsets[s], offsets[s + 1]):
-                        lx, ly, lz = quat_rotate(qw, qx, qy, qz, r[i, 0], r[i, 1], r[i, 2])
+                        lx, ly, lz = quat_rotate(qw, qx, qy, qz, sense[i, 0], sense[i, 1], sense[i, 2])
                         L = ligand(fpar, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz)
                         lig[i - b0] = (1.0 + L / K_i) / (1.0 + L / K_a)
                 for q in range(nb):
@@ -185,6 +193,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 ft[0, q], ft[1, q], ft[2, q] = dx, dy, dz
                 ft[3, q], ft[4, q], ft[5, q] = cx + tsig * qx, cy + tsig * qy, cz + tsig * qz
             # pass 3: the beads
+            Bx, By, Bz = field_at(bfield, t0)
             for s in range(s0, s1):
                 Fx = Fy = Fz = Tx = Ty = Tz = 0.0
                 for q in range(offsets[s] - b0, offsets[s + 1] - b0):
@@ -199,11 +208,21 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
                 vx, vy, vz = quat_rotate(qw, qx, qy, qz, Fx, Fy, Fz)
                 ox, oy, oz = quat_rotate(qw, qx, qy, qz, Tx, Ty, Tz)
+                if magnetic:
+                    mx, my, mz = quat_rotate(qw, qx, qy, qz, mag[s, 0], mag[s, 1], mag[s, 2])
+                    tx, ty, tz = cross(mx, my, mz, Bx, By, Bz)
+                    ox, oy, oz = ox + tx, oy + ty, oz + tz
                 vx, vy, vz = mu_t[s] * vx, mu_t[s] * vy, mu_t[s] * vz
                 ox, oy, oz = mu_r[s] * ox, mu_r[s] * oy, mu_r[s] * oz
                 ddx, ddy, ddz, dw, dxq, dyq, dzq = screw_motion(vx, vy, vz, ox, oy, oz, dt)
                 px, py, pz = pos[s, 0] + ddx, pos[s, 1] + ddy, pos[s, 2] + ddz
                 quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(*quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
+                if brownian:
+                    z0, z1, z2, z3, z4, z5 = kick_normals(bstart[s], c)
+                    kt, kr = math.sqrt(2.0 * diff_t[s] * dt), math.sqrt(2.0 * diff_r[s] * dt)
+                    px, py, pz = px + kt * z0, py + kt * z1, pz + kt * z2
+                    bw, bx, by, bz = quat_from_rotvec(kr * z3, kr * z4, kr * z5)
+                    quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(*quat_mul(bw, bx, by, bz, quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]))
                 R = radius[s]
                 if has_box and not (low[0] + R <= px <= high[0] - R and low[1] + R <= py <= high[1] - R and low[2] + R <= pz <= high[2] - R):
                     (px, py, pz), _ = _walls(s, (px, py, pz), (0.0, 0.0, 0.0), R, low, high, rules, res, dist, trap, trap_face, release,
@@ -213,12 +232,14 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
 
 @njit(parallel=True, **_OPTS)
 def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist, gpar,
-                 pos, hd, group, trap, trap_face, release, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n):
+                 pos, hd, group, trap, trap_face, release, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
+                 brownian, bstart):
     """Advance F free bacteria by n_steps (see engine.py for the order of a step).
 
     Blocks of BLOCK cells; per step a vectorised pass for the pathway, a scalar pass for the
     (rare) switches and tumble turns, a vectorised pass for rotational diffusion and the move,
-    and a scalar pass for the cells that reached a wall.
+    (with ``brownian``, an extension: a vectorised pass of thermal kicks from the body streams
+    ``bstart``) and a scalar pass for the cells that reached a wall.
     """
     N, alpha, m0, K_R, K_B, beta = ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA]
     omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
@@ -232,11 +253,14 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
         # views of the block: loops indexed from 0 over views vectorise, offset loops do not
         pp, hh_, gg, tr, tf, rl = pos[b0:b1], hd[b0:b1], group[b0:b1], trap[b0:b1], trap_face[b0:b1], release[b0:b1]
         mm, aa, hz_, mo, st = m[b0:b1], a[b0:b1], hazard[b0:b1], motor[b0:b1], start[b0:b1]
+        bst = bstart[b0:b1]
         lig = np.full(nb, lig0)
         # each cell's swimming constants as rows (constant during the call; no gathers in the loops)
         cp = np.empty((5, nb))
+        kick = np.empty(nb)  # Brownian step s.d. sqrt(2 D dt), um
         for q in range(nb):
             g = gg[q]
+            kick[q] = math.sqrt(2.0 * gpar[g, G_BROWN] * dt)
             cp[0, q] = gpar[g, G_V_RUN]
             cp[1, q] = gpar[g, G_V_TUMBLE]
             cp[2, q] = 1.0 if gpar[g, G_DR] > 0.0 else 0.0
@@ -304,6 +328,21 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                 pp[q, 0] += speed * hx * np.float64(not (stuck and ax == 0))
                 pp[q, 1] += speed * hy * np.float64(not (stuck and ax == 1))
                 pp[q, 2] += speed * hz * np.float64(not (stuck and ax == 2))
+            # pass 2'': Brownian kicks (extension; vectorised), held cells stay, stuck ones slide
+            if brownian:
+                for q in range(nb):
+                    sq = bst[q]
+                    rad = math.sqrt(-2.0 * vlog(uniform(sq, c)))
+                    sn, cs = sincos_2pi(uniform(sq, c + np.uint64(1)))
+                    rad2 = math.sqrt(-2.0 * vlog(uniform(sq, c + np.uint64(2))))
+                    _, cs2 = sincos_2pi(uniform(sq, c + np.uint64(3)))
+                    tq = tr[q]
+                    kq = kick[q] * np.float64(tq != HELD)
+                    ax = tf[q] // 2
+                    stuck = tq == STUCK
+                    pp[q, 0] += kq * rad * cs * np.float64(not (stuck and ax == 0))
+                    pp[q, 1] += kq * rad * sn * np.float64(not (stuck and ax == 1))
+                    pp[q, 2] += kq * rad2 * cs2 * np.float64(not (stuck and ax == 2))
             # pass 3: walls, for the cells outside the box's interior
             if not has_box:
                 continue
@@ -384,14 +423,16 @@ def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
         kernel = advance_swimmers if len(blocks) > 2 else advance_swimmers_serial
         kernel(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
                *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, bprop, sw.offsets, blocks, sw.trap,
-               sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev)
+               sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
+               sw.sense, *_scratch(state, "swimmer_flags", lambda: (bool(sw.mag.any()), sw.mag, params.bfield, bool(sw.diff_t.any() or sw.diff_r.any()))),
+               sw.diff_t, sw.diff_r, sw.bstart)
         out.append(_collect(*ev, 0))
     if len(fr.m):
         ev = _event_buffer(state, "free_events", len(fr.m), K)
         kernel = advance_free if len(fr.m) > BLOCK else advance_free_serial
         kernel(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
                *params.walls_free, params.gpar, fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m,
-               fr.motor, fr.a, fr.hazard, fr.start, *ev)
+               fr.motor, fr.a, fr.hazard, fr.start, *ev, bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart)
         out.append(_collect(*ev, len(sw.radius)))
     if len(out) == 1:
         return out[0]

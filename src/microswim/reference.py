@@ -9,15 +9,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from .brownian import kick_normals
 from .engine import EVENT_DTYPE
 from .fields import ligand
+from .magnetic import field_at
 from .mobility import screw_motion
 from .pathway import activity, leaving_rate, methylation_rate, spend_hazard
 from .propulsion import RUN, TUMBLE, cross, nominal, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, counter, normal_pair, uniform
-from .rotations import perpendicular_basis, quat_mul, quat_normalize, quat_rotate, turn
+from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
 from .state import (
-    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
+    F_RUN, F_TUMBLE, G_ANGLE_MEAN, G_ANGLE_SD, G_BROWN, G_DIFF_COS, G_DIFF_SIN, G_DR, G_V_RUN, G_V_TUMBLE, OSC_F, OSC_T, P_ALPHA, P_BETA, P_G0, P_G1, P_KA,
     P_KB, P_KD, P_KI, P_KR, P_M0, P_N, P_OMEGA0, T_RUN, T_TUMBLE, FreeCells, Params, Swimmers, State,
 )
 from .walls import EVENT_RELEASE, HELD, NONE, STUCK, apply_walls
@@ -25,6 +27,11 @@ from .walls import EVENT_RELEASE, HELD, NONE, STUCK, apply_walls
 
 def _draw(start, step, slot):
     return uniform(start, np.full(1, counter(step, slot)))  # an array: wrapping uint64 arithmetic, no scalar overflow warning
+
+
+def _kicks(bstart, step):
+    """The six normals of each body's Brownian kick (brownian.kick_normals), as an (n, 6) array."""
+    return np.stack(kick_normals(bstart, np.full(1, counter(step, 0))), 1)
 
 
 def _pathway(m, motor, a, hazard, start, L, ppar, dt, step):
@@ -52,7 +59,7 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     owner = sw.owner
     S = len(sw.radius)
     q = sw.quat[owner]
-    lab = np.stack(quat_rotate(q[:, 0], q[:, 1], q[:, 2], q[:, 3], sw.r[:, 0], sw.r[:, 1], sw.r[:, 2]), 1) + sw.pos[owner]
+    lab = np.stack(quat_rotate(q[:, 0], q[:, 1], q[:, 2], q[:, 3], sw.sense[:, 0], sw.sense[:, 1], sw.sense[:, 2]), 1) + sw.pos[owner]
     L = ligand(p.fpar, lab[:, 0], lab[:, 1], lab[:, 2])
     _pathway(sw.m, sw.motor, sw.a, sw.hazard, sw.start, L, p.ppar, dt, step)
     prop = sw.prop[owner]
@@ -72,11 +79,20 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     mobile = sw.trap == NONE
     Q = sw.quat
     v = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], F[:, 0], F[:, 1], F[:, 2]), 1) * sw.mu_t[:, None]
-    om = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], T[:, 0], T[:, 1], T[:, 2]), 1) * sw.mu_r[:, None]
+    om = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], T[:, 0], T[:, 1], T[:, 2]), 1)
+    if sw.mag.any():  # magnetic torque (R m) x B(t) (extension)
+        mlab = quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], sw.mag[:, 0], sw.mag[:, 1], sw.mag[:, 2])
+        om = om + np.stack(cross(*mlab, *field_at(p.bfield, t0)), 1)
+    om = om * sw.mu_r[:, None]
     motion = screw_motion(v[:, 0], v[:, 1], v[:, 2], om[:, 0], om[:, 1], om[:, 2], dt)
     d = np.stack(motion[:3], 1)
     dq = motion[3:]
     qn = np.stack(quat_normalize(*quat_mul(*dq, Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3])), 1)
+    if sw.diff_t.any() or sw.diff_r.any():  # Brownian kicks after the screw motion (extension)
+        z = _kicks(sw.bstart, step)
+        d = d + np.sqrt(2.0 * sw.diff_t * dt)[:, None] * z[:, :3]
+        rv = np.sqrt(2.0 * sw.diff_r * dt)[:, None] * z[:, 3:]
+        qn = np.stack(quat_normalize(*quat_mul(*quat_from_rotvec(rv[:, 0], rv[:, 1], rv[:, 2]), *qn.T)), 1)
     sw.pos[mobile] += d[mobile]
     sw.quat[mobile] = qn[mobile]
     if p.has_box:
@@ -125,6 +141,11 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
     d[stuck, fr.trap_face[stuck] // 2] = 0.0
     d[fr.trap == HELD] = 0.0
     fr.pos += d
+    if (p.gpar[:, G_BROWN] > 0).any():  # Brownian kicks (extension), masked like the swimming step
+        kick = np.sqrt(2.0 * g[:, G_BROWN] * dt)[:, None] * _kicks(fr.bstart, step)[:, :3]
+        kick[stuck, fr.trap_face[stuck] // 2] = 0.0
+        kick[fr.trap == HELD] = 0.0
+        fr.pos += kick
     if p.has_box:
         u_res = _draw(fr.start, step, SLOT_EXTRA + 1)
         moved = apply_walls(fr.pos, fr.e, np.zeros(len(fr.m)), fr.trap, fr.trap_face, fr.release, (step + 1) * dt, p.low, p.high, *p.walls_free, u_res)

@@ -22,9 +22,10 @@ PPAR_SIZE = 12
 # indices into the per-bead propulsion array ``prop`` (S, 6)
 F_RUN, F_TUMBLE, T_RUN, T_TUMBLE, OSC_F, OSC_T = range(6)
 # indices into the per-group free-swimming array ``gpar`` (G, 7): speeds, D_r, turn angle
-# mean and s.d., and cos/sin of the per-step rotational-diffusion angle (see engine.py)
-G_V_RUN, G_V_TUMBLE, G_DR, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN = range(7)
-GPAR_SIZE = 7
+# mean and s.d., cos/sin of the per-step rotational-diffusion angle (see engine.py), and the
+# translational diffusion coefficient (um^2/s; 0 unless the group is Brownian, an extension)
+G_V_RUN, G_V_TUMBLE, G_DR, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_BROWN = range(8)
+GPAR_SIZE = 8
 
 
 @dataclass
@@ -50,6 +51,12 @@ class Swimmers:
     a: np.ndarray  # (B,) kinase activity of the last step
     hazard: np.ndarray  # (B,) integrated switching hazard left before the next switch
     start: np.ndarray  # (B,) uint64 start state of each bacterium's random stream
+    # extensions (docs/extensions.md); constant during a run, derived from the scenario by init
+    sense: np.ndarray  # (B, 3) body-frame point where each cell senses the ligand: r, or 0 (shared signalling)
+    mag: np.ndarray  # (S, 3) body-frame magnetic moment, pN um / mT (0 without)
+    diff_t: np.ndarray  # (S,) translational diffusion coefficient, um^2/s (0 unless Brownian)
+    diff_r: np.ndarray  # (S,) rotational diffusion coefficient, rad^2/s (0 unless Brownian)
+    bstart: np.ndarray  # (S,) uint64 start state of each bead's own random stream (Brownian kicks)
 
     @property
     def owner(self) -> np.ndarray:
@@ -72,6 +79,7 @@ class FreeCells:
     a: np.ndarray  # (F,)
     hazard: np.ndarray  # (F,)
     start: np.ndarray  # (F,) uint64
+    bstart: np.ndarray  # (F,) uint64 start state of each cell's body stream (Brownian kicks; extension)
 
 
 DYNAMIC = {
@@ -95,6 +103,7 @@ class Params:
     walls_free: tuple[np.ndarray, np.ndarray, np.ndarray]
     gpar: np.ndarray  # (G, GPAR_SIZE) free-swimming parameters per group
     shortest_hold: float  # s, shortest sticky-wall hold (inf without sticky walls)
+    bfield: np.ndarray  # (BFIELD_SIZE,) magnetic field B(t), see magnetic.py (zeros without; extension)
 
     def event_slots(self, n_steps: int) -> int:
         """Events one body can log in n_steps: a trap and a release per hold, plus a trap.
