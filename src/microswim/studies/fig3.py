@@ -47,6 +47,16 @@ def stokes_speed_um_s(force_pN=0.3, radius_um=RADIUS_UM, viscosity=1e-3) -> floa
     return force_pN / (6 * math.pi * viscosity * radius_um)
 
 
+def adapted_run_time_s() -> float:
+    """Mean run of an adapted cell, 1 / k_minus at Yp = beta a0 (README: 1.77 s), s."""
+    from ..config import Pathway
+    from ..pathway import adapted_activity, switching_rates
+
+    p = Pathway()
+    a0 = adapted_activity(p.K_R, p.K_B)
+    return float(1.0 / switching_rates(p.beta * a0, p.omega0, p.g0, p.g1, p.K_D)[1])
+
+
 def _tracks(d):
     from ..analysis import tracks_from_dataset
 
@@ -104,6 +114,7 @@ def run(ctx: common.Context) -> dict:
             "diffusive_min_lag_s", "n_tracks")
     out = {k: res[k] for k in keep}
     out.update(track_duration_s=dur, stokes_speed_one_cell_um_s=stokes_speed_um_s(),
+               adapted_run_time_s=adapted_run_time_s(),
                paper_prw_D_from_v_tau_um2_s=9.9**2 * 1.26 / 3)
     return out
 
@@ -133,6 +144,7 @@ def report(s: dict) -> list:
         f"9.9 um/s and 1.26 s predict 41 um^2/s, eight times its 5.0 um^2/s, so at least one "
         f"of them cannot come from a walk like this one; we do not tune anything to match it. "
         f"Part of the difference is the speed (D grows like v^2), part the persistence "
-        f"(tau_R = {fmt(tau, 2)} s here: adapted cells run {1 / 0.566:.2f} s on average "
+        f"(tau_R = {fmt(tau, 2)} s here: adapted cells run {fmt(s['adapted_run_time_s'], 2)} s "
+        f"on average "
         f"and a bead's tumble only turns its helix axis partly, see Figure 4).")
     return rows, notes

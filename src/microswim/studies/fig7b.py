@@ -56,10 +56,12 @@ def report(s: dict) -> list:
         "fall by desynchronised pathways (cells far apart on a big bead sense different "
         "concentrations; Figure S3). In this model that effect is weak: across even an 11 um "
         "bead L differs by ~1 uM at 0.1 mM/mm, and the within-bead correlation stays high "
-        "(Figure S3). What changes with size is the steering: a tumble of one of n cells "
-        "changes the force by ~1/n and a big bead turns slowly (omega ~ T / R^3), so big "
-        "beads run straighter, reach the trapping walls after fewer reorientations "
-        "(see the wall arrival row) and have less time to bias their walk. "
-        + ("The CMC falls with size, but stays well above 0 at 11 um."
-           if falls and c[-1] >= 0.05 else ""))
+        "(Figure S3). "
+        + ("The CMC falls with size, but stays well above 0 at the largest bead. "
+           if falls and c[-1] >= 0.05 else "")
+        + "We have not isolated the cause of the fall. Faster arrival at the trapping walls is "
+        "ruled out by the wall-arrival row (big beads arrive no sooner). A candidate, untested: "
+        "with n cells one motor switch changes the net force and torque by only ~1/sqrt(n), so "
+        "a big bead changes heading through many small steps rather than discrete tumbles, "
+        "and the pathway's control of the switching rate steers such a walk less.")
     return rows, notes

@@ -60,7 +60,6 @@ def report(s: dict) -> list:
         "aligned (e.g. patterned attachment), which the random design of the paper does not "
         "have. The travel speed grows even less, because the more cells, the faster the bead "
         "spins and the more of its velocity goes round the helix instead of along its axis. "
-        "The CMC depends little on n; its mild decline with n has the same cause as the "
-        "decline with size in Figure 7b (many cells average out single tumbles, so the walk "
-        "is steered less).")
+        f"The CMC depends little on n (range {fmt(min(c), 2)}-{fmt(max(c), 2)}), as the "
+        "paper says; the single-cell bead is the most chemotactic of the set.")
     return rows, notes

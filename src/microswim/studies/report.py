@@ -61,7 +61,16 @@ def gradient_rows(s: dict, paper_sim: str, paper_exp: str | None) -> list:
              "within the plateau"),
             ("smallest gradient within 2 errors of the largest CMC (mM/mm)", f"{start:g}",
              "~0.1 (optimum)", "-",
-             "agrees: strong response from ~0.1 mM/mm" if near else "differs")]
+             "agrees: strong response from ~0.1 mM/mm" if near else
+             f"differs: broad maximum from {start:g} mM/mm"),
+            ("CMC at 0.1 mM/mm / largest CMC",
+             f"{100 * c[k01] / max(c):.0f}%" if (k01 := _index(g, 0.1)) is not None else "n/a",
+             "100% (optimum)", "-", "-")]
+
+
+def _index(values, v):
+    """Index of ``v`` in ``values`` (within 1e-9), or None."""
+    return next((k for k, x in enumerate(values) if abs(x - v) < 1e-9), None)
 
 
 def _table(rows) -> str:
@@ -83,11 +92,14 @@ def write_report(out: Path, figures, module, *, command: str = "") -> Path:
              if (out / f / "summary.json").exists()]
     total = sum(s.get("wall_time_s", 0.0) for _, s in found)
     quick = any(s.get("quick") for _, s in found)
+    run = json.loads((out / "run.json").read_text()) if (out / "run.json").exists() else {}
+    whole = (f"The last `{run['command']}` took {run['wall_time_s'] / 60:.1f} min end to end "
+             f"on {run['machine']} ({run['workers']} worker processes; the machine was shared "
+             "with other jobs, so times are noisy). " if run.get("command") else "")
     parts += [
         f"Made by `{command or 'microswim reproduce'}`"
         + (" (**--quick**: shrunken sizes, numbers are noisy)" if quick else "") + ". "
-        f"Sum of the figures' wall times: {total / 60:.1f} min "
-        f"({', '.join(str(s.get('workers')) for _, s in found[:1])} worker processes). "
+        + whole + f"Sum of the figures' wall times: {total / 60:.1f} min. "
         "Each figure's folder holds `figure.png` and `summary.json` (every number with its "
         "unit in its name, the seed, the sizes simulated and the wall time). The paper's "
         "values are from `REFERENCE.md`; CMC is on the paper's scale, -0.5..0.5. A number "

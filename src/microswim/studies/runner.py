@@ -62,7 +62,8 @@ def run_figure(name: str, out: Path, *, quick: bool, seed: int, workers: int, ex
 
 def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None,
               command="") -> dict:
-    """Run ``figures`` (names of :data:`FIGURES`, or "all") into ``out``; write REPORT.md.
+    """Run ``figures`` (names of :data:`FIGURES`, or "all") into ``out``; write
+    ``out/run.json`` (command, measured wall time of the whole call, s) and REPORT.md.
 
     Returns {figure: summary}.
     """
@@ -73,6 +74,7 @@ def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None,
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     done = {}
+    timer = common.Timer()
     pool = common.make_pool(workers)
     try:
         for n in names:
@@ -82,5 +84,9 @@ def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None,
     finally:
         if pool is not None:
             pool.shutdown()
+    run = {"command": command, "figures": names, "workers": workers, "quick": quick,
+           "wall_time_s": timer(), "machine": f"{platform.machine()}, "
+           f"{common.default_workers()} cores"}
+    (out / "run.json").write_text(json.dumps(_jsonable(run), indent=2))
     report.write_report(out, FIGURES, module, command=command)
     return done
