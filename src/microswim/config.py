@@ -153,6 +153,12 @@ class Propulsion(_Model):
     tumble_torque: float = Field(0.4, ge=0, description="motor reaction torque while tumbling, pN um (along -e)")
     force_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular force wobble relative to |f| (paper: about 10%)")
     torque_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular torque wobble relative to |tau|")
+    # ---- extension (docs/extensions.md); the default is the paper's white noise ----
+    EXTENSIONS = ("oscillation_correlation_time",)
+    oscillation_correlation_time: float | None = Field(
+        None, gt=0, description="correlation time tau_c of the force and torque wobbles, s: their Gaussian components follow an "
+        "Ornstein-Uhlenbeck process (stationary s.d. as above, autocorrelation exp(-|t|/tau_c)); none = the paper's white noise, "
+        "redrawn every step")
 
 
 PositionSpec = Union[Literal["random"], Vec3, list[Vec3]]

@@ -32,7 +32,7 @@ from .config import FreeBacteria, Microswimmers, Scenario, Walls
 from .fields import encode_field, ligand
 from .magnetic import encode_magnetic
 from .mobility import rotational_mobility, translational_mobility
-from .rng import run_key, stream_start
+from .rng import normal_pair, run_key, stream_start, uniform
 from .rotations import random_quaternions, rotate
 from .state import GPAR_SIZE, PPAR_SIZE, FreeCells, Params, State, Swimmers
 from .walls import STICKY, encode_box, encode_walls
@@ -116,7 +116,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
     eta = scenario.fluid.viscosity
     kT = thermal_energy(scenario.fluid.temperature)
     pos, quat, radius, prop, counts, r, e, init_motor, locked = [], [], [], [], [], [], [], [], []
-    mu_t, mu_r, brown, mag, shared = [], [], [], [], []
+    mu_t, mu_r, brown, mag, shared, rho = [], [], [], [], [], []
     for g in scenario.microswimmers:
         g: Microswimmers
         pos.append(_positions(rng, g.position, g.count, params.low, params.high, g.radius))
@@ -141,6 +141,8 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         init_motor.append(code)
         locked.append(lock)
         shared.append(np.full(int(n.sum()), g.signalling == "shared"))
+        tau_c = g.propulsion.oscillation_correlation_time
+        rho.append(np.full(int(n.sum()), 0.0 if tau_c is None else math.exp(-scenario.simulation.dt / tau_c)))
     S = sum(g.count for g in scenario.microswimmers)
     cat = lambda xs, shape: np.concatenate(xs) if xs else np.zeros(shape)  # noqa: E731
     pos, quat, radius = cat(pos, (0, 3)), cat(quat, (0, 4)), cat(radius, (0,))
@@ -161,7 +163,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         prop=cat(prop, (0, 6)), offsets=offsets, trap=np.zeros(S, np.int8), trap_face=np.zeros(S, np.int8), release=np.zeros(S),
         r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(len(m), np.uint64),
         sense=np.ascontiguousarray(sense), mag=cat(mag, (0, 3)), diff_t=brown * kT * mu_t, diff_r=brown * kT * mu_r,
-        bstart=np.zeros(S, np.uint64),
+        bstart=np.zeros(S, np.uint64), osc_rho=(rho := cat(rho, (0,))), osc_sig=np.sqrt(1.0 - rho * rho), osc=np.zeros((len(m), 4)),
     )
     return sw, counts
 
@@ -189,6 +191,23 @@ def _init_free(rng, scenario: Scenario, params: Params) -> FreeCells:
     )
 
 
+# draw indices of the set-up draws of the OU oscillation: far beyond any step's (step * SLOTS + slot)
+_OSC_INIT_COUNTER = np.uint64(0xFFFF_FFFF_FFFF_FF00)
+
+
+def initial_oscillation(start: np.ndarray, rho: np.ndarray) -> np.ndarray:
+    """(B, 4) start of the Ornstein-Uhlenbeck wobble components (extension): standard normals, the
+    process's stationary law, from each bacterium's own stream at reserved draw indices; zeros
+    for the white-noise cells (rho = 0), whose state is never read."""
+    z = np.zeros((len(start), 4))
+    on = rho > 0
+    if on.any():
+        u = [uniform(start[on], np.full(1, _OSC_INIT_COUNTER + np.uint64(k))) for k in range(4)]
+        z[on, 0], z[on, 1] = normal_pair(u[0], u[1])
+        z[on, 2], z[on, 3] = normal_pair(u[2], u[3])
+    return z
+
+
 def init(scenario: Scenario) -> tuple[Params, State]:
     """Build the run's constants and its state at t = 0 from a validated scenario.
 
@@ -205,6 +224,7 @@ def init(scenario: Scenario) -> tuple[Params, State]:
     fr.start[:] = starts[len(sw.m):]
     S = len(sw.radius)
     sw.bstart[:] = body_streams(params.key, 0, S)
+    sw.osc[:] = initial_oscillation(sw.start, sw.osc_rho)
     fr.bstart[:] = body_streams(params.key, S, len(fr.m))
     return params, State(sw, fr, 0)
 

@@ -95,13 +95,14 @@ BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectoris
 def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist,
                      pos, quat, mu_t, mu_r, radius, bprop, offsets, blocks, trap, trap_face, release,
                      r, e, u, w, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
-                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart):
+                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart, ou, osc_rho, osc_sig, osc):
     """Advance S microswimmers by n_steps (see engine.py for the order of a step).
 
     Extensions (docs/extensions.md), each behind a flag tested once per bead, off by default:
     ``sense`` the body-frame sensing points (r, or 0 for shared signalling); ``magnetic``: the
     torque (R m) x B(t) of the moments ``mag`` in the field ``bfield``; ``brownian``: thermal
-    kicks with the diffusion coefficients ``diff_t``, ``diff_r`` from the bead streams ``bstart``.
+    kicks with the diffusion coefficients ``diff_t``, ``diff_r`` from the bead streams ``bstart``;
+    ``ou``: the wobble normals become Ornstein-Uhlenbeck, z <- rho z + sig xi, with the state ``osc``.
 
     Work is split into blocks of whole beads (``blocks``: bead boundaries, about BLOCK bacteria
     each), fixed by the population, not by the thread count. Within a block each step runs
@@ -133,6 +134,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 geo[12 + d, q] = bprop[b0 + q, d]
         ft = np.empty((6, nb))
         z = np.empty((4, nb))
+        osz, rho_b, sig_b = osc[b0:b1], osc_rho[b0:b1], osc_sig[b0:b1]
         for k in range(n_steps):
             step = step0 + k
             t0 = step * dt
@@ -174,6 +176,14 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 sn, cs = sincos_2pi(uniform(sq, c + np.uint64(SLOT_TORQUE + 1)))
                 z[2, q] = rad * cs
                 z[3, q] = rad * sn
+            # pass 2'' (extension): Ornstein-Uhlenbeck wobbles, z = rho z_last + sqrt(1 - rho^2) xi
+            if ou:
+                for q in range(nb):
+                    rq, sq_ = rho_b[q], sig_b[q]
+                    for c4 in range(4):
+                        zq = rq * osz[q, c4] + sq_ * z[c4, q]
+                        z[c4, q] = zq
+                        osz[q, c4] = zq
             # pass 2': the oscillated force and torque of every cell, body frame
             for q in range(nb):
                 tb = np.float64(mo[q])  # 0 run, 1 tumble: blends, not branches
@@ -425,7 +435,7 @@ def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
                *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, bprop, sw.offsets, blocks, sw.trap,
                sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
                sw.sense, *_scratch(state, "swimmer_flags", lambda: (bool(sw.mag.any()), sw.mag, params.bfield, bool(sw.diff_t.any() or sw.diff_r.any()))),
-               sw.diff_t, sw.diff_r, sw.bstart)
+               sw.diff_t, sw.diff_r, sw.bstart, _scratch(state, "ou", lambda: bool(sw.osc_rho.any())), sw.osc_rho, sw.osc_sig, sw.osc)
         out.append(_collect(*ev, 0))
     if len(fr.m):
         ev = _event_buffer(state, "free_events", len(fr.m), K)

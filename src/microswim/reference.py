@@ -66,8 +66,15 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     fmag, tsig = nominal(sw.motor, prop[:, F_RUN], prop[:, F_TUMBLE], prop[:, T_RUN], prop[:, T_TUMBLE])
     e, u, w = sw.e, sw.u, sw.w
 
+    ou = sw.osc_rho.any()
+
     def directions(slot, rel):
         z1, z2 = normal_pair(_draw(sw.start, step, slot), _draw(sw.start, step, slot + 1))
+        if ou:  # Ornstein-Uhlenbeck wobbles (extension): z = rho z_last + sqrt(1 - rho^2) xi
+            k = slot - SLOT_FORCE  # 0 force, 2 torque
+            z1 = sw.osc_rho * sw.osc[:, k] + sw.osc_sig * z1
+            z2 = sw.osc_rho * sw.osc[:, k + 1] + sw.osc_sig * z2
+            sw.osc[:, k], sw.osc[:, k + 1] = z1, z2
         d = wobble(e[:, 0], e[:, 1], e[:, 2], u[:, 0], u[:, 1], u[:, 2], w[:, 0], w[:, 1], w[:, 2], z1, z2, rel)
         return np.where((rel > 0)[:, None], np.stack(d, 1), e)
 

@@ -57,6 +57,9 @@ class Swimmers:
     diff_t: np.ndarray  # (S,) translational diffusion coefficient, um^2/s (0 unless Brownian)
     diff_r: np.ndarray  # (S,) rotational diffusion coefficient, rad^2/s (0 unless Brownian)
     bstart: np.ndarray  # (S,) uint64 start state of each bead's own random stream (Brownian kicks)
+    osc_rho: np.ndarray  # (B,) OU oscillation: exp(-dt / tau_c) per step (0: white noise, the paper's)
+    osc_sig: np.ndarray  # (B,) OU oscillation: sqrt(1 - rho^2) (1: white noise)
+    osc: np.ndarray  # (B, 4) OU oscillation state: the Gaussian wobble components (force z1, z2; torque z1, z2) of the last step
 
     @property
     def owner(self) -> np.ndarray:
@@ -83,7 +86,7 @@ class FreeCells:
 
 
 DYNAMIC = {
-    "Swimmers": ("pos", "quat", "trap", "trap_face", "release", "m", "motor", "a", "hazard"),
+    "Swimmers": ("pos", "quat", "trap", "trap_face", "release", "m", "motor", "a", "hazard", "osc"),
     "FreeCells": ("pos", "e", "trap", "trap_face", "release", "m", "motor", "a", "hazard"),
 }
 
