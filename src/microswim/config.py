@@ -283,7 +283,139 @@ class LinearField(_Model):
         return AXES[v] if isinstance(v, str) else _unit_vector(v, "direction")
 
 
-LigandField = Annotated[Union[UniformField, LinearField], Field(discriminator="kind")]
+# ---- more fields (extension, docs/extensions.md) ----
+class ExponentialField(_Model):
+    """L(x) = low * exp(d . (x - origin) / length), d the unit direction (length < 0: decaying along d)."""
+
+    kind: Literal["exponential_profile"]
+    low: float = Field(gt=0, description="ligand concentration at the origin point, mM")
+    length: float = Field(description="e-folding length along the direction, um (non-zero; negative: L falls along d)")
+    direction: Union[Literal["x", "y", "z"], Vec3] = Field("x", description="axis name or 3-vector")
+    origin: Vec3 | None = Field(None, description="point where L = low, um; default the box's low corner (or 0)")
+
+    @field_validator("direction")
+    @classmethod
+    def _dir(cls, v):
+        return AXES[v] if isinstance(v, str) else _unit_vector(v, "direction")
+
+    @field_validator("length")
+    @classmethod
+    def _length(cls, v):
+        if v == 0 or not math.isfinite(v):
+            raise ValueError("must be a finite, non-zero length (um)")
+        return v
+
+
+class GaussianField(_Model):
+    """L(x) = background + peak * exp(-|x - center|^2 / (2 sigma^2))."""
+
+    kind: Literal["gaussian"]
+    background: float = Field(0.0, ge=0, description="concentration far from the centre, mM")
+    peak: float = Field(gt=0, description="height of the Gaussian above the background, mM")
+    center: Vec3 = Field(description="centre of the peak, um")
+    sigma: float = Field(gt=0, description="standard deviation (width) of the peak, um")
+
+
+class StepField(_Model):
+    """Uniform in space, a step in time: L = before for t < time, after for t >= time (Figure S2 step responses)."""
+
+    kind: Literal["step"]
+    before: float = Field(0.0, ge=0, description="concentration before the step, mM")
+    after: float = Field(ge=0, description="concentration from the step on, mM")
+    time: float = Field(ge=0, description="time of the step, s")
+
+
+class RampField(_Model):
+    """Uniform in space, a ramp in time between start_time and end_time, constant outside it:
+    linear L = start + rate (t - t0); exponential L = start exp(rate (t - t0)) (Figure S2 ramps)."""
+
+    kind: Literal["ramp"]
+    shape: Literal["linear", "exponential"] = Field("linear", description="linear (rate in mM/s) or exponential (rate in 1/s)")
+    start: float = Field(ge=0, description="concentration before and at the start of the ramp, mM")
+    rate: float = Field(description="linear: dL/dt, mM/s; exponential: d ln L / dt, 1/s")
+    start_time: float = Field(0.0, ge=0, description="start of the ramp, s")
+    end_time: float | None = Field(None, description="end of the ramp, s (L holds its value after it); none = never")
+
+    @model_validator(mode="after")
+    def _ramp(self) -> "RampField":
+        if self.end_time is not None and not self.end_time > self.start_time:
+            raise ValueError(f"end_time ({self.end_time} s) must be after start_time ({self.start_time} s)")
+        if self.shape == "exponential" and self.start <= 0:
+            raise ValueError("an exponential ramp needs start > 0 (mM)")
+        return self
+
+
+class GridField(_Model):
+    """Concentrations on a regular grid, trilinearly interpolated; outside the grid the nearest edge
+    value holds. Point (i, j, k) of the array sits at origin + (i, j, k) * spacing."""
+
+    kind: Literal["grid"]
+    file: str | None = Field(None, description="a .npy file holding a 3D float array of concentrations, mM (axes x, y, z); "
+                             "a relative path is taken from the scenario file's folder (else the working directory)")
+    values: tuple[tuple[tuple[float, ...], ...], ...] | None = Field(None, description="the same array inline, values[i][j][k] in mM")
+    origin: Vec3 = Field((0.0, 0.0, 0.0), description="position of grid point (0, 0, 0), um")
+    spacing: Vec3 = Field(description="grid spacing along x, y, z, um")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _resolve(cls, v, info):
+        if isinstance(v, dict) and isinstance(v.get("file"), str) and info.context and info.context.get("base"):
+            path = Path(v["file"])
+            if not path.is_absolute():
+                v = {**v, "file": str((Path(info.context["base"]) / path).resolve())}
+        return v
+
+    @model_validator(mode="after")
+    def _grid(self) -> "GridField":
+        if (self.file is None) == (self.values is None):
+            raise ValueError("a grid field needs exactly one of 'file' (.npy) and 'values'")
+        if not all(h > 0 and math.isfinite(h) for h in self.spacing):
+            raise ValueError(f"spacing must be positive in every direction, got {list(self.spacing)}")
+        self.array()  # checks the data
+        return self
+
+    def array(self):
+        """The grid as a float64 (nx, ny, nz) array, checked."""
+        import numpy as np
+
+        if self.file is not None:
+            try:
+                arr = np.load(self.file, allow_pickle=False)
+            except FileNotFoundError:
+                raise ValueError(f"grid file not found: {self.file}") from None
+            except (OSError, ValueError) as e:
+                raise ValueError(f"cannot read grid file {self.file} as .npy: {e}") from None
+        else:
+            try:
+                arr = np.array(self.values, dtype=float)
+            except ValueError:
+                raise ValueError("values must be a rectangular 3D array (lists of equal lengths)") from None
+        if arr.ndim != 3 or min(arr.shape) < 2:
+            raise ValueError(f"the grid must be a 3D array with at least 2 points along each axis, got shape {arr.shape}")
+        if not np.isfinite(arr).all() or (arr < 0).any():
+            raise ValueError("grid concentrations must be finite and >= 0 (mM)")
+        return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+class DiffusingSourceField(_Model):
+    """A point source releasing ligand at a constant rate from start_time on, diffusing in unbounded fluid
+    (the box walls are not seen by the field):
+
+        L(r, t) = background + Q / (4 pi D r) erfc(r / sqrt(4 D (t - start_time))),   r = max(|x - center|, radius)
+
+    (Carslaw and Jaeger 1959, s. 10.4; Crank 1975, Eq. 3.5x); its steady state is Q / (4 pi D r)."""
+
+    kind: Literal["diffusing_source"]
+    background: float = Field(0.0, ge=0, description="uniform concentration besides the source, mM")
+    rate: float = Field(gt=0, description="release rate Q, mM um^3 / s (1 mM um^3 = 1e-18 mol = 1 amol)")
+    diffusion: float = Field(gt=0, description="diffusion coefficient D of the ligand, um^2/s (aspartate in water: about 900)")
+    center: Vec3 = Field(description="position of the source, um")
+    radius: float = Field(1.0, gt=0, description="source radius, um: L inside it is its value at r = radius (no singularity)")
+    start_time: float = Field(0.0, ge=0, description="time the release begins, s (L = background before it)")
+
+
+LigandField = Annotated[Union[UniformField, LinearField, ExponentialField, GaussianField, StepField, RampField, GridField,
+                              DiffusingSourceField], Field(discriminator="kind")]
 
 
 class Wall(_Model):
@@ -441,7 +573,8 @@ def _first_model(ann: Any) -> Any:
 def _format_errors(err: ValidationError, source: str) -> str:
     lines = []
     for e in err.errors():
-        loc = tuple(p for p in e["loc"] if p not in ("uniform", "linear", "str", "int", "tuple[int,int]"))
+        loc = tuple(p for p in e["loc"] if p not in ("uniform", "linear", "exponential_profile", "gaussian", "step", "ramp", "grid", "diffusing_source",
+                                                      "str", "int", "tuple[int,int]"))
         where = ".".join(f"[{p}]" if isinstance(p, int) else str(p) for p in loc).replace(".[", "[") or "(top level)"
         if e["type"] == "extra_forbidden":
             allowed = _allowed_keys(Scenario, loc)
@@ -456,10 +589,10 @@ def _format_errors(err: ValidationError, source: str) -> str:
     return f"invalid scenario {source}:\n" + "\n".join(lines)
 
 
-def scenario_from_dict(data: dict[str, Any], source: str = "(dict)") -> Scenario:
-    """Validate a scenario given as a dict (the parsed TOML)."""
+def scenario_from_dict(data: dict[str, Any], source: str = "(dict)", base: str | Path | None = None) -> Scenario:
+    """Validate a scenario given as a dict (the parsed TOML); ``base``: folder for relative file paths (grid fields)."""
     try:
-        return Scenario.model_validate(data)
+        return Scenario.model_validate(data, context={"base": str(base)} if base is not None else None)
     except ValidationError as err:
         raise ScenarioError(_format_errors(err, source)) from None
 
@@ -473,15 +606,15 @@ def load_scenario(path: str | Path) -> Scenario:
         raise ScenarioError(f"scenario file not found: {path}") from None
     except OSError as e:
         raise ScenarioError(f"cannot read scenario file {path}: {e.strerror}") from None
-    return scenario_from_toml(text, source=str(path))
+    return scenario_from_toml(text, source=str(path), base=path.parent)
 
 
-def scenario_from_toml(text: str, source: str = "(string)") -> Scenario:
+def scenario_from_toml(text: str, source: str = "(string)", base: str | Path | None = None) -> Scenario:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError(f"invalid TOML in {source}: {e}") from None
-    return scenario_from_dict(data, source)
+    return scenario_from_dict(data, source, base)
 
 
 # --------------------------------------------------------------------------------------------

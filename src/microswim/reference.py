@@ -11,7 +11,7 @@ import numpy as np
 
 from .brownian import kick_normals
 from .engine import EVENT_DTYPE
-from .fields import ligand
+from .fields import field_values
 from .magnetic import field_at
 from .mobility import screw_motion
 from .pathway import activity, leaving_rate, methylation_rate, spend_hazard
@@ -60,7 +60,7 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     S = len(sw.radius)
     q = sw.quat[owner]
     lab = np.stack(quat_rotate(q[:, 0], q[:, 1], q[:, 2], q[:, 3], sw.sense[:, 0], sw.sense[:, 1], sw.sense[:, 2]), 1) + sw.pos[owner]
-    L = ligand(p.fpar, lab[:, 0], lab[:, 1], lab[:, 2])
+    L = field_values(p.fpar, p.fgrid, lab[:, 0], lab[:, 1], lab[:, 2], t0)
     _pathway(sw.m, sw.motor, sw.a, sw.hazard, sw.start, L, p.ppar, dt, step)
     prop = sw.prop[owner]
     fmag, tsig = nominal(sw.motor, prop[:, F_RUN], prop[:, F_TUMBLE], prop[:, T_RUN], prop[:, T_TUMBLE])
@@ -123,7 +123,7 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
         low_face = fr.trap_face[done] % 2 == 0
         h = np.abs(fr.e[rows, axis])
         fr.e[rows, axis] = np.where(low_face, h, -h)
-    L = ligand(p.fpar, fr.pos[:, 0], fr.pos[:, 1], fr.pos[:, 2])
+    L = field_values(p.fpar, p.fgrid, fr.pos[:, 0], fr.pos[:, 1], fr.pos[:, 2], t0)
     tumbled = _pathway(fr.m, fr.motor, fr.a, fr.hazard, fr.start, L, p.ppar, dt, step)
     g = p.gpar[fr.group]
     e = fr.e

@@ -107,6 +107,7 @@ class Params:
     gpar: np.ndarray  # (G, GPAR_SIZE) free-swimming parameters per group
     shortest_hold: float  # s, shortest sticky-wall hold (inf without sticky walls)
     bfield: np.ndarray  # (BFIELD_SIZE,) magnetic field B(t), see magnetic.py (zeros without; extension)
+    fgrid: np.ndarray = field(default_factory=lambda: np.zeros((2, 2, 2)))  # (nx, ny, nz) grid field, mM (extension; fields.py)
 
     def event_slots(self, n_steps: int) -> int:
         """Events one body can log in n_steps: a trap and a release per hold, plus a trap.
