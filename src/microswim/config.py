@@ -122,12 +122,40 @@ class Pathway(_Model):
     g0: float = Field(40.0, description="motor free-energy scale g0, kT")
     g1: float = Field(40.0, description="motor free-energy scale g1, kT")
     K_D: float = Field(3.06, gt=0, description="CheY-P dissociation constant of the motor, uM")
+    # ---- extensions (docs/extensions.md); the defaults are the paper's Tar cluster ----
+    EXTENSIONS = ("receptors", "tsr_N", "tsr_K_i", "tsr_K_a", "K_shift")
+    receptors: Literal["tar", "tsr", "mixture"] = Field(
+        "tar", description="receptor cluster: 'tar' (N receptors with K_i, K_a: the paper), 'tsr' (tsr_N receptors with tsr_K_i, "
+        "tsr_K_a), 'mixture' (N Tar and tsr_N Tsr in one MWC cluster: N_tot F = N f_Tar + tsr_N f_Tsr)")
+    tsr_N: float = Field(13.0, gt=0, description="Tsr receptors per cluster (paper: 13), for receptors = 'tsr' or 'mixture'")
+    tsr_K_i: float = Field(100.0, gt=0, description="ligand dissociation constant of inactive Tsr, mM (Keymer et al. 2006, MeAsp: 100 mM; "
+                           "aspartate hardly binds Tsr)")
+    tsr_K_a: float = Field(1.0e6, gt=0, description="ligand dissociation constant of active Tsr, mM (Keymer et al. 2006, MeAsp: 1e6 mM)")
+    K_shift: float = Field(1.0, gt=0, description="factor on every K_i and K_a (dimensionless): the paper's shift of the dissociation "
+                           "constants 'to match the most sensitive ligand concentration'; moves the dose response along L by this factor")
 
     @model_validator(mode="after")
     def _rates(self) -> "Pathway":
         if self.K_R + self.K_B <= 0:
             raise ValueError("K_R + K_B must be > 0 (the adapted activity K_R/(K_R+K_B) is undefined otherwise)")
+        tsr = {"tsr_N", "tsr_K_i", "tsr_K_a"} & self.model_fields_set
+        if self.receptors == "tar" and tsr:
+            raise ValueError(f"{', '.join(sorted(tsr))} only apply with receptors = 'tsr' or 'mixture' (receptors is 'tar')")
+        if self.receptors == "tsr" and {"N", "K_i", "K_a"} & self.model_fields_set:
+            raise ValueError("with receptors = 'tsr' the cluster is tsr_N receptors with tsr_K_i, tsr_K_a; N, K_i, K_a are Tar's "
+                             "(use receptors = 'mixture' for both)")
         return self
+
+    def cluster(self) -> tuple[float, float, float, float, float, float]:
+        """(N_total, K_i, K_a, w_Tsr, K_i Tsr, K_a Tsr) of the cluster, K_shift applied: the ligand energy per receptor is
+        (1 - w) ln((1 + L/K_i)/(1 + L/K_a)) + w ln((1 + L/K_i')/(1 + L/K_a')), w = 0 for one species."""
+        s = self.K_shift
+        if self.receptors == "tar":
+            return self.N, self.K_i * s, self.K_a * s, 0.0, 1.0, 1.0
+        if self.receptors == "tsr":
+            return self.tsr_N, self.tsr_K_i * s, self.tsr_K_a * s, 0.0, 1.0, 1.0
+        n = self.N + self.tsr_N
+        return n, self.K_i * s, self.K_a * s, self.tsr_N / n, self.tsr_K_i * s, self.tsr_K_a * s
 
 
 InitialMotor = Literal["stationary", "run", "tumble"]

@@ -42,9 +42,15 @@ EVENT_DTYPE = np.dtype([("time", "f8"), ("body", "i8"), ("face", "i1"), ("code",
 
 def pathway_array(scenario: Scenario) -> np.ndarray:
     p = scenario.pathway
-    ppar = np.array([p.N, p.alpha, p.m0, p.K_i, p.K_a, p.K_R, p.K_B, p.beta, p.omega0, p.g0, p.g1, p.K_D])
+    N, K_i, K_a, _, _, _ = p.cluster()  # the paper's Tar cluster by default: (N, K_i, K_a)
+    ppar = np.array([N, p.alpha, p.m0, K_i, K_a, p.K_R, p.K_B, p.beta, p.omega0, p.g0, p.g1, p.K_D])
     assert ppar.size == PPAR_SIZE
     return ppar
+
+
+def receptor_array(scenario: Scenario) -> np.ndarray:
+    """(w_Tsr, K_i', K_a') of a mixed Tar/Tsr cluster (extension; pathway.receptor_energy); w = 0 for one species."""
+    return np.array(scenario.pathway.cluster()[3:])
 
 
 def make_params(scenario: Scenario) -> Params:
@@ -62,7 +68,7 @@ def make_params(scenario: Scenario) -> Params:
     kT = thermal_energy(scenario.fluid.temperature)
     gpar = np.array([_free_group(g, sim.dt, kT, scenario.fluid.viscosity) for g in scenario.free_bacteria] or np.zeros((0, GPAR_SIZE))).reshape(-1, GPAR_SIZE)
     return Params(sim.dt, run_key(sim.seed), pathway_array(scenario), encode_field(scenario), has_box, low, high, walls_swim, walls_free, gpar, res_min,
-                  encode_magnetic(scenario.environment.magnetic_field), encode_grid(scenario))
+                  encode_magnetic(scenario.environment.magnetic_field), encode_grid(scenario), receptor_array(scenario))
 
 
 def _free_group(g: FreeBacteria, dt: float, kT: float, eta: float) -> list[float]:
@@ -93,7 +99,10 @@ def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarr
     ``initial_motor`` and its hazard is +inf, so that it never switches (inf - k dt = inf)."""
     N, alpha, m0, K_i, K_a, K_R, K_B, beta, _, g0, g1, K_D = params.ppar
     a0 = pw.adapted_activity(K_R, K_B)
-    m = pw.adapted_methylation(L, N, alpha, m0, K_i, K_a, a0)
+    if params.rpar[0] > 0:  # mixed receptor cluster (extension)
+        m = m0 + (pw.receptor_energy(L, K_i, K_a, params.rpar) - np.log(1.0 / a0 - 1.0) / N) / alpha
+    else:
+        m = pw.adapted_methylation(L, N, alpha, m0, K_i, K_a, a0)
     bias = pw.tumble_bias(beta * a0, g0, g1, K_D)
     drawn = (rng.random(L.shape) < bias).astype(np.int8)
     motor = np.where(initial_motor < 0, drawn, initial_motor).astype(np.int8)

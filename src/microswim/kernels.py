@@ -19,7 +19,7 @@ from .engine import EVENT_DTYPE
 from .fields import UNIFORM, is_general, ligand, ligand_at
 from .magnetic import field_at
 from .mobility import screw_motion
-from .pathway import ligand_energy, methylation_rate, motor_free_energy
+from .pathway import ligand_energy, methylation_rate, motor_free_energy, receptor_energy
 from .propulsion import TUMBLE, cross, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, SLOTS, normal_pair, uniform
 from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
@@ -95,7 +95,7 @@ BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectoris
 def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist,
                      pos, quat, mu_t, mu_r, radius, bprop, offsets, blocks, trap, trap_face, release,
                      r, e, u, w, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
-                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart, ou, osc_rho, osc_sig, osc, fgrid):
+                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart, ou, osc_rho, osc_sig, osc, fgrid, rpar):
     """Advance S microswimmers by n_steps (see engine.py for the order of a step).
 
     Extensions (docs/extensions.md), each behind a flag tested once per bead, off by default:
@@ -113,7 +113,8 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
     omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
     uniform_field = fpar[0] == UNIFORM
     general_field = is_general(fpar)
-    lig0 = ligand_energy(fpar[1], K_i, K_a)
+    mixed = rpar[0] > 0.0
+    lig0 = receptor_energy(fpar[1], K_i, K_a, rpar) if mixed else ligand_energy(fpar[1], K_i, K_a)
     for j in prange(blocks.shape[0] - 1):
         s0, s1 = blocks[j], blocks[j + 1]
         b0, b1 = offsets[s0], offsets[s1]
@@ -145,7 +146,14 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 if trap[s] == STUCK and t0 >= release[s] - 0.5 * dt:
                     trap[s] = NONE
                     _log_event(s, t0, trap_face[s], EVENT_RELEASE, ev_t, ev_face, ev_code, ev_n)
-            if general_field:  # extension fields: any kind, at the time t0
+            if mixed and not uniform_field:  # mixed receptor cluster (extension), any field kind
+                for s in range(s0, s1):
+                    qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
+                    for i in range(offsets[s], offsets[s + 1]):
+                        lx, ly, lz = quat_rotate(qw, qx, qy, qz, sense[i, 0], sense[i, 1], sense[i, 2])
+                        L = ligand_at(fpar, fgrid, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz, t0)
+                        lig[i - b0] = receptor_energy(L, K_i, K_a, rpar)
+            elif general_field:  # extension fields: any kind, at the time t0
                 for s in range(s0, s1):
                     qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
                     for i in range(offsets[s], offsets[s + 1]):
@@ -159,7 +167,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                         lx, ly, lz = quat_rotate(qw, qx, qy, qz, sense[i, 0], sense[i, 1], sense[i, 2])
                         L = ligand(fpar, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz)
                         lig[i - b0] = (1.0 + L / K_i) / (1.0 + L / K_a)
-            if not uniform_field:
+            if not uniform_field and not mixed:
                 for q in range(nb):
                     lig[q] = vlog(lig[q])
             # pass 1: the pathway (vectorised)
@@ -252,7 +260,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
 @njit(parallel=True, **_OPTS)
 def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist, gpar,
                  pos, hd, group, trap, trap_face, release, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
-                 brownian, bstart, fgrid):
+                 brownian, bstart, fgrid, rpar):
     """Advance F free bacteria by n_steps (see engine.py for the order of a step).
 
     Blocks of BLOCK cells; per step a vectorised pass for the pathway, a scalar pass for the
@@ -264,7 +272,8 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
     omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
     uniform_field = fpar[0] == UNIFORM
     general_field = is_general(fpar)
-    lig0 = ligand_energy(fpar[1], K_i, K_a)
+    mixed = rpar[0] > 0.0
+    lig0 = receptor_energy(fpar[1], K_i, K_a, rpar) if mixed else ligand_energy(fpar[1], K_i, K_a)
     F = pos.shape[0]
     for j in prange((F + BLOCK - 1) // BLOCK):
         b0 = j * BLOCK
@@ -300,7 +309,10 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                     hh_[q, ax] = abs(hh_[q, ax]) if f % 2 == 0 else -abs(hh_[q, ax])
                     _log_event(b0 + q, t0, f, EVENT_RELEASE, ev_t, ev_face, ev_code, ev_n)
             # pass 1: the ligand energy and the pathway (vectorised)
-            if general_field:  # extension fields: any kind, at the time t0
+            if mixed and not uniform_field:  # mixed receptor cluster (extension), any field kind
+                for q in range(nb):
+                    lig[q] = receptor_energy(ligand_at(fpar, fgrid, pp[q, 0], pp[q, 1], pp[q, 2], t0), K_i, K_a, rpar)
+            elif general_field:  # extension fields: any kind, at the time t0
                 for q in range(nb):
                     L = ligand_at(fpar, fgrid, pp[q, 0], pp[q, 1], pp[q, 2], t0)
                     lig[q] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
@@ -449,14 +461,14 @@ def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
                *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, bprop, sw.offsets, blocks, sw.trap,
                sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
                sw.sense, *_scratch(state, "swimmer_flags", lambda: (bool(sw.mag.any()), sw.mag, params.bfield, bool(sw.diff_t.any() or sw.diff_r.any()))),
-               sw.diff_t, sw.diff_r, sw.bstart, _scratch(state, "ou", lambda: bool(sw.osc_rho.any())), sw.osc_rho, sw.osc_sig, sw.osc, params.fgrid)
+               sw.diff_t, sw.diff_r, sw.bstart, _scratch(state, "ou", lambda: bool(sw.osc_rho.any())), sw.osc_rho, sw.osc_sig, sw.osc, params.fgrid, params.rpar)
         out.append(_collect(*ev, 0))
     if len(fr.m):
         ev = _event_buffer(state, "free_events", len(fr.m), K)
         kernel = advance_free if len(fr.m) > BLOCK else advance_free_serial
         kernel(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
                *params.walls_free, params.gpar, fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m,
-               fr.motor, fr.a, fr.hazard, fr.start, *ev, bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid)
+               fr.motor, fr.a, fr.hazard, fr.start, *ev, bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid, params.rpar)
         out.append(_collect(*ev, len(sw.radius)))
     if len(out) == 1:
         return out[0]

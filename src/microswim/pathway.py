@@ -20,6 +20,18 @@ def ligand_energy(L, K_i, K_a):
 
 
 @register_jitable
+def receptor_energy(L, K_i, K_a, rpar):
+    """Ligand energy per receptor of a mixed cluster (extension), kT:
+    (1 - w) ln((1 + L/K_i)/(1 + L/K_a)) + w ln((1 + L/K_i')/(1 + L/K_a')), rpar = (w, K_i', K_a').
+
+    MWC with two receptor species in one cluster (Mello and Tu 2005; Keymer et al. 2006):
+    N_tot F = N_Tar f_Tar + N_Tsr f_Tsr, each f = alpha (m0 - m) + its ligand term, so that
+    N_tot F = N_tot (alpha (m0 - m) + this energy) with w = N_Tsr / N_tot."""
+    w = rpar[0]
+    return (1.0 - w) * np.log((1.0 + L / K_i) / (1.0 + L / K_a)) + w * np.log((1.0 + L / rpar[1]) / (1.0 + L / rpar[2]))
+
+
+@register_jitable
 def free_energy(m, L, alpha, m0, K_i, K_a):
     """MWC free-energy difference (active - inactive) of one receptor, kT (paper Eq. 5, MODEL.md).
 

@@ -14,7 +14,7 @@ from .engine import EVENT_DTYPE
 from .fields import field_values
 from .magnetic import field_at
 from .mobility import screw_motion
-from .pathway import activity, leaving_rate, methylation_rate, spend_hazard
+from .pathway import activity, activity_from_energy, leaving_rate, methylation_rate, receptor_energy, spend_hazard
 from .propulsion import RUN, TUMBLE, cross, nominal, wobble
 from .rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, counter, normal_pair, uniform
 from .rotations import perpendicular_basis, quat_from_rotvec, quat_mul, quat_normalize, quat_rotate, turn
@@ -34,9 +34,12 @@ def _kicks(bstart, step):
     return np.stack(kick_normals(bstart, np.full(1, counter(step, 0))), 1)
 
 
-def _pathway(m, motor, a, hazard, start, L, ppar, dt, step):
+def _pathway(m, motor, a, hazard, start, L, ppar, dt, step, rpar):
     """Vectorised pathway step in place; returns the mask of run->tumble switches."""
-    ai = activity(m, L, ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KI], ppar[P_KA])
+    if rpar[0] > 0:  # mixed Tar/Tsr cluster (extension)
+        ai = activity_from_energy(m, receptor_energy(L, ppar[P_KI], ppar[P_KA], rpar), ppar[P_N], ppar[P_ALPHA], ppar[P_M0])
+    else:
+        ai = activity(m, L, ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KI], ppar[P_KA])
     a[:] = ai
     m += dt * methylation_rate(ai, ppar[P_KR], ppar[P_KB])
     hazard[:] = spend_hazard(hazard, leaving_rate(ppar[P_BETA] * ai, motor, ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD]), dt)
@@ -61,7 +64,7 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     q = sw.quat[owner]
     lab = np.stack(quat_rotate(q[:, 0], q[:, 1], q[:, 2], q[:, 3], sw.sense[:, 0], sw.sense[:, 1], sw.sense[:, 2]), 1) + sw.pos[owner]
     L = field_values(p.fpar, p.fgrid, lab[:, 0], lab[:, 1], lab[:, 2], t0)
-    _pathway(sw.m, sw.motor, sw.a, sw.hazard, sw.start, L, p.ppar, dt, step)
+    _pathway(sw.m, sw.motor, sw.a, sw.hazard, sw.start, L, p.ppar, dt, step, p.rpar)
     prop = sw.prop[owner]
     fmag, tsig = nominal(sw.motor, prop[:, F_RUN], prop[:, F_TUMBLE], prop[:, T_RUN], prop[:, T_TUMBLE])
     e, u, w = sw.e, sw.u, sw.w
@@ -124,7 +127,7 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
         h = np.abs(fr.e[rows, axis])
         fr.e[rows, axis] = np.where(low_face, h, -h)
     L = field_values(p.fpar, p.fgrid, fr.pos[:, 0], fr.pos[:, 1], fr.pos[:, 2], t0)
-    tumbled = _pathway(fr.m, fr.motor, fr.a, fr.hazard, fr.start, L, p.ppar, dt, step)
+    tumbled = _pathway(fr.m, fr.motor, fr.a, fr.hazard, fr.start, L, p.ppar, dt, step, p.rpar)
     g = p.gpar[fr.group]
     e = fr.e
     # tumble: turn by a folded-normal angle about a uniform azimuth

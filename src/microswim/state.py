@@ -108,6 +108,7 @@ class Params:
     shortest_hold: float  # s, shortest sticky-wall hold (inf without sticky walls)
     bfield: np.ndarray  # (BFIELD_SIZE,) magnetic field B(t), see magnetic.py (zeros without; extension)
     fgrid: np.ndarray = field(default_factory=lambda: np.zeros((2, 2, 2)))  # (nx, ny, nz) grid field, mM (extension; fields.py)
+    rpar: np.ndarray = field(default_factory=lambda: np.array([0.0, 1.0, 1.0]))  # (w_Tsr, K_i', K_a') mixed receptors (extension)
 
     def event_slots(self, n_steps: int) -> int:
         """Events one body can log in n_steps: a trap and a release per hold, plus a trap.
