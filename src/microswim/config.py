@@ -195,7 +195,7 @@ PositionSpec = Union[Literal["random"], Vec3, list[Vec3]]
 class Microswimmers(_Model):
     """A group of identical-design microswimmers: a bead of radius R with n attached bacteria."""
 
-    EXTENSIONS = ("brownian", "drag_factor_translation", "drag_factor_rotation", "strain", "signalling")
+    EXTENSIONS = ("brownian", "drag_factor_translation", "drag_factor_rotation", "strain", "signalling", "wall_hydrodynamics")
 
     count: int = Field(ge=1, description="number of microswimmers in the group")
     radius: float = Field(1.1, gt=0, description="bead radius R, um (paper Fig. 3: 2.2 um diameter)")
@@ -222,6 +222,9 @@ class Microswimmers(_Model):
         "state (m, a, CheY-P) per bead sensing at the bead centre, driving every cell's own motor")
     magnetic_moment: Vec3 | None = Field(None, description="body-frame magnetic moment, pN um / mT (= 1e-15 A m^2); needs "
                                          "[environment.magnetic_field]; torque m x B")
+    wall_hydrodynamics: bool = Field(False, description="leading-order hydrodynamic mobility reductions near the box walls "
+                                     "(Faxen parallel, Lorentz/Brenner normal, Goldman-Cox-Brenner rotation; factors of the bulk "
+                                     "mobility, dimensionless; docs/extensions.md); needs [environment.box]")
 
     @field_validator("bacteria")
     @classmethod
@@ -551,6 +554,9 @@ class Scenario(_Model):
                     span = min(h - l for l, h in zip(box.low, box.high))
                     if 2 * g.radius >= span:
                         raise ValueError(f"{kind}[{i}].radius = {g.radius} um does not fit in the box (smallest side {span} um)")
+        hyd = [i for i, g in enumerate(self.microswimmers) if g.wall_hydrodynamics]
+        if hyd and box is None:
+            raise ValueError(f"microswimmers[{hyd[0]}].wall_hydrodynamics needs an [environment.box] (its walls)")
         magnets = [i for i, g in enumerate(self.microswimmers) if g.magnetic_moment is not None]
         if magnets and self.environment.magnetic_field is None:
             raise ValueError(f"microswimmers[{magnets[0]}].magnetic_moment needs an [environment.magnetic_field]")

@@ -125,7 +125,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
     eta = scenario.fluid.viscosity
     kT = thermal_energy(scenario.fluid.temperature)
     pos, quat, radius, prop, counts, r, e, init_motor, locked = [], [], [], [], [], [], [], [], []
-    mu_t, mu_r, brown, mag, shared, rho = [], [], [], [], [], []
+    mu_t, mu_r, brown, mag, shared, rho, whyd = [], [], [], [], [], [], []
     for g in scenario.microswimmers:
         g: Microswimmers
         pos.append(_positions(rng, g.position, g.count, params.low, params.high, g.radius))
@@ -134,6 +134,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         mu_t.append(np.full(g.count, translational_mobility(eta, g.radius) / g.drag_factor_translation))
         mu_r.append(np.full(g.count, rotational_mobility(eta, g.radius) / g.drag_factor_rotation))
         brown.append(np.full(g.count, float(g.brownian)))
+        whyd.append(np.full(g.count, float(g.wall_hydrodynamics)))
         mag.append(np.tile(g.magnetic_moment or (0.0, 0.0, 0.0), (g.count, 1)))
         p = g.propulsion
         prop.append(np.tile([p.run_force, p.tumble_force, p.run_torque, p.tumble_torque, p.force_oscillation, p.torque_oscillation], (g.count, 1)))
@@ -172,7 +173,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         prop=cat(prop, (0, 6)), offsets=offsets, trap=np.zeros(S, np.int8), trap_face=np.zeros(S, np.int8), release=np.zeros(S),
         r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(len(m), np.uint64),
         sense=np.ascontiguousarray(sense), mag=cat(mag, (0, 3)), diff_t=brown * kT * mu_t, diff_r=brown * kT * mu_r,
-        bstart=np.zeros(S, np.uint64), osc_rho=(rho := cat(rho, (0,))), osc_sig=np.sqrt(1.0 - rho * rho), osc=np.zeros((len(m), 4)),
+        bstart=np.zeros(S, np.uint64), osc_rho=(rho := cat(rho, (0,))), osc_sig=np.sqrt(1.0 - rho * rho), osc=np.zeros((len(m), 4)), whyd=cat(whyd, (0,)),
     )
     return sw, counts
 

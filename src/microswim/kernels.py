@@ -16,6 +16,7 @@ from numba import njit, prange
 
 from .brownian import kick_normals
 from .engine import EVENT_DTYPE
+from .hydro import wall_factors
 from .fields import UNIFORM, is_general, ligand, ligand_at
 from .magnetic import field_at
 from .mobility import screw_motion
@@ -95,7 +96,7 @@ BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectoris
 def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist,
                      pos, quat, mu_t, mu_r, radius, bprop, offsets, blocks, trap, trap_face, release,
                      r, e, u, w, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
-                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart, ou, osc_rho, osc_sig, osc, fgrid, rpar):
+                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart, ou, osc_rho, osc_sig, osc, fgrid, rpar, wallhyd, whyd):
     """Advance S microswimmers by n_steps (see engine.py for the order of a step).
 
     Extensions (docs/extensions.md), each behind a flag tested once per bead, off by default:
@@ -239,16 +240,24 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                     mx, my, mz = quat_rotate(qw, qx, qy, qz, mag[s, 0], mag[s, 1], mag[s, 2])
                     tx, ty, tz = cross(mx, my, mz, Bx, By, Bz)
                     ox, oy, oz = ox + tx, oy + ty, oz + tz
-                vx, vy, vz = mu_t[s] * vx, mu_t[s] * vy, mu_t[s] * vz
-                ox, oy, oz = mu_r[s] * ox, mu_r[s] * oy, mu_r[s] * oz
+                # wall hydrodynamics (extension): diagonal mobility factors at the start of the step (1 without)
+                wfx = wfy = wfz = gfx = gfy = gfz = 1.0
+                dfx = dfy = dfz = 0.0
+                if wallhyd and whyd[s] != 0.0:
+                    wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz = wall_factors(pos[s, 0], pos[s, 1], pos[s, 2], radius[s], low, high)
+                vx, vy, vz = mu_t[s] * wfx * vx, mu_t[s] * wfy * vy, mu_t[s] * wfz * vz
+                ox, oy, oz = mu_r[s] * gfx * ox, mu_r[s] * gfy * oy, mu_r[s] * gfz * oz
                 ddx, ddy, ddz, dw, dxq, dyq, dzq = screw_motion(vx, vy, vz, ox, oy, oz, dt)
                 px, py, pz = pos[s, 0] + ddx, pos[s, 1] + ddy, pos[s, 2] + ddz
                 quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(*quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
                 if brownian:
                     z0, z1, z2, z3, z4, z5 = kick_normals(bstart[s], c)
                     kt, kr = math.sqrt(2.0 * diff_t[s] * dt), math.sqrt(2.0 * diff_r[s] * dt)
-                    px, py, pz = px + kt * z0, py + kt * z1, pz + kt * z2
-                    bw, bx, by, bz = quat_from_rotvec(kr * z3, kr * z4, kr * z5)
+                    # Ito drift kT div(M) dt of the position-dependent mobility (0 without walls' hydrodynamics)
+                    px = px + kt * math.sqrt(wfx) * z0 + diff_t[s] * dfx * dt
+                    py = py + kt * math.sqrt(wfy) * z1 + diff_t[s] * dfy * dt
+                    pz = pz + kt * math.sqrt(wfz) * z2 + diff_t[s] * dfz * dt
+                    bw, bx, by, bz = quat_from_rotvec(kr * math.sqrt(gfx) * z3, kr * math.sqrt(gfy) * z4, kr * math.sqrt(gfz) * z5)
                     quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(*quat_mul(bw, bx, by, bz, quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]))
                 R = radius[s]
                 if has_box and not (low[0] + R <= px <= high[0] - R and low[1] + R <= py <= high[1] - R and low[2] + R <= pz <= high[2] - R):
@@ -461,7 +470,8 @@ def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
                *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, bprop, sw.offsets, blocks, sw.trap,
                sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
                sw.sense, *_scratch(state, "swimmer_flags", lambda: (bool(sw.mag.any()), sw.mag, params.bfield, bool(sw.diff_t.any() or sw.diff_r.any()))),
-               sw.diff_t, sw.diff_r, sw.bstart, _scratch(state, "ou", lambda: bool(sw.osc_rho.any())), sw.osc_rho, sw.osc_sig, sw.osc, params.fgrid, params.rpar)
+               sw.diff_t, sw.diff_r, sw.bstart, _scratch(state, "ou", lambda: bool(sw.osc_rho.any())), sw.osc_rho, sw.osc_sig, sw.osc, params.fgrid, params.rpar,
+               _scratch(state, "wallhyd", lambda: bool(params.has_box and sw.whyd.any())), sw.whyd)
         out.append(_collect(*ev, 0))
     if len(fr.m):
         ev = _event_buffer(state, "free_events", len(fr.m), K)

@@ -12,6 +12,7 @@ import numpy as np
 from .brownian import kick_normals
 from .engine import EVENT_DTYPE
 from .fields import field_values
+from .hydro import wall_factors
 from .magnetic import field_at
 from .mobility import screw_motion
 from .pathway import activity, activity_from_energy, leaving_rate, methylation_rate, receptor_energy, spend_hazard
@@ -94,14 +95,24 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
         mlab = quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], sw.mag[:, 0], sw.mag[:, 1], sw.mag[:, 2])
         om = om + np.stack(cross(*mlab, *field_at(p.bfield, t0)), 1)
     om = om * sw.mu_r[:, None]
+    wall = p.has_box and sw.whyd.any()
+    if wall:  # hydrodynamic wall corrections (extension): diagonal factors at the start of the step
+        fac = np.stack(wall_factors(sw.pos[:, 0], sw.pos[:, 1], sw.pos[:, 2], sw.radius, p.low, p.high), 1)
+        fac = np.where(sw.whyd[:, None] != 0, fac, np.array([1.0, 1, 1, 0, 0, 0, 1, 1, 1]))
+        v = v * fac[:, 0:3]
+        om = om * fac[:, 6:9]
     motion = screw_motion(v[:, 0], v[:, 1], v[:, 2], om[:, 0], om[:, 1], om[:, 2], dt)
     d = np.stack(motion[:3], 1)
     dq = motion[3:]
     qn = np.stack(quat_normalize(*quat_mul(*dq, Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3])), 1)
     if sw.diff_t.any() or sw.diff_r.any():  # Brownian kicks after the screw motion (extension)
         z = _kicks(sw.bstart, step)
-        d = d + np.sqrt(2.0 * sw.diff_t * dt)[:, None] * z[:, :3]
-        rv = np.sqrt(2.0 * sw.diff_r * dt)[:, None] * z[:, 3:]
+        if wall:  # kicks with the local mobility, and the Ito drift kT div(M) dt
+            d = d + np.sqrt(2.0 * sw.diff_t * dt)[:, None] * np.sqrt(fac[:, 0:3]) * z[:, :3] + (sw.diff_t * dt)[:, None] * fac[:, 3:6]
+            rv = np.sqrt(2.0 * sw.diff_r * dt)[:, None] * np.sqrt(fac[:, 6:9]) * z[:, 3:]
+        else:
+            d = d + np.sqrt(2.0 * sw.diff_t * dt)[:, None] * z[:, :3]
+            rv = np.sqrt(2.0 * sw.diff_r * dt)[:, None] * z[:, 3:]
         qn = np.stack(quat_normalize(*quat_mul(*quat_from_rotvec(rv[:, 0], rv[:, 1], rv[:, 2]), *qn.T)), 1)
     sw.pos[mobile] += d[mobile]
     sw.quat[mobile] = qn[mobile]

@@ -59,6 +59,7 @@ class Swimmers:
     bstart: np.ndarray  # (S,) uint64 start state of each bead's own random stream (Brownian kicks)
     osc_rho: np.ndarray  # (B,) OU oscillation: exp(-dt / tau_c) per step (0: white noise, the paper's)
     osc_sig: np.ndarray  # (B,) OU oscillation: sqrt(1 - rho^2) (1: white noise)
+    whyd: np.ndarray  # (S,) 1.0 where the bead feels the hydrodynamic wall corrections (hydro.py), else 0.0
     osc: np.ndarray  # (B, 4) OU oscillation state: the Gaussian wobble components (force z1, z2; torque z1, z2) of the last step
 
     @property
