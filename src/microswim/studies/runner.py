@@ -70,6 +70,12 @@ def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None,
     names = list(FIGURES) if "all" in figures else list(dict.fromkeys(figures))
     for n in names:
         module(n)
+    # import the engine and the analysis now, so that the whole run uses one snapshot of the
+    # code even if its files change while it runs (figures that drive the engine here import
+    # it late otherwise)
+    importlib.import_module("microswim.engine")
+    importlib.import_module("microswim.runner")
+    importlib.import_module("microswim.analysis")
     workers = workers or common.default_workers()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
