@@ -116,3 +116,17 @@ def test_numba_matches_numpy_with_wall_hydrodynamics_and_brownian_motion():
 def test_wall_hydrodynamics_needs_a_box():
     with pytest.raises(ScenarioError, match="wall_hydrodynamics needs an"):
         scenario(microswimmers=[{"count": 1, "wall_hydrodynamics": True}])
+
+
+def test_passive_brownian_beads_stay_uniform_between_two_walls():
+    """The Ito drift kT div(M) keeps the equilibrium uniform: 10000 passive Brownian beads in a 10 um slit,
+    20 s (without the drift they pile up at the walls: ~1950 against 1667 per wall bin here)."""
+    sc = scenario(simulation={"duration": 20.0, "dt": 0.01, "seed": 5}, environment={"box": {"high": [200.0, 200.0, 10.0]}},
+                  microswimmers=[{"count": 10000, "radius": 1.1, "bacteria": 1, "brownian": True, "wall_hydrodynamics": True,
+                                  "propulsion": {"run_force": 0.0, "run_torque": 0.0, "tumble_torque": 0.0}}])
+    params, st = init(sc)
+    advance(params, st, 2000)
+    h, _ = np.histogram(st.swimmers.pos[:, 2], bins=6, range=(1.1, 8.9))
+    expected = 10000 / 6
+    sd = math.sqrt(10000 * (1 / 6) * (5 / 6))
+    assert np.all(np.abs(h - expected) < 5 * sd), h

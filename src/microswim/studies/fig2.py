@@ -38,6 +38,7 @@ def _point(item):
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     gs = ctx.pick(common.GRADIENTS_FULL, common.GRADIENTS_QUICK)
     cells, dur = ctx.pick(2000, 300), ctx.pick(600.0, 150.0)
     ctx.sizes.update(gradients_mM_mm=list(gs), cells=cells, duration_s=dur, dt_s=DT_S,
@@ -83,6 +84,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt, gradient_rows
 
     g, c = s["gradient_mM_mm"], s["cmc"]

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 
 from . import common
 
@@ -64,6 +63,7 @@ def _tracks(d):
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     from ..analysis import analyze, fit_diffusive, prw_msd
 
     n, dur = ctx.pick(90, 30), ctx.pick(15.0, 15.0)

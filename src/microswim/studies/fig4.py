@@ -68,6 +68,7 @@ def _sample_panel(ax, tr):
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     from ..analysis import angle_mode
 
     chunks, per, dur = ctx.pick(6, 2), ctx.pick(15, 6), ctx.pick(15.0, 8.0)
@@ -111,6 +112,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import compare, fmt
 
     by = s["angle_mean_by_bacteria_deg"]

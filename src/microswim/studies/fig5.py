@@ -42,6 +42,7 @@ def _sample(item):
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     from ..analysis import reversal_bias, reversal_bias_vs_speed, steady_state
 
     samples, count, dur = ctx.pick(5, 2), ctx.pick(200, 30), ctx.pick(480.0, 40.0)
@@ -103,6 +104,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt
 
     steady = s["steady_after_s"]

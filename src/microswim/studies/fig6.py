@@ -72,6 +72,7 @@ def _run(item):
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     beads, dur = ctx.pick(40, N_SHOWN), ctx.pick(120.0, 30.0)
     ctx.sizes.update(beads=beads, bacteria_per_bead=5, duration_s=dur, dt_s=DT_S,
                      record_interval_s=RECORD_S, bead_diameter_um=2 * common.DEFAULT_RADIUS_UM,
@@ -104,6 +105,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt
 
     rows = [("activity correlation, same bead, while free", fmt(s["sync_within"], 3),

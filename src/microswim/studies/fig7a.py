@@ -18,6 +18,7 @@ KEYS = ("gradient_mM_mm", "cmc", "cmc_err", "best_gradient_mM_mm", "plateau_from
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     gs = ctx.pick(common.GRADIENTS_FULL, common.GRADIENTS_QUICK)
     ctx.sizes.update(gradients_mM_mm=list(gs), bead_diameter_um=2 * common.DEFAULT_RADIUS_UM,
                      bacteria_per_bead=design.AROUND_FIVE)
@@ -30,6 +31,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt, gradient_rows
 
     rows = gradient_rows(s, "profile like Fig. 2c, optimum ~0.1 mM/mm", None)

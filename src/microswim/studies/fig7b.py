@@ -21,6 +21,7 @@ DIAMETERS_QUICK = (2.0, 5.0)
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     ds = ctx.pick(DIAMETERS_FULL, DIAMETERS_QUICK)
     ns = [common.bacteria_for_diameter(d) for d in ds]
     ctx.sizes.update(diameters_um=list(ds), bacteria_per_bead=ns,
@@ -34,6 +35,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt, trend
 
     c, v = s["cmc"], s["speed_um_s"]

@@ -27,6 +27,7 @@ def _exponent(n, v) -> float:
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     ns = ctx.pick(COUNTS_FULL, COUNTS_QUICK)
     ctx.sizes.update(bacteria_per_bead=list(ns), bead_diameter_um=2 * common.DEFAULT_RADIUS_UM,
                      gradient_mM_mm=common.DEFAULT_GRADIENT)
@@ -39,6 +40,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt
 
     c, v, k = s["cmc"], s["speed_um_s"], s["speed_exponent"]

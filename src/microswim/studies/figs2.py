@@ -89,6 +89,7 @@ def _fit_tau(t, a, a0, lo=1e-3, hi=0.05):
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     with common.one_thread():
         return _run(ctx)
 
@@ -202,6 +203,7 @@ def _run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import compare, fmt
 
     rows = [("adaptation time after a step (s)",

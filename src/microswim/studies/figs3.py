@@ -23,6 +23,7 @@ KEYS = ("diameter_um", "bacteria", "sync_within", "sync_between", "sync_within_m
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     ds = ctx.pick(DIAMETERS_FULL, DIAMETERS_QUICK)
     ns = [common.bacteria_for_diameter(d) for d in ds]
     count, dur = ctx.pick(20, 4), ctx.pick(180.0, 20.0)
@@ -60,6 +61,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt, trend
 
     w = s["sync_within"]

@@ -36,6 +36,7 @@ def _run(item):
 
 
 def run(ctx: common.Context) -> dict:
+    """Simulate, analyse and draw this figure (module doc); return its numbers."""
     count, dur = ctx.pick(200, 50), ctx.pick(300.0, 60.0)
     ctx.sizes.update(cells_per_speed=count, duration_s=dur, dt_s=DT_S,
                      record_interval_s=RECORD_S, gradient_mM_mm=common.DEFAULT_GRADIENT)
@@ -68,6 +69,7 @@ def run(ctx: common.Context) -> dict:
 
 
 def report(s: dict) -> list:
+    """(rows, notes) for REPORT.md: each number beside the paper\'s, verdict, why."""
     from .report import fmt
 
     r = s["response_ratio"]
