@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import math
 
-
 from . import common
 
 NAME = "fig3"
