@@ -149,3 +149,15 @@ def test_sigterm_stops_a_cli_run_keeping_its_frames(tmp_path):
         assert ds.attrs["status"] == "interrupted"
         assert ds.sizes["time"] > 1
         assert np.isfinite(ds["position"].values).all()
+
+
+def test_resume_of_an_incompatible_checkpoint_is_a_clear_error(tmp_path, sc, monkeypatch):
+    part = tmp_path / "part.nc"
+    _interrupt_after(monkeypatch, 3)
+    with pytest.raises(runner.RunInterrupted):
+        runner.run_scenario(sc, part, progress=False)
+    monkeypatch.undo()
+    with h5py.File(part, "a") as f:  # as a file from a version whose state lacked a variable
+        del f["checkpoint"]["Swimmers_hazard"]
+    with pytest.raises(ResultError, match="lacks 'Swimmers_hazard'"):
+        runner.resume_run(part, progress=False)

@@ -186,7 +186,15 @@ class ResultWriter:
         g = self.f["checkpoint"]
         for kind, obj in (("Swimmers", state.swimmers), ("FreeCells", state.free)):
             for name in DYNAMIC[kind]:
-                getattr(obj, name)[...] = g.variables[f"{kind}_{name}"][...]
+                key = f"{kind}_{name}"
+                target = getattr(obj, name)
+                if key not in g.variables or g.variables[key].shape != target.shape:
+                    version = self.f.attrs.get("microswim_version", "unknown")
+                    raise ResultError(
+                        f"{self.f.filename}: its checkpoint lacks '{key}' (written by microswim {version}); "
+                        f"this version cannot resume it: run the scenario again"
+                    )
+                target[...] = g.variables[key][...]
         state.step = int(g.attrs["step"])
         return state
 
