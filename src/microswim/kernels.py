@@ -122,7 +122,9 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
         nb = b1 - b0
         lig = np.full(nb, lig0)
         # views of the block: loops indexed from 0 over views vectorise, offset loops do not
-        mm, aa, hh, mo, st = m[b0:b1], a[b0:b1], hazard[b0:b1], motor[b0:b1], start[b0:b1]
+        # private copies of the block's state, written back at the end: views of the shared
+        # arrays would make both threads update the same reference counts in the step loop
+        mm, aa, hh, mo, st = m[b0:b1].copy(), a[b0:b1].copy(), hazard[b0:b1].copy(), motor[b0:b1].copy(), start[b0:b1].copy()
         # constant during the call: the geometry and propulsion of each cell as the rows of one
         # array (component-contiguous), and the per-cell force/torque as the rows of another;
         # strided loads and many distinct arrays (runtime alias checks) stop the vectoriser
@@ -137,7 +139,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 geo[12 + d, q] = bprop[b0 + q, d]
         ft = np.empty((6, nb))
         z = np.empty((4, nb))
-        osz, rho_b, sig_b = osc[b0:b1], osc_rho[b0:b1], osc_sig[b0:b1]
+        osz, rho_b, sig_b = osc[b0:b1].copy(), osc_rho[b0:b1].copy(), osc_sig[b0:b1].copy()
         for k in range(n_steps):
             step = step0 + k
             t0 = step * dt
@@ -264,6 +266,11 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                     (px, py, pz), _ = _walls(s, (px, py, pz), (0.0, 0.0, 0.0), R, low, high, rules, res, dist, trap, trap_face, release,
                                              (step + 1) * dt, uniform(start[offsets[s]], c + np.uint64(SLOT_EXTRA)), ev_t, ev_face, ev_code, ev_n, False)
                 pos[s, 0], pos[s, 1], pos[s, 2] = px, py, pz
+        m[b0:b1] = mm
+        a[b0:b1] = aa
+        hazard[b0:b1] = hh
+        motor[b0:b1] = mo
+        osc[b0:b1] = osz
 
 
 @njit(parallel=True, **_OPTS)
