@@ -12,7 +12,8 @@ and recording every 0.1 s (a frame of positions and orientations copied out each
 Each case runs in a fresh subprocess per thread count (numba's thread count and the
 compile-time measurement need a fresh process). ``compile_s`` is the time of the first
 kernel call minus that of a warm one: with the on-disk cache warm it is loading, not
-compiling. ``peak_memory_mb`` is the peak of traced (NumPy) allocations during the run;
+compiling. ``peak_memory_mb`` is the peak of traced (NumPy) allocations during a separate pass of the same
+steps (tracing slows allocation, so it is not timed);
 ``state_bytes_per_bacterium`` counts the state arrays only. Machines here are shared and noisy:
 compare ratios within one run.
 """
@@ -64,16 +65,23 @@ def worker(spec: dict) -> dict:
     t = time.perf_counter()
     advance(params, state, 1)
     warm = time.perf_counter() - t
-    tracemalloc.start()
     steps = spec["steps"]
-    done = 0
-    t = time.perf_counter()
-    while done < steps:
-        n = min(spr, steps - done)
-        advance(params, state, n)
-        frame(state, sc.simulation.record)
-        done += n
-    el = time.perf_counter() - t
+
+    def loop(record: bool) -> float:
+        done = 0
+        t = time.perf_counter()
+        while done < steps:
+            n = min(spr, steps - done)
+            advance(params, state, n)
+            if record:
+                frame(state, sc.simulation.record)
+            done += n
+        return time.perf_counter() - t
+
+    el = loop(True)
+    bare = loop(False)  # the same steps without copying frames out
+    tracemalloc.start()  # peak memory in a pass of its own: tracing slows every allocation
+    loop(True)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     nb = state.n_bacteria
@@ -81,7 +89,7 @@ def worker(spec: dict) -> dict:
     return {"case": spec["case"], "threads": spec["threads"], "swimmers": spec["swimmers"] if spec["kind"] != "free" else 0,
             "bacteria_per_swimmer": spec["bacteria"] if spec["kind"] != "free" else 0, "free_bacteria": spec["swimmers"] if spec["kind"] == "free" else 0,
             "steps": steps, "bacterium_steps_per_s": nb * steps / el, "ns_per_bacterium_step": el / (nb * steps) * 1e9,
-            "wall_s": el, "peak_memory_mb": peak / 2**20, "compile_s": max(0.0, first - warm),
+            "wall_s": el, "wall_s_no_recording": bare, "peak_memory_mb": peak / 2**20, "compile_s": max(0.0, first - warm),
             "state_bytes_per_bacterium": state_bytes / nb}
 
 
@@ -95,7 +103,7 @@ def naive_worker(spec: dict) -> dict:
     nb = spec["swimmers"] * spec["bacteria"]
     return {"case": "naive", "threads": 1, "swimmers": spec["swimmers"], "bacteria_per_swimmer": spec["bacteria"], "free_bacteria": 0,
             "steps": spec["steps"], "bacterium_steps_per_s": nb * spec["steps"] / el, "ns_per_bacterium_step": el / (nb * spec["steps"]) * 1e9,
-            "wall_s": el, "peak_memory_mb": float("nan"), "compile_s": 0.0, "state_bytes_per_bacterium": float("nan")}
+            "wall_s": el, "wall_s_no_recording": el, "peak_memory_mb": float("nan"), "compile_s": 0.0, "state_bytes_per_bacterium": float("nan")}
 
 
 def run_isolated(spec: dict) -> dict:
@@ -185,7 +193,8 @@ def main() -> None:
         free = [r for r in rows if r["case"] == "free_channel_1e6" and r["threads"] == 2]
         if free and not args.quick:
             r = free[0]
-            print(f"\none simulated second (100 steps of 10 ms) of {r['free_bacteria']:,} free bacteria in the channel: {r['wall_s']:.2f} s wall on 2 threads")
+            print(f"\none simulated second (100 steps of 10 ms) of {r['free_bacteria']:,} free bacteria in the channel: {r['wall_s']:.2f} s wall "
+                  f"on 2 threads with a frame every 0.1 s, {r['wall_s_no_recording']:.2f} s without recording")
 
 
 if __name__ == "__main__":
