@@ -173,7 +173,9 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
             if not uniform_field and not mixed:
                 for q in range(nb):
                     lig[q] = vlog(lig[q])
-            # pass 1: the pathway (vectorised)
+            # pass 1: the pathway (vectorised). Written out here and in advance_free on purpose: a
+            # shared helper taking the arrays (even inline="always") brings reference counting into
+            # the step loop, and the threads then serialise on it (measured: 2 threads = 1 thread)
             for q in range(nb):
                 ai = 1.0 / (1.0 + vexp(N * (alpha * (m0 - mm[q]) + lig[q])))
                 aa[q] = ai
