@@ -139,7 +139,12 @@ def test_sigterm_stops_a_cli_run_keeping_its_frames(tmp_path):
     out = tmp_path / "long.nc"
     proc = subprocess.Popen([sys.executable, "-m", "microswim", "run", str(toml), "-o", str(out), "--no-progress"],
                             stderr=subprocess.PIPE, text=True)
-    time.sleep(6.0)
+    # the file appears once the run is set up; the signal handlers follow within milliseconds
+    # (a cold numba cache compiles later, inside the handled loop)
+    deadline = time.monotonic() + 180
+    while not out.exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.1)
+    time.sleep(2.0)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
