@@ -20,7 +20,7 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Any, ClassVar, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 Vec3 = tuple[float, float, float]
 
@@ -294,6 +294,14 @@ class FreeBacteria(_Model):
 # --------------------------------------------------------------------------------------------
 # environment: chemical field, box and walls
 # --------------------------------------------------------------------------------------------
+def _as_direction(v):
+    return AXES[v] if isinstance(v, str) else _unit_vector(v, "direction")
+
+
+# an axis name ("x", "y", "z") or a 3-vector, stored as a unit 3-vector
+Direction = Annotated[Union[Literal["x", "y", "z"], Vec3], AfterValidator(_as_direction)]
+
+
 class UniformField(_Model):
     kind: Literal["uniform"] = "uniform"
     concentration: float = Field(0.0, ge=0, description="ligand concentration, mM")
@@ -305,13 +313,8 @@ class LinearField(_Model):
     kind: Literal["linear"]
     low: float = Field(0.0, ge=0, description="ligand concentration at the origin point, mM")
     gradient: float = Field(description="gradient along the direction, mM/mm (= 1e-3 mM/um)")
-    direction: Union[Literal["x", "y", "z"], Vec3] = Field("x", description="axis name or 3-vector")
+    direction: Direction = Field("x", description="axis name or 3-vector")
     origin: Vec3 | None = Field(None, description="point where L = low, um; default the box's low corner (or 0)")
-
-    @field_validator("direction")
-    @classmethod
-    def _dir(cls, v):
-        return AXES[v] if isinstance(v, str) else _unit_vector(v, "direction")
 
 
 # ---- more fields (extension, docs/extensions.md) ----
@@ -321,13 +324,8 @@ class ExponentialField(_Model):
     kind: Literal["exponential_profile"]
     low: float = Field(gt=0, description="ligand concentration at the origin point, mM")
     length: float = Field(description="e-folding length along the direction, um (non-zero; negative: L falls along d)")
-    direction: Union[Literal["x", "y", "z"], Vec3] = Field("x", description="axis name or 3-vector")
+    direction: Direction = Field("x", description="axis name or 3-vector")
     origin: Vec3 | None = Field(None, description="point where L = low, um; default the box's low corner (or 0)")
-
-    @field_validator("direction")
-    @classmethod
-    def _dir(cls, v):
-        return AXES[v] if isinstance(v, str) else _unit_vector(v, "direction")
 
     @field_validator("length")
     @classmethod
