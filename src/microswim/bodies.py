@@ -23,20 +23,32 @@ def random_attachment(rng: np.random.Generator, n: int, R: float, tilt_max: floa
     """
     rhat = rng.standard_normal((n, 3))
     rhat /= np.linalg.norm(rhat, axis=1, keepdims=True)
+    return R * rhat, random_axes(rng, rhat, tilt_max)
+
+
+def random_axes(rng: np.random.Generator, rhat: np.ndarray, tilt_max: float = 0.0) -> np.ndarray:
+    """Unit axes (n, 3) at the unit attachment directions rhat (n, 3): tangent in a uniformly random
+    direction, tilted outward by an angle uniform in [0, tilt_max] (radians)."""
+    n = len(rhat)
     ux, uy, uz, wx, wy, wz = perpendicular_basis(rhat[:, 0], rhat[:, 1], rhat[:, 2])
     u = np.stack([ux, uy, uz], axis=1)
     w = np.stack([wx, wy, wz], axis=1)
     p = rng.uniform(0.0, 2 * np.pi, n)[:, None]
     t = rng.uniform(0.0, tilt_max, n)[:, None] if tilt_max > 0 else np.zeros((n, 1))
     e = np.cos(t) * (np.cos(p) * u + np.sin(p) * w) + np.sin(t) * rhat
-    return R * rhat, e / np.linalg.norm(e, axis=1, keepdims=True)
+    return e / np.linalg.norm(e, axis=1, keepdims=True)
 
 
-def explicit_attachment(points, axes, R: float) -> tuple[np.ndarray, np.ndarray]:
-    """Given attachment directions and axes (n, 3): points scaled onto the sphere, axes normalised."""
+def explicit_attachment(points, axes, R: float, rng: np.random.Generator | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Given attachment directions and axes (n, 3): points scaled onto the sphere, axes normalised.
+
+    ``axes`` None (soft flagella): random tangent axes from ``rng`` (random_axes)."""
     p = np.asarray(points, float)
+    rhat = p / np.linalg.norm(p, axis=1, keepdims=True)
+    if axes is None:
+        return R * rhat, random_axes(rng, rhat)
     a = np.asarray(axes, float)
-    return R * p / np.linalg.norm(p, axis=1, keepdims=True), a / np.linalg.norm(a, axis=1, keepdims=True)
+    return R * rhat, a / np.linalg.norm(a, axis=1, keepdims=True)
 
 
 def axis_basis(e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

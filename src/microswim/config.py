@@ -182,11 +182,25 @@ class Propulsion(_Model):
     force_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular force wobble relative to |f| (paper: about 10%)")
     torque_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular torque wobble relative to |tau|")
     # ---- extension (docs/extensions.md); the default is the paper's white noise ----
-    EXTENSIONS = ("oscillation_correlation_time",)
+    EXTENSIONS = ("oscillation_correlation_time", "flagella", "bundle_relaxation_time")
     oscillation_correlation_time: float | None = Field(
         None, gt=0, description="correlation time tau_c of the force and torque wobbles, s: their Gaussian components follow an "
         "Ornstein-Uhlenbeck process (stationary s.d. as above, autocorrelation exp(-|t|/tau_c)); none = the paper's white noise, "
         "redrawn every step")
+    flagella: Literal["stiff", "soft"] = Field(
+        "stiff", description="'stiff': force and motor torque along the fixed cell axis (paper); 'soft': the bundle turns toward "
+        "the local flow at its attachment point with the time bundle_relaxation_time (flagella.py)")
+    bundle_relaxation_time: float | None = Field(
+        None, gt=0, description="soft flagella: the time tau_b in which a bundle turns toward its local flow, s (the angle decays "
+        "as exp(-t/tau_b)); needed with flagella = 'soft', at least simulation.dt")
+
+    @model_validator(mode="after")
+    def _flagella(self) -> "Propulsion":
+        if self.flagella == "soft" and self.bundle_relaxation_time is None:
+            raise ValueError("flagella = 'soft' needs bundle_relaxation_time (s), the time a bundle takes to turn toward its local flow")
+        if self.flagella == "stiff" and self.bundle_relaxation_time is not None:
+            raise ValueError("bundle_relaxation_time only applies to flagella = 'soft' (stiff bundles keep their axis)")
+        return self
 
 
 PositionSpec = Union[Literal["random"], Vec3, list[Vec3]]
@@ -205,7 +219,7 @@ class Microswimmers(_Model):
     attachment: Literal["random", "explicit"] = Field("random", description="random attachment or explicit points/axes")
     tilt_max_deg: float = Field(0.0, ge=0, lt=90, description="random outward tilt of each cell axis, uniform in [0, tilt_max_deg], degrees")
     points: tuple[Vec3, ...] | None = Field(None, description="explicit attachment directions in the body frame (scaled to the sphere)")
-    axes: tuple[Vec3, ...] | None = Field(None, description="explicit cell axes in the body frame (normalised)")
+    axes: tuple[Vec3, ...] | None = Field(None, description="explicit cell axes in the body frame (normalised); left out with soft flagella")
     position: PositionSpec | None = Field(None, description="'random' (uniform in the box), one [x,y,z] for all, or one per swimmer, um; default random in a box, origin without one")
     orientation: Literal["random", "identity"] = Field("random", description="initial body orientation")
     initial_motor: InitialMotor = Field("stationary", description="initial motor state: drawn from the stationary probabilities, or all run / all tumble")
@@ -241,14 +255,20 @@ class Microswimmers(_Model):
     @model_validator(mode="after")
     def _explicit(self) -> "Microswimmers":
         if self.attachment == "explicit":
-            if self.points is None or self.axes is None:
+            soft = self.propulsion.flagella == "soft"
+            if soft and self.axes is not None:
+                raise ValueError("explicit 'axes' conflict with propulsion.flagella = 'soft': a soft bundle takes its direction from "
+                                 "the flow, not from a fixed axis; leave 'axes' out (the bundles start tangent to the bead in random "
+                                 "directions) or use flagella = 'stiff'")
+            if self.points is None or (self.axes is None and not soft):
                 raise ValueError("attachment = 'explicit' needs both 'points' and 'axes'")
-            if len(self.points) != len(self.axes):
+            if self.axes is not None and len(self.points) != len(self.axes):
                 raise ValueError(f"'points' ({len(self.points)}) and 'axes' ({len(self.axes)}) must have the same length")
             if not isinstance(self.bacteria, int) or self.bacteria != len(self.points):
                 raise ValueError(f"with explicit attachment, 'bacteria' must equal the number of points ({len(self.points)})")
-            for i, (p, a) in enumerate(zip(self.points, self.axes)):
+            for i, p in enumerate(self.points):
                 _unit_vector(p, f"points[{i}]")
+            for i, a in enumerate(self.axes or ()):
                 _unit_vector(a, f"axes[{i}]")
         elif self.points is not None or self.axes is not None:
             raise ValueError("'points' and 'axes' are only allowed with attachment = 'explicit'")
@@ -552,6 +572,12 @@ class Scenario(_Model):
                     span = min(h - l for l, h in zip(box.low, box.high))
                     if 2 * g.radius >= span:
                         raise ValueError(f"{kind}[{i}].radius = {g.radius} um does not fit in the box (smallest side {span} um)")
+        for i, g in enumerate(self.microswimmers):
+            tau_b = g.propulsion.bundle_relaxation_time
+            if tau_b is not None and tau_b < self.simulation.dt:
+                raise ValueError(f"microswimmers[{i}].propulsion.bundle_relaxation_time = {tau_b} s is shorter than simulation.dt = "
+                                 f"{self.simulation.dt} s: the bundle would turn within one step and the result would depend on dt; "
+                                 "use tau_b >= dt (several dt for accuracy)")
         hyd = [i for i, g in enumerate(self.microswimmers) if g.wall_hydrodynamics]
         if hyd and box is None:
             raise ValueError(f"microswimmers[{hyd[0]}].wall_hydrodynamics needs an [environment.box] (its walls)")

@@ -30,6 +30,7 @@ from .bodies import axis_basis, explicit_attachment, random_attachment
 from .brownian import body_streams, thermal_energy
 from .config import FreeBacteria, Microswimmers, Scenario, Walls
 from .fields import encode_field, encode_grid, field_values
+from .flagella import relaxation_fraction
 from .magnetic import encode_magnetic
 from .mobility import rotational_mobility, translational_mobility
 from .rng import normal_pair, run_key, stream_start, uniform
@@ -125,7 +126,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
     eta = scenario.fluid.viscosity
     kT = thermal_energy(scenario.fluid.temperature)
     pos, quat, radius, prop, counts, r, e, init_motor, locked = [], [], [], [], [], [], [], [], []
-    mu_t, mu_r, brown, mag, shared, rho, whyd = [], [], [], [], [], [], []
+    mu_t, mu_r, brown, mag, shared, rho, whyd, soft = [], [], [], [], [], [], [], []
     for g in scenario.microswimmers:
         g: Microswimmers
         pos.append(_positions(rng, g.position, g.count, params.low, params.high, g.radius))
@@ -142,7 +143,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         counts.append(n)
         for k in n:
             if g.attachment == "explicit":
-                ri, ei = explicit_attachment(g.points, g.axes, g.radius)
+                ri, ei = explicit_attachment(g.points, g.axes, g.radius, rng)
             else:
                 ri, ei = random_attachment(rng, int(k), g.radius, math.radians(g.tilt_max_deg))
             r.append(ri)
@@ -153,6 +154,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         shared.append(np.full(int(n.sum()), g.signalling == "shared"))
         tau_c = g.propulsion.oscillation_correlation_time
         rho.append(np.full(int(n.sum()), 0.0 if tau_c is None else math.exp(-scenario.simulation.dt / tau_c)))
+        soft.append(np.full(int(n.sum()), relaxation_fraction(scenario.simulation.dt, g.propulsion.bundle_relaxation_time)))
     S = sum(g.count for g in scenario.microswimmers)
     cat = lambda xs, shape: np.concatenate(xs) if xs else np.zeros(shape)  # noqa: E731
     pos, quat, radius = cat(pos, (0, 3)), cat(quat, (0, 4)), cat(radius, (0,))
@@ -174,6 +176,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(len(m), np.uint64),
         sense=np.ascontiguousarray(sense), mag=cat(mag, (0, 3)), diff_t=brown * kT * mu_t, diff_r=brown * kT * mu_r,
         bstart=np.zeros(S, np.uint64), osc_rho=(rho := cat(rho, (0,))), osc_sig=np.sqrt(1.0 - rho * rho), osc=np.zeros((len(m), 4)), whyd=cat(whyd, (0,)),
+        soft=cat(soft, (0,)),
     )
     return sw, counts
 

@@ -44,7 +44,7 @@ from . import __version__
 from .config import LinearField, Scenario, scenario_from_toml
 from .engine import EVENT_DTYPE
 from .rotations import shortest_arc
-from .state import DYNAMIC, State
+from .state import DYNAMIC, DYNAMIC_OPTIONAL, State
 
 KIND_SWIMMER, KIND_FREE = 0, 1
 
@@ -188,6 +188,8 @@ class ResultWriter:
             for name in DYNAMIC[kind]:
                 key = f"{kind}_{name}"
                 target = getattr(obj, name)
+                if key not in g.variables and name in DYNAMIC_OPTIONAL[kind] and not state.swimmers.soft.any():
+                    continue  # constant without soft flagella: the freshly initialised value is right
                 if key not in g.variables or g.variables[key].shape != target.shape:
                     version = self.f.attrs.get("microswim_version", "unknown")
                     raise ResultError(

@@ -18,6 +18,7 @@ from .brownian import kick_normals
 from .engine import EVENT_DTYPE
 from .hydro import wall_factors
 from .fields import UNIFORM, is_general, ligand, ligand_at
+from .flagella import attachment_flow, relax_bundle
 from .magnetic import field_at
 from .mobility import screw_motion
 from .pathway import ligand_energy, methylation_rate, motor_free_energy, receptor_energy
@@ -96,14 +97,16 @@ BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectoris
 def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist,
                      pos, quat, mu_t, mu_r, radius, bprop, offsets, blocks, trap, trap_face, release,
                      r, e, u, w, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
-                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart, ou, osc_rho, osc_sig, osc, fgrid, rpar, wallhyd, whyd):
+                     sense, magnetic, mag, bfield, brownian, diff_t, diff_r, bstart, ou, osc_rho, osc_sig, osc, fgrid, rpar, wallhyd, whyd, soft_any, soft):
     """Advance S microswimmers by n_steps (see engine.py for the order of a step).
 
     Extensions (docs/extensions.md), each behind a flag tested once per bead, off by default:
     ``sense`` the body-frame sensing points (r, or 0 for shared signalling); ``magnetic``: the
     torque (R m) x B(t) of the moments ``mag`` in the field ``bfield``; ``brownian``: thermal
     kicks with the diffusion coefficients ``diff_t``, ``diff_r`` from the bead streams ``bstart``;
-    ``ou``: the wobble normals become Ornstein-Uhlenbeck, z <- rho z + sig xi, with the state ``osc``.
+    ``ou``: the wobble normals become Ornstein-Uhlenbeck, z <- rho z + sig xi, with the state ``osc``;
+    ``soft_any``: soft flagella, each bundle frame (e, u, w) turns toward its local flow by the
+    fraction ``soft`` per step (flagella.py) and is written back at the end of the call.
 
     Work is split into blocks of whole beads (``blocks``: bead boundaries, about BLOCK bacteria
     each), fixed by the population, not by the thread count. Within a block each step runs
@@ -140,6 +143,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
         ft = np.empty((6, nb))
         z = np.empty((4, nb))
         osz, rho_b, sig_b = osc[b0:b1].copy(), osc_rho[b0:b1].copy(), osc_sig[b0:b1].copy()
+        sk = soft[b0:b1].copy()
         for k in range(n_steps):
             step = step0 + k
             t0 = step * dt
@@ -251,6 +255,14 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                     wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz = wall_factors(pos[s, 0], pos[s, 1], pos[s, 2], radius[s], low, high)
                 vx, vy, vz = mu_t[s] * wfx * vx, mu_t[s] * wfy * vy, mu_t[s] * wfz * vz
                 ox, oy, oz = mu_r[s] * gfx * ox, mu_r[s] * gfy * oy, mu_r[s] * gfz * oz
+                if soft_any:  # soft flagella (extension): bundles turn toward the flow at their attachment points
+                    bvx, bvy, bvz = quat_rotate(qw, -qx, -qy, -qz, vx, vy, vz)
+                    bwx, bwy, bwz = quat_rotate(qw, -qx, -qy, -qz, ox, oy, oz)
+                    for q in range(offsets[s] - b0, offsets[s + 1] - b0):
+                        if sk[q] > 0.0:
+                            gx, gy, gz = attachment_flow(bvx, bvy, bvz, bwx, bwy, bwz, geo[9, q], geo[10, q], geo[11, q])
+                            (geo[0, q], geo[1, q], geo[2, q], geo[3, q], geo[4, q], geo[5, q], geo[6, q], geo[7, q],
+                             geo[8, q]) = relax_bundle(geo[0, q], geo[1, q], geo[2, q], geo[3, q], geo[4, q], geo[5, q], gx, gy, gz, sk[q])
                 ddx, ddy, ddz, dw, dxq, dyq, dzq = screw_motion(vx, vy, vz, ox, oy, oz, dt)
                 px, py, pz = pos[s, 0] + ddx, pos[s, 1] + ddy, pos[s, 2] + ddz
                 quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(*quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
@@ -273,6 +285,12 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
         hazard[b0:b1] = hh
         motor[b0:b1] = mo
         osc[b0:b1] = osz
+        if soft_any:
+            for q in range(nb):
+                for d in range(3):
+                    e[b0 + q, d] = geo[d, q]
+                    u[b0 + q, d] = geo[3 + d, q]
+                    w[b0 + q, d] = geo[6 + d, q]
 
 
 @njit(parallel=True, **_OPTS)
@@ -480,7 +498,8 @@ def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
                sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
                sw.sense, *_scratch(state, "swimmer_flags", lambda: (bool(sw.mag.any()), sw.mag, params.bfield, bool(sw.diff_t.any() or sw.diff_r.any()))),
                sw.diff_t, sw.diff_r, sw.bstart, _scratch(state, "ou", lambda: bool(sw.osc_rho.any())), sw.osc_rho, sw.osc_sig, sw.osc, params.fgrid, params.rpar,
-               _scratch(state, "wallhyd", lambda: bool(params.has_box and sw.whyd.any())), sw.whyd)
+               _scratch(state, "wallhyd", lambda: bool(params.has_box and sw.whyd.any())), sw.whyd,
+               _scratch(state, "soft", lambda: bool(sw.soft.any())), sw.soft)
         out.append(_collect(*ev, 0))
     if len(fr.m):
         ev = _event_buffer(state, "free_events", len(fr.m), K)

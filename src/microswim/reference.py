@@ -12,6 +12,7 @@ import numpy as np
 from .brownian import kick_normals
 from .engine import EVENT_DTYPE
 from .fields import field_values
+from .flagella import attachment_flow, relax_bundle
 from .hydro import wall_factors
 from .magnetic import field_at
 from .mobility import screw_motion
@@ -101,6 +102,13 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
         fac = np.where(sw.whyd[:, None] != 0, fac, np.array([1.0, 1, 1, 0, 0, 0, 1, 1, 1]))
         v = v * fac[:, 0:3]
         om = om * fac[:, 6:9]
+    if sw.soft.any():  # soft flagella (extension): each bundle frame turns toward the flow at its attachment point
+        vb = quat_rotate(Q[:, 0], -Q[:, 1], -Q[:, 2], -Q[:, 3], v[:, 0], v[:, 1], v[:, 2])
+        ob = quat_rotate(Q[:, 0], -Q[:, 1], -Q[:, 2], -Q[:, 3], om[:, 0], om[:, 1], om[:, 2])
+        g = attachment_flow(*(c[owner] for c in vb), *(c[owner] for c in ob), sw.r[:, 0], sw.r[:, 1], sw.r[:, 2])
+        frame = np.stack(relax_bundle(*e.T, *u.T, *g, sw.soft), 1)
+        upd = (sw.soft > 0) & mobile[owner]
+        e[upd], u[upd], w[upd] = frame[upd, 0:3], frame[upd, 3:6], frame[upd, 6:9]
     motion = screw_motion(v[:, 0], v[:, 1], v[:, 2], om[:, 0], om[:, 1], om[:, 2], dt)
     d = np.stack(motion[:3], 1)
     dq = motion[3:]

@@ -43,7 +43,7 @@ class Swimmers:
     trap_face: np.ndarray  # (S,) int8 face index while trapped
     release: np.ndarray  # (S,) s, end of a sticky hold
     r: np.ndarray  # (B, 3) attachment point, body frame, um
-    e: np.ndarray  # (B, 3) cell axis, body frame, unit
+    e: np.ndarray  # (B, 3) cell axis (soft flagella: the bundle's current direction), body frame, unit
     u: np.ndarray  # (B, 3) perpendicular basis vector 1
     w: np.ndarray  # (B, 3) perpendicular basis vector 2 (e x u)
     m: np.ndarray  # (B,) methylation level
@@ -61,6 +61,7 @@ class Swimmers:
     osc_sig: np.ndarray  # (B,) OU oscillation: sqrt(1 - rho^2) (1: white noise)
     whyd: np.ndarray  # (S,) 1.0 where the bead feels the hydrodynamic wall corrections (hydro.py), else 0.0
     osc: np.ndarray  # (B, 4) OU oscillation state: the Gaussian wobble components (force z1, z2; torque z1, z2) of the last step
+    soft: np.ndarray  # (B,) soft flagella: the fraction k = 1 - exp(-dt / tau_b) of its angle to the flow a bundle turns per step (0: stiff, the paper's)
 
     @property
     def owner(self) -> np.ndarray:
@@ -87,9 +88,11 @@ class FreeCells:
 
 
 DYNAMIC = {
-    "Swimmers": ("pos", "quat", "trap", "trap_face", "release", "m", "motor", "a", "hazard", "osc"),
+    "Swimmers": ("pos", "quat", "trap", "trap_face", "release", "m", "motor", "a", "hazard", "osc", "e", "u", "w"),
     "FreeCells": ("pos", "e", "trap", "trap_face", "release", "m", "motor", "a", "hazard"),
 }
+# dynamic only with soft flagella (an extension): a checkpoint written before them may lack these
+DYNAMIC_OPTIONAL = {"Swimmers": ("e", "u", "w"), "FreeCells": ()}
 
 
 @dataclass

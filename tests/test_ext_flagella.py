@@ -1,0 +1,206 @@
+"""Soft flagella (extension, flagella.py): the relaxation law, two closed forms of a one-cell bead
+(tilted bundles lie down, flat bundles precess), numba = NumPy, resume, config errors."""
+
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+
+import microswim.runner as runner
+from conftest import scenario
+from microswim.config import ScenarioError
+from microswim.engine import advance, init
+from microswim.flagella import attachment_flow, relax_bundle
+from microswim.io import open_result
+from test_engine import states_equal
+
+QUIET = {"force_oscillation": 0.0, "torque_oscillation": 0.0}
+
+
+def _unit(rng, n):
+    v = rng.standard_normal((n, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def _frames(rng, n):
+    e = _unit(rng, n)
+    u = np.cross(e, _unit(rng, n))
+    return e, u / np.linalg.norm(u, axis=1, keepdims=True)
+
+
+@njit
+def _relax_scalar(e, u, g, k):
+    out = np.empty((e.shape[0], 9))
+    for i in range(e.shape[0]):
+        out[i] = relax_bundle(e[i, 0], e[i, 1], e[i, 2], u[i, 0], u[i, 1], u[i, 2], g[i, 0], g[i, 1], g[i, 2], k)
+    return out
+
+
+def test_in_a_fixed_flow_the_angle_decays_as_exp_minus_t_over_tau():
+    rng = np.random.default_rng(1)
+    e, u = _frames(rng, 200)
+    g = 3.7 * _unit(rng, 200)
+    theta0 = np.arccos(np.clip(np.sum(e * g, 1) / 3.7, -1, 1))
+    dt, tau = 0.002, 0.05
+    k = -math.expm1(-dt / tau)
+    for n in range(1, 41):
+        f = np.stack(relax_bundle(*e.T, *u.T, *g.T, k), 1)
+        np.testing.assert_allclose(f, _relax_scalar(e, u, g, k), atol=1e-13)  # the kernels' scalar path
+        e, u, w = f[:, 0:3], f[:, 3:6], f[:, 6:9]
+        theta = np.arccos(np.clip(np.sum(e * g, 1) / 3.7, -1, 1))
+        np.testing.assert_allclose(theta, theta0 * math.exp(-n * dt / tau), atol=1e-9)
+    # the frame stays orthonormal and right-handed, and turns rigidly (w = e x u)
+    np.testing.assert_allclose(np.linalg.norm(e, axis=1), 1, atol=1e-12)
+    np.testing.assert_allclose(np.sum(e * u, 1), 0, atol=1e-12)
+    np.testing.assert_allclose(w, np.cross(e, u), atol=1e-12)
+
+
+def test_no_flow_or_flow_along_the_bundle_leaves_it_alone():
+    rng = np.random.default_rng(2)
+    e, u = _frames(rng, 50)
+    for g in (np.zeros_like(e), -2.0 * e, 2.0 * e):
+        f = np.stack(relax_bundle(*e.T, *u.T, *g.T, 0.3), 1)
+        np.testing.assert_allclose(f[:, 0:3], e, atol=1e-12)
+        np.testing.assert_allclose(f[:, 3:6], u, atol=1e-12)
+        assert np.isfinite(_relax_scalar(e, u, g, 0.3)).all()
+
+
+def test_attachment_flow_is_v_plus_omega_cross_r_without_its_inward_part():
+    rng = np.random.default_rng(3)
+    v, om, r = rng.standard_normal((3, 100, 3))
+    r *= 1.7
+    g = np.stack(attachment_flow(*v.T, *om.T, *r.T), 1)
+    full = v + np.cross(om, r)
+    rn = r / np.linalg.norm(r, axis=1, keepdims=True)
+    radial = np.sum(full * rn, 1)
+    expect = np.where((radial < 0)[:, None], full - radial[:, None] * rn, full)
+    np.testing.assert_allclose(g, expect, atol=1e-12)
+    assert (np.sum(g * rn, 1) >= -1e-12).all()
+
+
+def _one_cell(count, tau_b, torque, tilt_deg, dt=1e-3, seed=4):
+    prop = {**QUIET, "run_torque": torque, "flagella": "soft", "bundle_relaxation_time": tau_b}
+    return scenario(simulation={"duration": 1.0, "dt": dt, "seed": seed},
+                    microswimmers=[{"count": count, "radius": 1.1, "bacteria": 1, "strain": "smooth", "tilt_max_deg": tilt_deg, "propulsion": prop}])
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_a_tilted_soft_bundle_lies_down_on_the_bead(backend):
+    """Torque off: g = mu_t f b + mu_r R^2 f b_tan stays in the plane of b and r_hat, tilted by psi with
+    tan psi = mu_t tan(phi) / (mu_t + mu_r R^2); the elevation phi follows phi <- phi - k (phi - psi) exactly."""
+    tau_b, dt, n = 0.02, 1e-3, 120
+    params, st = init(_one_cell(8, tau_b, 0.0, 70.0, dt))
+    sw = st.swimmers
+    rhat = sw.r / np.linalg.norm(sw.r, axis=1, keepdims=True)
+    phi = phi0 = np.arcsin(np.sum(sw.e * rhat, 1))
+    assert phi.min() > 0.05  # tilted outward
+    lam = sw.mu_t / (sw.mu_t + sw.mu_r * sw.radius**2)  # 4/7 for the Stokes mobilities
+    np.testing.assert_allclose(lam, 4 / 7)
+    azimuth = sw.e - np.sum(sw.e * rhat, 1)[:, None] * rhat
+    azimuth /= np.linalg.norm(azimuth, axis=1, keepdims=True)
+    k = -math.expm1(-dt / tau_b)
+    for _ in range(n):
+        phi = phi - k * (phi - np.arctan(lam * np.tan(phi)))
+    advance(params, st, n, backend)
+    np.testing.assert_allclose(np.arcsin(np.sum(sw.e * rhat, 1)), phi, atol=1e-9)
+    np.testing.assert_allclose(np.sum(sw.e * azimuth, 1), np.cos(phi), atol=1e-9)  # no turn within the tangent plane
+    assert (phi < 0.2 * phi0).all()  # about exp(-(3/7) t / tau_b) for small angles: flat within a few tau_b
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_the_motor_torque_sweeps_a_flat_bundle_round_its_attachment_point(backend):
+    """A flat bundle sees the flow turned by delta, tan delta = mu_r tau R / ((mu_t + mu_r R^2) f), within the
+    tangent plane: it precesses about -r_hat by k delta per step (rate delta / tau_b)."""
+    tau_b, dt, n = 0.05, 1e-3, 300
+    params, st = init(_one_cell(6, tau_b, 0.7, 0.0, dt))
+    sw = st.swimmers
+    rhat = sw.r / np.linalg.norm(sw.r, axis=1, keepdims=True)
+    b0 = sw.e.copy()
+    R, f, tau = sw.radius[:, None], 0.3, 0.7
+    delta = np.arctan(sw.mu_r[:, None] * tau * R / ((sw.mu_t[:, None] + sw.mu_r[:, None] * R**2) * f))
+    angle = -n * (-math.expm1(-dt / tau_b)) * delta  # about +r_hat
+    side = np.cross(rhat, b0)
+    expect = np.cos(angle) * b0 + np.sin(angle) * side
+    advance(params, st, n, backend)
+    np.testing.assert_allclose(sw.e, expect, atol=1e-9)
+    # rate delta / tau_b = about 16 rad/s for the paper's 2.2 um bead: several turns per second
+    assert 10 < (delta / tau_b).min() < 25
+
+
+def test_numba_matches_numpy_with_soft_and_stiff_groups_noise_walls_and_gradient():
+    soft = {"flagella": "soft", "bundle_relaxation_time": 0.01}
+    sc = scenario(simulation={"duration": 1.0, "dt": 0.002, "seed": 6},
+                  environment={"ligand": {"kind": "linear", "gradient": 2.0, "low": 0.05},
+                               "box": {"low": [0, 0, 0], "high": [30, 30, 20]}},
+                  microswimmers=[{"count": 20, "radius": 1.5, "bacteria": [1, 6], "propulsion": soft, "tilt_max_deg": 20.0},
+                                 {"count": 8, "radius": 1.1, "bacteria": 3}])
+    params, a = init(sc)
+    b = a.copy()
+    e_stiff = a.swimmers.e[a.swimmers.soft == 0].copy()
+    for _ in range(4):
+        advance(params, a, 50, "numba")
+    advance(params, b, 200, "numpy")
+    states_equal(a, b, atol=1e-9)
+    np.testing.assert_allclose(a.swimmers.u, b.swimmers.u, atol=1e-9, rtol=0)
+    np.testing.assert_array_equal(a.swimmers.e[a.swimmers.soft == 0], e_stiff)  # stiff axes never move
+    assert not np.allclose(a.swimmers.e[a.swimmers.soft > 0], init(sc)[1].swimmers.e[a.swimmers.soft > 0])
+
+
+def test_threads_and_chunks_do_not_change_a_soft_run():
+    import numba
+
+    sc = scenario(simulation={"duration": 1.0, "dt": 0.002, "seed": 7},
+                  microswimmers=[{"count": 300, "radius": 1.1, "bacteria": 4, "propulsion": {"flagella": "soft", "bundle_relaxation_time": 0.02}}])
+    params, a = init(sc)
+    b = a.copy()
+    numba.set_num_threads(1)
+    try:
+        advance(params, a, 100)
+    finally:
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    for _ in range(4):
+        advance(params, b, 25)
+    states_equal(a, b, atol=0)
+    np.testing.assert_array_equal(a.swimmers.e, b.swimmers.e)
+
+
+def test_resume_of_a_soft_run_equals_the_uninterrupted_run(tmp_path, monkeypatch):
+    from test_io_cli import _interrupt_after
+
+    sc = scenario(simulation={"duration": 1.0, "dt": 0.002, "seed": 3, "record_interval": 0.1},
+                  microswimmers=[{"count": 4, "radius": 1.1, "bacteria": 3, "propulsion": {"flagella": "soft", "bundle_relaxation_time": 0.02}}])
+    whole = runner.run_scenario(sc, tmp_path / "whole.nc", progress=False)
+    part = tmp_path / "part.nc"
+    _interrupt_after(monkeypatch, 4)
+    with pytest.raises(runner.RunInterrupted):
+        runner.run_scenario(sc, part, progress=False, flush_seconds=1e9)
+    monkeypatch.undo()
+    runner.resume_run(part, progress=False)
+    with open_result(whole) as x, open_result(part) as y:
+        np.testing.assert_array_equal(x["position"].values, y["position"].values)
+        np.testing.assert_array_equal(x["orientation"].values, y["orientation"].values)
+
+
+@pytest.mark.parametrize("prop, extra, match", [
+    ({"flagella": "soft"}, {}, "needs bundle_relaxation_time"),
+    ({"bundle_relaxation_time": 0.1}, {}, "only applies to flagella = 'soft'"),
+    ({"flagella": "soft", "bundle_relaxation_time": 1e-4}, {}, "shorter than simulation.dt"),
+    ({"flagella": "soft", "bundle_relaxation_time": 0.1}, {"attachment": "explicit", "points": [[0, 0, 1]], "axes": [[1, 0, 0]]},
+     "conflict with propulsion.flagella = 'soft'"),
+    ({"flagella": "wobbly"}, {}, "flagella"),
+])
+def test_bad_soft_flagella_settings_are_clear_errors(prop, extra, match):
+    with pytest.raises(ScenarioError, match=match):
+        scenario(microswimmers=[{"count": 1, "bacteria": 1, "propulsion": prop, **extra}])
+
+
+def test_explicit_points_without_axes_start_soft_bundles_tangent():
+    sc = scenario(microswimmers=[{"count": 1, "bacteria": 2, "attachment": "explicit", "points": [[0, 0, 1], [1, 0, 0]],
+                                  "propulsion": {"flagella": "soft", "bundle_relaxation_time": 0.05}}])
+    _, st = init(sc)
+    sw = st.swimmers
+    np.testing.assert_allclose(sw.r, [[0, 0, 1.1], [1.1, 0, 0]])
+    np.testing.assert_allclose(np.sum(sw.e * sw.r, 1), 0, atol=1e-12)
+    with pytest.raises(ScenarioError, match="needs both 'points' and 'axes'"):
+        scenario(microswimmers=[{"count": 1, "bacteria": 1, "attachment": "explicit", "points": [[0, 0, 1]]}])
