@@ -182,24 +182,25 @@ class Propulsion(_Model):
     force_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular force wobble relative to |f| (paper: about 10%)")
     torque_oscillation: float = Field(0.1, ge=0, lt=1, description="RMS of the perpendicular torque wobble relative to |tau|")
     # ---- extension (docs/extensions.md); the default is the paper's white noise ----
-    EXTENSIONS = ("oscillation_correlation_time", "flagella", "bundle_relaxation_time")
+    EXTENSIONS = ("oscillation_correlation_time", "flagella", "bundle_length")
     oscillation_correlation_time: float | None = Field(
         None, gt=0, description="correlation time tau_c of the force and torque wobbles, s: their Gaussian components follow an "
         "Ornstein-Uhlenbeck process (stationary s.d. as above, autocorrelation exp(-|t|/tau_c)); none = the paper's white noise, "
         "redrawn every step")
     flagella: Literal["stiff", "soft"] = Field(
-        "stiff", description="'stiff': force and motor torque along the fixed cell axis (paper); 'soft': the bundle turns toward "
-        "the local flow at its attachment point with the time bundle_relaxation_time (flagella.py)")
-    bundle_relaxation_time: float | None = Field(
-        None, gt=0, description="soft flagella: the time tau_b in which a bundle turns toward its local flow, s (the angle decays "
-        "as exp(-t/tau_b)); needed with flagella = 'soft', at least simulation.dt")
+        "stiff", description="'stiff': force and motor torque along the fixed cell axis (paper); 'soft': the bundle is a hinged "
+        "rod of length bundle_length that trails in the flow past its attachment point (flagella.py)")
+    bundle_length: float | None = Field(
+        None, gt=0, description="soft flagella: length L of the trailing bundle, um (it turns toward the flow g as "
+        "d theta/dt = -(3 |g| / 2L) sin theta; E. coli's filaments: 7.3 +- 2.3 um, Turner et al. 2000); needed with flagella = 'soft'")
 
     @model_validator(mode="after")
     def _flagella(self) -> "Propulsion":
-        if self.flagella == "soft" and self.bundle_relaxation_time is None:
-            raise ValueError("flagella = 'soft' needs bundle_relaxation_time (s), the time a bundle takes to turn toward its local flow")
-        if self.flagella == "stiff" and self.bundle_relaxation_time is not None:
-            raise ValueError("bundle_relaxation_time only applies to flagella = 'soft' (stiff bundles keep their axis)")
+        if self.flagella == "soft" and self.bundle_length is None:
+            raise ValueError("flagella = 'soft' needs bundle_length (um), the length of the trailing bundle "
+                             "(E. coli's filaments are 7.3 +- 2.3 um long, Turner et al. 2000)")
+        if self.flagella == "stiff" and self.bundle_length is not None:
+            raise ValueError("bundle_length only applies to flagella = 'soft' (a stiff bundle keeps its axis)")
         return self
 
 
@@ -572,12 +573,6 @@ class Scenario(_Model):
                     span = min(h - l for l, h in zip(box.low, box.high))
                     if 2 * g.radius >= span:
                         raise ValueError(f"{kind}[{i}].radius = {g.radius} um does not fit in the box (smallest side {span} um)")
-        for i, g in enumerate(self.microswimmers):
-            tau_b = g.propulsion.bundle_relaxation_time
-            if tau_b is not None and tau_b < self.simulation.dt:
-                raise ValueError(f"microswimmers[{i}].propulsion.bundle_relaxation_time = {tau_b} s is shorter than simulation.dt = "
-                                 f"{self.simulation.dt} s: the bundle would turn within one step and the result would depend on dt; "
-                                 "use tau_b >= dt (several dt for accuracy)")
         hyd = [i for i, g in enumerate(self.microswimmers) if g.wall_hydrodynamics]
         if hyd and box is None:
             raise ValueError(f"microswimmers[{hyd[0]}].wall_hydrodynamics needs an [environment.box] (its walls)")

@@ -30,7 +30,7 @@ from .bodies import axis_basis, explicit_attachment, random_attachment
 from .brownian import body_streams, thermal_energy
 from .config import FreeBacteria, Microswimmers, Scenario, Walls
 from .fields import encode_field, encode_grid, field_values
-from .flagella import relaxation_fraction
+from .flagella import drag_rate
 from .magnetic import encode_magnetic
 from .mobility import rotational_mobility, translational_mobility
 from .rng import normal_pair, run_key, stream_start, uniform
@@ -154,7 +154,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
         shared.append(np.full(int(n.sum()), g.signalling == "shared"))
         tau_c = g.propulsion.oscillation_correlation_time
         rho.append(np.full(int(n.sum()), 0.0 if tau_c is None else math.exp(-scenario.simulation.dt / tau_c)))
-        soft.append(np.full(int(n.sum()), relaxation_fraction(scenario.simulation.dt, g.propulsion.bundle_relaxation_time)))
+        soft.append(np.full(int(n.sum()), drag_rate(scenario.simulation.dt, g.propulsion.bundle_length)))
     S = sum(g.count for g in scenario.microswimmers)
     cat = lambda xs, shape: np.concatenate(xs) if xs else np.zeros(shape)  # noqa: E731
     pos, quat, radius = cat(pos, (0, 3)), cat(quat, (0, 4)), cat(radius, (0,))

@@ -3,23 +3,24 @@
 Stiff (the paper's model, the default): bacterium i pushes, and its motor's reaction torque
 acts, along a fixed body-frame axis e_i.
 
-Soft: e_i becomes the bundle's direction b_i (body frame, unit; stored in place of e_i), and
-it turns toward the direction of the flow the bundle trails in, the velocity of its
-attachment point r_i through the fluid (body-frame components, um/s):
+Soft: e_i becomes the bundle's direction b_i (body frame, unit; stored in place of e_i), a
+freely hinged rod that trails in the flow past its attachment point r_i. That flow is the
+velocity of the point through the fluid (body-frame components, um/s):
 
     g_i = v + omega x r_i,          then   g_i <- g_i - min(g_i . r_hat_i, 0) r_hat_i
 
 (v, omega the bead's velocities of the step in the body frame; the inward radial part is
-dropped, a bundle cannot point into the bead). The bundle trails behind its moving cell, so
-it pushes along g_i. Each step b_i turns about b_i x g_i by the fraction
+dropped, a bundle cannot point into the bead). The bundle trails behind its moving cell, so it
+pushes along g_i. A slender rod of length L dragged at one end with speed |g| at the angle theta
+to its axis turns by resistive-force theory (perpendicular drag only) as
 
-    k = 1 - exp(-dt / tau_b)
+    d theta / dt = -(3 |g| / (2 L)) sin(theta),   so   tan(theta / 2) decays as exp(-3 |g| t / (2 L))
 
-of the angle theta_i between b_i and g_i, so that in a fixed flow theta decays exactly as
-theta_0 exp(-t / tau_b) at the step times; tau_b (``bundle_relaxation_time``) is the bundle's
-reorientation time, and tau_b -> 0 is the paper's "purely soft" bundle, aligned with its local
-flow. The oscillation basis (u_i, w_i) turns with b_i. Where g_i = 0 (a bead at rest, or held
-by a wall) or g_i is antiparallel to b_i, the bundle keeps its direction.
+and each step applies that solution for the step's g, exactly: b_i turns about b_i x g_i from
+theta to 2 atan(tan(theta / 2) exp(-c |g|)), c = 3 dt / (2 L). L is ``bundle_length``; L -> 0
+is the paper's "purely soft" bundle, aligned with its local flow. The oscillation basis
+(u_i, w_i) turns with b_i. Where g_i = 0 (a bead at rest, or held by a wall) or g_i is along
++-b_i, the bundle keeps its direction.
 
 Two consequences, derived in docs/extensions.md and tested (tests/test_ext_flagella.py), for
 one cell at r = R r_hat with force f along b and motor torque tau along b (Stokes mobilities
@@ -28,9 +29,10 @@ mu_t, mu_r):
 * g = mu_t f b + mu_r R^2 f b_tan + mu_r tau R (b x r_hat): a bundle tilted out of the tangent
   plane by phi sees the flow tilted by psi, tan psi = mu_t tan(phi) / (mu_t + mu_r R^2), so
   soft bundles lie down flat on the bead;
-* a flat bundle sees the flow turned within the tangent plane by
-  delta = atan(mu_r tau R / ((mu_t + mu_r R^2) f)), so it precesses about -r_hat by k delta per
-  step, at the rate delta / tau_b: the motor torque sweeps its own bundle round.
+* a flat bundle sees the flow turned within the tangent plane by the fixed angle delta,
+  |g| sin(delta) = mu_r tau R: it precesses about -r_hat at the rate 3 mu_r tau R / (2 L)
+  (per step exactly delta - 2 atan(tan(delta / 2) exp(-c |g|))): the motor torque sweeps its
+  own bundle round.
 """
 
 from __future__ import annotations
@@ -44,9 +46,9 @@ STIFF = "stiff"
 SOFT = "soft"
 
 
-def relaxation_fraction(dt: float, tau_b: float | None) -> float:
-    """k = 1 - exp(-dt / tau_b), the fraction of its angle to the flow a bundle turns in a step (0: stiff)."""
-    return 0.0 if tau_b is None else float(-np.expm1(-dt / tau_b))
+def drag_rate(dt: float, bundle_length: float | None) -> float:
+    """c = 3 dt / (2 L), s/um: a bundle's tan(theta / 2) shrinks by exp(-c |g|) per step in a flow of speed |g| (0: stiff)."""
+    return 0.0 if bundle_length is None else 1.5 * dt / bundle_length
 
 
 @register_jitable
@@ -72,22 +74,25 @@ def _turn_about(nx, ny, nz, c, s, vx, vy, vz):
 
 
 @register_jitable
-def relax_bundle(ex, ey, ez, ux, uy, uz, gx, gy, gz, k):
-    """Turn the bundle frame (e, u, w = e x u) toward the flow g by the fraction k of the angle between e and g.
+def relax_bundle(ex, ey, ez, ux, uy, uz, gx, gy, gz, c):
+    """Turn the bundle frame (e, u, w = e x u) toward the flow g over one step (c = 3 dt / (2 L), s/um).
 
-    Returns the nine components of the new (e, u, w), re-orthonormalised (w = e x u).
-    Scalars or arrays of one shape; k = 0 (stiff), g = 0 or g antiparallel to e leave the frame as it is."""
+    The angle theta between e and g becomes 2 atan(tan(theta/2) exp(-c |g|)) (the trailing rod, exact
+    for the step's g); u turns with e. Returns the nine components of the new (e, u, w),
+    re-orthonormalised. Scalars or arrays of one shape; c = 0 (stiff), g = 0 or g along +-e leave
+    the frame as it is."""
     cx, cy, cz = cross(ex, ey, ez, gx, gy, gz)
     s = np.sqrt(cx * cx + cy * cy + cz * cz)  # |g| sin(theta)
     cg = ex * gx + ey * gy + ez * gz  # |g| cos(theta)
     gn = np.sqrt(gx * gx + gy * gy + gz * gz)
     turning = s > 1e-12 * gn  # a defined axis: not g = 0, not g along -e or +e
-    phi = k * np.arctan2(s, cg) * turning
+    # tan(theta/2) = s / (|g| + cg); the new half angle has tan(theta/2) exp(-c |g|)
+    phi = (np.arctan2(s, cg) - 2.0 * np.arctan2(s * np.exp(-c * gn), gn + cg)) * turning
     inv = turning / (s + (1.0 - turning))  # 1/s where turning, else 0 (axis 0 and phi 0: no turn)
     nx, ny, nz = cx * inv, cy * inv, cz * inv
-    c, sn = np.cos(phi), np.sin(phi)
-    ex, ey, ez = _turn_about(nx, ny, nz, c, sn, ex, ey, ez)
-    ux, uy, uz = _turn_about(nx, ny, nz, c, sn, ux, uy, uz)
+    co, sn = np.cos(phi), np.sin(phi)
+    ex, ey, ez = _turn_about(nx, ny, nz, co, sn, ex, ey, ez)
+    ux, uy, uz = _turn_about(nx, ny, nz, co, sn, ux, uy, uz)
     inv = 1.0 / np.sqrt(ex * ex + ey * ey + ez * ez)
     ex, ey, ez = ex * inv, ey * inv, ez * inv
     d = ux * ex + uy * ey + uz * ez

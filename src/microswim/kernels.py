@@ -105,8 +105,8 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
     torque (R m) x B(t) of the moments ``mag`` in the field ``bfield``; ``brownian``: thermal
     kicks with the diffusion coefficients ``diff_t``, ``diff_r`` from the bead streams ``bstart``;
     ``ou``: the wobble normals become Ornstein-Uhlenbeck, z <- rho z + sig xi, with the state ``osc``;
-    ``soft_any``: soft flagella, each bundle frame (e, u, w) turns toward its local flow by the
-    fraction ``soft`` per step (flagella.py) and is written back at the end of the call.
+    ``soft_any``: soft flagella, each bundle frame (e, u, w) turns toward its local flow at the
+    rate ``soft`` (flagella.py) and is written back at the end of the call.
 
     Work is split into blocks of whole beads (``blocks``: bead boundaries, about BLOCK bacteria
     each), fixed by the population, not by the thread count. Within a block each step runs
