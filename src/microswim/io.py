@@ -43,7 +43,7 @@ import numpy as np
 from . import __version__
 from .config import LinearField, Scenario, scenario_from_toml
 from .engine import EVENT_DTYPE
-from .rotations import shortest_arc
+from .rotations import shortest_arc_into
 from .state import DYNAMIC, DYNAMIC_OPTIONAL, State
 
 KIND_SWIMMER, KIND_FREE = 0, 1
@@ -67,7 +67,10 @@ def frame(state: State, record: tuple[str, ...]) -> dict[str, np.ndarray]:
     if "position" in record:
         out["position"] = np.concatenate([sw.pos, fr.pos])
     if "orientation" in record:
-        out["orientation"] = np.concatenate([sw.quat, shortest_arc(fr.e)])
+        q = np.empty((len(sw.quat) + len(fr.e), 4))
+        q[: len(sw.quat)] = sw.quat
+        shortest_arc_into(fr.e, q[len(sw.quat):])  # = shortest_arc(fr.e), compiled and parallel
+        out["orientation"] = q
     if "motor_state" in record:
         out["motor_state"] = np.concatenate([sw.motor, fr.motor])
     if "activity" in record:

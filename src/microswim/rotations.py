@@ -9,6 +9,7 @@ with ``numba.njit``, on scalars (the kernels).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
 from numba.extending import register_jitable
 
 
@@ -110,3 +111,19 @@ def shortest_arc(v: np.ndarray) -> np.ndarray:
     # |q|^2 = (1 + v_x)^2 + v_y^2 + v_z^2 = 2 (1 + v_x) for a unit v
     q /= np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
     return q
+
+
+@njit(parallel=True, cache=True, nogil=True)
+def shortest_arc_into(v, out):
+    """:func:`shortest_arc` of v (n, 3) written into out (n, 4), in parallel: the fast path for recording
+    the orientations of large free populations (the same arithmetic, in the same order)."""
+    for i in prange(v.shape[0]):
+        w, y, z = 1.0 + v[i, 0], -v[i, 2], v[i, 1]
+        if w < 1e-12:
+            w, y, z = 0.0, 0.0, 1.0
+        n = np.sqrt(w * w + 0.0 * 0.0 + y * y + z * z)
+        out[i, 0] = w / n
+        out[i, 1] = 0.0 / n
+        out[i, 2] = y / n
+        out[i, 3] = z / n
+    return out
