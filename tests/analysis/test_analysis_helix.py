@@ -100,3 +100,14 @@ def test_helices_table_single_segment():
     assert segs["radius_um"].iloc[0] == pytest.approx(1.0, rel=1e-9)
     with pytest.raises(AnalysisInputError, match="3D"):
         helices(synthetic.table([pos[:, :2]], 0.02))
+
+
+def test_a_segment_at_rest_has_no_axis_and_no_warning():
+    import warnings
+
+    t = np.arange(10) * 0.01
+    pos = np.tile([1.0, 2.0, 3.0], (10, 1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fit = fit_helix(t, pos)
+    assert np.isnan(fit.axis).all() and fit.speed_um_s == 0.0 and fit.radius_um == 0.0

@@ -206,6 +206,8 @@ def fit_helix(t, pos):
     scale = max(np.linalg.norm(mean) ** 2, np.trace(cov), 1e-300)
     span = (t[-1] - t[0], len(t))
     if np.trace(cov) <= STRAIGHT_RTOL * scale:  # a straight segment
+        if not np.linalg.norm(mean) > 0:  # at rest (e.g. every cell tumbling with no force): no axis
+            return HelixFit(np.full(3, np.nan), 0.0, np.inf, 0.0, 0.0, 0, 0.0, 0.0, 0.0, 0.0, t[0], t[-1], len(t))
         axis = mean / np.linalg.norm(mean)
         z = (pos - pos[0]) @ axis
         v_par = np.polyfit(t, z, 1)[0]
