@@ -11,7 +11,6 @@ import time
 
 import numba
 
-import microswim.kernels as K
 from microswim.config import scenario_from_dict
 from microswim.engine import advance, init
 
@@ -26,17 +25,8 @@ def main() -> None:
                              "microswimmers": [{"count": 1, "radius": 1.1, "bacteria": args.bacteria}]})
     params, state = init(sc)
     advance(params, state, 1)
-    captured = {}
-    kernel = K.advance_swimmers_serial  # one bead is one block: the serial kernel runs
-
-    def capture(*a):
-        captured["args"] = list(a)
-        return kernel(*a)
-
-    K.advance_swimmers_serial = capture
-    advance(params, state, 1)
-    K.advance_swimmers_serial = kernel
-    a = captured["args"]
+    _, _, kernel, static = state.scratch["swimmer_call"]  # the kernel and its fixed arguments, as the driver keeps them
+    a = [0, state.step, *static]
 
     def per_call(fn, n, reps):
         t = time.perf_counter()

@@ -256,5 +256,6 @@ def advance(params: Params, state: State, n_steps: int, backend: str = "numba") 
         raise ValueError(f"backend must be 'numba' or 'numpy', got {backend!r}")
     events = run(params, state, n_steps)
     state.step += n_steps
-    events.sort(order=("time", "body", "code"))  # a trap and its release can share a time: trap first
+    if len(events) > 1:
+        events.sort(order=("time", "body", "code"))  # a trap and its release can share a time: trap first
     return events

@@ -90,7 +90,17 @@ def _walls(b, p, hd, radius, low, high, rules, res, dist, trap, trap_face, relea
     return (px, py, pz), (hx, hy, hz)
 
 
+@njit(**_OPTS)
+def _count(ev_n):
+    """Events the kernel logged in all (the driver skips collecting when there are none)."""
+    n = 0
+    for b in range(ev_n.shape[0]):
+        n += ev_n[b]
+    return n
+
+
 BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectorised passes
+NORMALS_BATCH = 64  # at least this many wobble draws per vectorised Box-Muller pass (several steps of a small block)
 
 
 @njit(parallel=True, **_OPTS)
@@ -123,6 +133,8 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
         s0, s1 = blocks[j], blocks[j + 1]
         b0, b1 = offsets[s0], offsets[s1]
         nb = b1 - b0
+        for s in range(s0, s1):
+            ev_n[s] = 0
         lig = np.full(nb, lig0)
         # views of the block: loops indexed from 0 over views vectorise, offset loops do not
         # private copies of the block's state, written back at the end: views of the shared
@@ -141,7 +153,15 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
             for d in range(6):
                 geo[12 + d, q] = bprop[b0 + q, d]
         ft = np.empty((6, nb))
-        z = np.empty((4, nb))
+        # the wobble normals of KB steps at a time: one vectorised pass over KB * nb draws, so that
+        # small blocks (a single swimmer) vectorise across steps instead of across cells
+        KB = max(1, min(n_steps, (NORMALS_BATCH + nb - 1) // nb))
+        zz = np.empty((4, KB * nb))
+        stf = np.empty(KB * nb, np.uint64)  # the stream of each draw, tiled over the batch's steps
+        cf = np.empty(KB * nb, np.uint64)  # the draw counter of each draw's step
+        for kb in range(KB):
+            for q in range(nb):
+                stf[kb * nb + q] = st[q]
         osz, rho_b, sig_b = osc[b0:b1].copy(), osc_rho[b0:b1].copy(), osc_sig[b0:b1].copy()
         sk = soft[b0:b1].copy()
         for k in range(n_steps):
@@ -191,24 +211,31 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 if hh[q] <= 0.0:
                     hh[q] = -math.log(uniform(st[q], c + np.uint64(SLOT_SWITCH)))
                     mo[q] = 1 - mo[q]
-            # pass 2: Box-Muller normals of the force and torque wobbles (vectorised)
-            for q in range(nb):
-                sq = st[q]
-                rad = math.sqrt(-2.0 * vlog(uniform(sq, c + np.uint64(SLOT_FORCE))))
-                sn, cs = sincos_2pi(uniform(sq, c + np.uint64(SLOT_FORCE + 1)))
-                z[0, q] = rad * cs
-                z[1, q] = rad * sn
-                rad = math.sqrt(-2.0 * vlog(uniform(sq, c + np.uint64(SLOT_TORQUE))))
-                sn, cs = sincos_2pi(uniform(sq, c + np.uint64(SLOT_TORQUE + 1)))
-                z[2, q] = rad * cs
-                z[3, q] = rad * sn
+            # pass 2: Box-Muller normals of the force and torque wobbles of this and the next KB - 1
+            # steps (vectorised; the draws are counter-based, so they do not depend on the state)
+            kk = k % KB
+            zo = kk * nb  # this step's columns of zz
+            if kk == 0:
+                nj = min(KB, n_steps - k) * nb
+                for j in range(nj):
+                    cf[j] = np.uint64(step + j // nb) * _NSLOT
+                for j in range(nj):
+                    sq, cj = stf[j], cf[j]
+                    rad = math.sqrt(-2.0 * vlog(uniform(sq, cj + np.uint64(SLOT_FORCE))))
+                    sn, cs = sincos_2pi(uniform(sq, cj + np.uint64(SLOT_FORCE + 1)))
+                    zz[0, j] = rad * cs
+                    zz[1, j] = rad * sn
+                    rad = math.sqrt(-2.0 * vlog(uniform(sq, cj + np.uint64(SLOT_TORQUE))))
+                    sn, cs = sincos_2pi(uniform(sq, cj + np.uint64(SLOT_TORQUE + 1)))
+                    zz[2, j] = rad * cs
+                    zz[3, j] = rad * sn
             # pass 2'' (extension): Ornstein-Uhlenbeck wobbles, z = rho z_last + sqrt(1 - rho^2) xi
             if ou:
                 for q in range(nb):
                     rq, sq_ = rho_b[q], sig_b[q]
                     for c4 in range(4):
-                        zq = rq * osz[q, c4] + sq_ * z[c4, q]
-                        z[c4, q] = zq
+                        zq = rq * osz[q, c4] + sq_ * zz[c4, zo + q]
+                        zz[c4, zo + q] = zq
                         osz[q, c4] = zq
             # pass 2': the oscillated force and torque of every cell, body frame
             for q in range(nb):
@@ -218,10 +245,10 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 osc_f, osc_t = geo[12 + OSC_F, q], geo[12 + OSC_T, q]
                 ex, ey, ez = geo[0, q], geo[1, q], geo[2, q]
                 ux, uy, uz, wx, wy, wz = geo[3, q], geo[4, q], geo[5, q], geo[6, q], geo[7, q], geo[8, q]
-                dx, dy, dz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, z[0, q], z[1, q], osc_f)
+                dx, dy, dz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, zz[0, zo + q], zz[1, zo + q], osc_f)
                 kf = np.float64(osc_f == 0.0)  # no oscillation: exactly e
                 dx, dy, dz = kf * ex + (1.0 - kf) * dx, kf * ey + (1.0 - kf) * dy, kf * ez + (1.0 - kf) * dz
-                qx, qy, qz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, z[2, q], z[3, q], osc_t)
+                qx, qy, qz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, zz[2, zo + q], zz[3, zo + q], osc_t)
                 kt = np.float64(osc_t == 0.0)
                 qx, qy, qz = kt * ex + (1.0 - kt) * qx, kt * ey + (1.0 - kt) * qy, kt * ez + (1.0 - kt) * qz
                 dx, dy, dz = fmag * dx, fmag * dy, fmag * dz
@@ -291,6 +318,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                     e[b0 + q, d] = geo[d, q]
                     u[b0 + q, d] = geo[3 + d, q]
                     w[b0 + q, d] = geo[6 + d, q]
+    return _count(ev_n)
 
 
 @njit(parallel=True, **_OPTS)
@@ -319,6 +347,8 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
         pp, hh_, gg, tr, tf, rl = pos[b0:b1], hd[b0:b1], group[b0:b1], trap[b0:b1], trap_face[b0:b1], release[b0:b1]
         mm, aa, hz_, mo, st = m[b0:b1], a[b0:b1], hazard[b0:b1], motor[b0:b1], start[b0:b1]
         bst = bstart[b0:b1]
+        for q in range(nb):
+            ev_n[b0 + q] = 0
         lig = np.full(nb, lig0)
         # each cell's swimming constants as rows (constant during the call; no gathers in the loops)
         cp = np.empty((5, nb))
@@ -427,6 +457,7 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                                                     ev_t, ev_face, ev_code, ev_n, True)
                 pp[q, 0], pp[q, 1], pp[q, 2] = px, py, pz
                 hh_[q, 0], hh_[q, 1], hh_[q, 2] = hx, hy, hz
+    return _count(ev_n)
 
 
 def swimmer_blocks(offsets: np.ndarray, target: int = BLOCK) -> np.ndarray:
@@ -444,8 +475,6 @@ def swimmer_blocks(offsets: np.ndarray, target: int = BLOCK) -> np.ndarray:
 
 
 def _collect(ev_t, ev_face, ev_code, ev_n, offset: int) -> np.ndarray:
-    if not ev_n.any():
-        return np.empty(0, EVENT_DTYPE)
     lost = int(np.maximum(ev_n - ev_t.shape[1], 0).sum())
     if lost:
         import warnings
@@ -467,47 +496,54 @@ advance_swimmers_serial = njit(**_OPTS)(advance_swimmers.py_func)
 advance_free_serial = njit(**_OPTS)(advance_free.py_func)
 
 
-def _scratch(state: State, key: str, make):
-    """Arrays derived from the constant parts of the state, made once per run and kept with it."""
-    if key not in state.scratch:
-        state.scratch[key] = make()
-    return state.scratch[key]
-
-
 def _event_buffer(state: State, key: str, n: int, K: int):
+    """(times, faces, codes, counts) of n bodies with room for K events each, kept with the state
+    (the same tuple while it is large enough; the kernels zero the counts)."""
     buf = state.scratch.get(key)
     if buf is None or buf[0].shape[1] < K:
         buf = state.scratch[key] = (np.zeros((n, K)), np.zeros((n, K), np.int8), np.zeros((n, K), np.int8), np.zeros(n, np.int64))
-    ev_t, ev_face, ev_code, ev_n = buf
-    ev_n[:] = 0  # slots below ev_n are written before they are read
-    return ev_t, ev_face, ev_code, ev_n
+    return buf
+
+
+def _swimmer_call(params: Params, state: State, ev) -> tuple:
+    """The swimmer kernel and its arguments after (n_steps, step0): fixed for a run (the state's
+    arrays are updated in place, never replaced: its dataclasses are frozen)."""
+    sw = state.swimmers
+    blocks = swimmer_blocks(sw.offsets)
+    kernel = advance_swimmers if len(blocks) > 2 else advance_swimmers_serial
+    return kernel, (params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
+                    *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, np.ascontiguousarray(sw.prop[sw.owner]), sw.offsets,
+                    blocks, sw.trap, sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
+                    sw.sense, bool(sw.mag.any()), sw.mag, params.bfield, bool(sw.diff_t.any() or sw.diff_r.any()),
+                    sw.diff_t, sw.diff_r, sw.bstart, bool(sw.osc_rho.any()), sw.osc_rho, sw.osc_sig, sw.osc, params.fgrid, params.rpar,
+                    bool(params.has_box and sw.whyd.any()), sw.whyd, bool(sw.soft.any()), sw.soft)
+
+
+def _free_call(params: Params, state: State, ev) -> tuple:
+    """The free-cell kernel and its arguments after (n_steps, step0), as :func:`_swimmer_call`."""
+    fr = state.free
+    kernel = advance_free if len(fr.m) > BLOCK else advance_free_serial
+    return kernel, (params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high, *params.walls_free, params.gpar,
+                    fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m, fr.motor, fr.a, fr.hazard, fr.start, *ev,
+                    bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid, params.rpar)
+
+
+def _run(params: Params, state: State, n_steps: int, key: str, n: int, make, offset: int) -> np.ndarray:
+    ev = _event_buffer(state, key + "_events", n, params.event_slots(n_steps))
+    cached = state.scratch.get(key + "_call")
+    if cached is None or cached[0] is not params or cached[1] is not ev:  # once per run (and if the event buffer grows)
+        cached = state.scratch[key + "_call"] = (params, ev, *make(params, state, ev))
+    if cached[2](n_steps, state.step, *cached[3]):
+        return _collect(*ev, offset)
+    return np.empty(0, EVENT_DTYPE)
 
 
 def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
     """Run both kernels for n_steps from state.step; return the wall events (unsorted)."""
-    sw, fr = state.swimmers, state.free
-    out = []
-    K = params.event_slots(n_steps)
-    if len(sw.radius):
-        ev = _event_buffer(state, "swimmer_events", len(sw.radius), K)
-        bprop = _scratch(state, "bprop", lambda: np.ascontiguousarray(sw.prop[sw.owner]))
-        blocks = _scratch(state, "blocks", lambda: swimmer_blocks(sw.offsets))
-        kernel = advance_swimmers if len(blocks) > 2 else advance_swimmers_serial
-        kernel(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
-               *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, bprop, sw.offsets, blocks, sw.trap,
-               sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
-               sw.sense, *_scratch(state, "swimmer_flags", lambda: (bool(sw.mag.any()), sw.mag, params.bfield, bool(sw.diff_t.any() or sw.diff_r.any()))),
-               sw.diff_t, sw.diff_r, sw.bstart, _scratch(state, "ou", lambda: bool(sw.osc_rho.any())), sw.osc_rho, sw.osc_sig, sw.osc, params.fgrid, params.rpar,
-               _scratch(state, "wallhyd", lambda: bool(params.has_box and sw.whyd.any())), sw.whyd,
-               _scratch(state, "soft", lambda: bool(sw.soft.any())), sw.soft)
-        out.append(_collect(*ev, 0))
-    if len(fr.m):
-        ev = _event_buffer(state, "free_events", len(fr.m), K)
-        kernel = advance_free if len(fr.m) > BLOCK else advance_free_serial
-        kernel(n_steps, state.step, params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
-               *params.walls_free, params.gpar, fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m,
-               fr.motor, fr.a, fr.hazard, fr.start, *ev, bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid, params.rpar)
-        out.append(_collect(*ev, len(sw.radius)))
-    if len(out) == 1:
-        return out[0]
-    return np.concatenate(out) if out else np.empty(0, EVENT_DTYPE)
+    S, F = len(state.swimmers.radius), len(state.free.m)
+    if S and not F:
+        return _run(params, state, n_steps, "swimmer", S, _swimmer_call, 0)
+    if F and not S:
+        return _run(params, state, n_steps, "free", F, _free_call, 0)
+    out = [_run(params, state, n_steps, "swimmer", S, _swimmer_call, 0), _run(params, state, n_steps, "free", F, _free_call, S)]
+    return np.concatenate(out)

@@ -169,12 +169,12 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
     stuck = np.flatnonzero(fr.trap == STUCK)
     d[stuck, fr.trap_face[stuck] // 2] = 0.0
     d[fr.trap == HELD] = 0.0
-    fr.pos += d
+    fr.pos[:] += d
     if (p.gpar[:, G_BROWN] > 0).any():  # Brownian kicks (extension), masked like the swimming step
         kick = np.sqrt(2.0 * g[:, G_BROWN] * dt)[:, None] * _kicks(fr.bstart, step)[:, :3]
         kick[stuck, fr.trap_face[stuck] // 2] = 0.0
         kick[fr.trap == HELD] = 0.0
-        fr.pos += kick
+        fr.pos[:] += kick
     if p.has_box:
         u_res = _draw(fr.start, step, SLOT_EXTRA + 1)
         moved = apply_walls(fr.pos, fr.e, np.zeros(len(fr.m)), fr.trap, fr.trap_face, fr.release, (step + 1) * dt, p.low, p.high, *p.walls_free, u_res)

@@ -12,6 +12,7 @@ bacteria are the B attached cells then the F free cells.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, fields
 
 import numpy as np
@@ -28,9 +29,11 @@ G_V_RUN, G_V_TUMBLE, G_DR, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_B
 GPAR_SIZE = 8
 
 
-@dataclass
+@dataclass(frozen=True)
 class Swimmers:
-    """Microswimmers. Body arrays have S rows, bacterium arrays B rows (body frame: r, e, u, w)."""
+    """Microswimmers. Body arrays have S rows, bacterium arrays B rows (body frame: r, e, u, w).
+
+    Frozen: the arrays change in place, never by reassignment (the kernels' driver keeps them)."""
 
     pos: np.ndarray  # (S, 3) bead centre, um
     quat: np.ndarray  # (S, 4) orientation (w, x, y, z), body -> lab
@@ -69,7 +72,7 @@ class Swimmers:
         return np.repeat(np.arange(len(self.radius)), np.diff(self.offsets))
 
 
-@dataclass
+@dataclass(frozen=True)
 class FreeCells:
     """Free-swimming bacteria, F rows each."""
 
@@ -120,7 +123,7 @@ class Params:
         Exact for fixed holds; for exponential holds (sized at a tenth of the mean) an overflow
         is possible and is reported with a warning.
         """
-        if not np.isfinite(self.shortest_hold):
+        if not math.isfinite(self.shortest_hold):
             return 2
         return 4 + 2 * int(np.ceil(n_steps * self.dt / self.shortest_hold))
 
