@@ -330,7 +330,9 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
     Blocks of BLOCK cells; per step a vectorised pass for the pathway, a scalar pass for the
     (rare) switches and tumble turns, a vectorised pass for rotational diffusion and the move,
     (with ``brownian``, an extension: a vectorised pass of thermal kicks from the body streams
-    ``bstart``) and a scalar pass for the cells that reached a wall.
+    ``bstart``) and a scalar pass for the cells that reached a wall. Each block works on private
+    copies of its cells' state, positions and headings as component rows (``ph``: x, y, z, then
+    the heading's x, y, z), written back at the end of the call.
     """
     N, alpha, m0, K_R, K_B, beta = ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA]
     omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
@@ -343,18 +345,23 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
         b0 = j * BLOCK
         b1 = min(F, b0 + BLOCK)
         nb = b1 - b0
-        # views of the block: loops indexed from 0 over views vectorise, offset loops do not
-        pp, hh_, gg, tr, tf, rl = pos[b0:b1], hd[b0:b1], group[b0:b1], trap[b0:b1], trap_face[b0:b1], release[b0:b1]
-        mm, aa, hz_, mo, st = m[b0:b1], a[b0:b1], hazard[b0:b1], motor[b0:b1], start[b0:b1]
-        bst = bstart[b0:b1]
+        # private copies of the block's state (written back at the end): loops over them, indexed
+        # from 0, vectorise, and the threads share no reference counts in the step loop
+        mm, aa, hz_, mo, st = m[b0:b1].copy(), a[b0:b1].copy(), hazard[b0:b1].copy(), motor[b0:b1].copy(), start[b0:b1].copy()
+        tr, tf, rl = trap[b0:b1].copy(), trap_face[b0:b1].copy(), release[b0:b1].copy()
+        bst = bstart[b0:b1].copy()
+        ph = np.empty((6, nb))
         for q in range(nb):
             ev_n[b0 + q] = 0
+            for d in range(3):
+                ph[d, q] = pos[b0 + q, d]
+                ph[3 + d, q] = hd[b0 + q, d]
         lig = np.full(nb, lig0)
         # each cell's swimming constants as rows (constant during the call; no gathers in the loops)
         cp = np.empty((5, nb))
         kick = np.empty(nb)  # Brownian step s.d. sqrt(2 D dt), um
         for q in range(nb):
-            g = gg[q]
+            g = group[b0 + q]
             kick[q] = math.sqrt(2.0 * gpar[g, G_BROWN] * dt)
             cp[0, q] = gpar[g, G_V_RUN]
             cp[1, q] = gpar[g, G_V_TUMBLE]
@@ -371,20 +378,20 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                 if tr[q] == STUCK and t0 >= rl[q] - 0.5 * dt:
                     tr[q] = NONE
                     f = tf[q]
-                    ax = f // 2
-                    hh_[q, ax] = abs(hh_[q, ax]) if f % 2 == 0 else -abs(hh_[q, ax])
+                    ax = 3 + f // 2
+                    ph[ax, q] = abs(ph[ax, q]) if f % 2 == 0 else -abs(ph[ax, q])
                     _log_event(b0 + q, t0, f, EVENT_RELEASE, ev_t, ev_face, ev_code, ev_n)
             # pass 1: the ligand energy and the pathway (vectorised)
             if mixed and not uniform_field:  # mixed receptor cluster (extension), any field kind
                 for q in range(nb):
-                    lig[q] = receptor_energy(ligand_at(fpar, fgrid, pp[q, 0], pp[q, 1], pp[q, 2], t0), K_i, K_a, rpar)
+                    lig[q] = receptor_energy(ligand_at(fpar, fgrid, ph[0, q], ph[1, q], ph[2, q], t0), K_i, K_a, rpar)
             elif general_field:  # extension fields: any kind, at the time t0
                 for q in range(nb):
-                    L = ligand_at(fpar, fgrid, pp[q, 0], pp[q, 1], pp[q, 2], t0)
+                    L = ligand_at(fpar, fgrid, ph[0, q], ph[1, q], ph[2, q], t0)
                     lig[q] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
             elif not uniform_field:
                 for q in range(nb):
-                    L = ligand(fpar, pp[q, 0], pp[q, 1], pp[q, 2])
+                    L = ligand(fpar, ph[0, q], ph[1, q], ph[2, q])
                     lig[q] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
             for q in range(nb):
                 ai = 1.0 / (1.0 + vexp(N * (alpha * (m0 - mm[q]) + lig[q])))
@@ -400,21 +407,21 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                 mo[q] = 1 - mo[q]
                 if mo[q] != TUMBLE:
                     continue
-                g = gg[q]
+                g = group[b0 + q]
                 z1, _ = normal_pair(uniform(st[q], c + np.uint64(SLOT_TORQUE)), uniform(st[q], c + np.uint64(SLOT_TORQUE + 1)))
                 theta = abs(gpar[g, G_ANGLE_MEAN] + gpar[g, G_ANGLE_SD] * z1) % (2.0 * math.pi)
                 if theta > math.pi:
                     theta = 2.0 * math.pi - theta
                 phi = 2.0 * math.pi * uniform(st[q], c + np.uint64(SLOT_EXTRA))
-                hx, hy, hz = hh_[q, 0], hh_[q, 1], hh_[q, 2]
+                hx, hy, hz = ph[3, q], ph[4, q], ph[5, q]
                 ux, uy, uz, wx, wy, wz = perpendicular_basis(hx, hy, hz)
-                hh_[q, 0], hh_[q, 1], hh_[q, 2] = turn(hx, hy, hz, ux, uy, uz, wx, wy, wz, math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi))
+                ph[3, q], ph[4, q], ph[5, q] = turn(hx, hy, hz, ux, uy, uz, wx, wy, wz, math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi))
             # pass 2: azimuths of the rotational-diffusion turns (vectorised)
             for q in range(nb):
                 az[0, q], az[1, q] = sincos_2pi(uniform(st[q], c + np.uint64(SLOT_FORCE)))
             # pass 2': rotational diffusion while running, renormalise, move
             for q in range(nb):
-                hx, hy, hz = hh_[q, 0], hh_[q, 1], hh_[q, 2]
+                hx, hy, hz = ph[3, q], ph[4, q], ph[5, q]
                 tb = np.float64(mo[q])  # 0 run, 1 tumble: blends, not branches
                 ux, uy, uz, wx, wy, wz = perpendicular_basis(hx, hy, hz)
                 nx, ny, nz = turn(hx, hy, hz, ux, uy, uz, wx, wy, wz, cp[3, q], cp[4, q], az[1, q], az[0, q])
@@ -422,14 +429,14 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                 hx, hy, hz = kd * nx + (1.0 - kd) * hx, kd * ny + (1.0 - kd) * hy, kd * nz + (1.0 - kd) * hz
                 nrm = 1.0 / math.sqrt(hx * hx + hy * hy + hz * hz)
                 hx, hy, hz = hx * nrm, hy * nrm, hz * nrm
-                hh_[q, 0], hh_[q, 1], hh_[q, 2] = hx, hy, hz
+                ph[3, q], ph[4, q], ph[5, q] = hx, hy, hz
                 tq = tr[q]
                 speed = ((1.0 - tb) * cp[0, q] + tb * cp[1, q]) * np.float64(tq != HELD) * dt
                 ax = tf[q] // 2
                 stuck = tq == STUCK
-                pp[q, 0] += speed * hx * np.float64(not (stuck and ax == 0))
-                pp[q, 1] += speed * hy * np.float64(not (stuck and ax == 1))
-                pp[q, 2] += speed * hz * np.float64(not (stuck and ax == 2))
+                ph[0, q] += speed * hx * np.float64(not (stuck and ax == 0))
+                ph[1, q] += speed * hy * np.float64(not (stuck and ax == 1))
+                ph[2, q] += speed * hz * np.float64(not (stuck and ax == 2))
             # pass 2'': Brownian kicks (extension; vectorised), held cells stay, stuck ones slide
             if brownian:
                 for q in range(nb):
@@ -442,21 +449,32 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                     kq = kick[q] * np.float64(tq != HELD)
                     ax = tf[q] // 2
                     stuck = tq == STUCK
-                    pp[q, 0] += kq * rad * cs * np.float64(not (stuck and ax == 0))
-                    pp[q, 1] += kq * rad * sn * np.float64(not (stuck and ax == 1))
-                    pp[q, 2] += kq * rad2 * cs2 * np.float64(not (stuck and ax == 2))
+                    ph[0, q] += kq * rad * cs * np.float64(not (stuck and ax == 0))
+                    ph[1, q] += kq * rad * sn * np.float64(not (stuck and ax == 1))
+                    ph[2, q] += kq * rad2 * cs2 * np.float64(not (stuck and ax == 2))
             # pass 3: walls, for the cells outside the box's interior
             if not has_box:
                 continue
             for q in range(nb):
-                px, py, pz = pp[q, 0], pp[q, 1], pp[q, 2]
+                px, py, pz = ph[0, q], ph[1, q], ph[2, q]
                 if low[0] <= px <= high[0] and low[1] <= py <= high[1] and low[2] <= pz <= high[2]:
                     continue
-                (px, py, pz), (hx, hy, hz) = _walls(b0 + q, (px, py, pz), (hh_[q, 0], hh_[q, 1], hh_[q, 2]), 0.0, low, high, rules, res, dist, trap,
-                                                    trap_face, release, (step + 1) * dt, uniform(st[q], c + np.uint64(SLOT_EXTRA + 1)),
-                                                    ev_t, ev_face, ev_code, ev_n, True)
-                pp[q, 0], pp[q, 1], pp[q, 2] = px, py, pz
-                hh_[q, 0], hh_[q, 1], hh_[q, 2] = hx, hy, hz
+                (px, py, pz), (hx, hy, hz) = _walls(q, (px, py, pz), (ph[3, q], ph[4, q], ph[5, q]), 0.0, low, high, rules, res, dist, tr,
+                                                    tf, rl, (step + 1) * dt, uniform(st[q], c + np.uint64(SLOT_EXTRA + 1)),
+                                                    ev_t[b0:b1], ev_face[b0:b1], ev_code[b0:b1], ev_n[b0:b1], True)
+                ph[0, q], ph[1, q], ph[2, q] = px, py, pz
+                ph[3, q], ph[4, q], ph[5, q] = hx, hy, hz
+        for q in range(nb):
+            for d in range(3):
+                pos[b0 + q, d] = ph[d, q]
+                hd[b0 + q, d] = ph[3 + d, q]
+        m[b0:b1] = mm
+        a[b0:b1] = aa
+        hazard[b0:b1] = hz_
+        motor[b0:b1] = mo
+        trap[b0:b1] = tr
+        trap_face[b0:b1] = tf
+        release[b0:b1] = rl
     return _count(ev_n)
 
 
