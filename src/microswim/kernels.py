@@ -217,18 +217,18 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
             zo = kk * nb  # this step's columns of zz
             if kk == 0:
                 nj = min(KB, n_steps - k) * nb
-                for j in range(nj):
-                    cf[j] = np.uint64(step + j // nb) * _NSLOT
-                for j in range(nj):
-                    sq, cj = stf[j], cf[j]
+                for jj in range(nj):
+                    cf[jj] = np.uint64(step + jj // nb) * _NSLOT
+                for jj in range(nj):
+                    sq, cj = stf[jj], cf[jj]
                     rad = math.sqrt(-2.0 * vlog(uniform(sq, cj + np.uint64(SLOT_FORCE))))
                     sn, cs = sincos_2pi(uniform(sq, cj + np.uint64(SLOT_FORCE + 1)))
-                    zz[0, j] = rad * cs
-                    zz[1, j] = rad * sn
+                    zz[0, jj] = rad * cs
+                    zz[1, jj] = rad * sn
                     rad = math.sqrt(-2.0 * vlog(uniform(sq, cj + np.uint64(SLOT_TORQUE))))
                     sn, cs = sincos_2pi(uniform(sq, cj + np.uint64(SLOT_TORQUE + 1)))
-                    zz[2, j] = rad * cs
-                    zz[3, j] = rad * sn
+                    zz[2, jj] = rad * cs
+                    zz[3, jj] = rad * sn
             # pass 2'' (extension): Ornstein-Uhlenbeck wobbles, z = rho z_last + sqrt(1 - rho^2) xi
             if ou:
                 for q in range(nb):
