@@ -103,8 +103,16 @@ def ligand(fpar, x, y, z):
     Uniform and linear fields share one branch-free formula (a uniform field is the linear one
     with gradient 0), so that the kernels' loops over it vectorise.
     """
-    s = fpar[3] * (x - fpar[6]) + fpar[4] * (y - fpar[7]) + fpar[5] * (z - fpar[8])
-    return np.maximum(0.0, fpar[1] + fpar[2] * s)
+    return linear_at(fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8], x, y, z)
+
+
+@register_jitable
+def linear_at(low, gradient, dx, dy, dz, ox, oy, oz, x, y, z):
+    """max(0, low + gradient d.(x - o)): :func:`ligand` from its parameters as scalars (mM, mM/um, unit
+    d, um), for the kernels' step loops (a helper taking the array would touch its reference count
+    in every iteration, and the threads would then serialise on it)."""
+    s = dx * (x - ox) + dy * (y - oy) + dz * (z - oz)
+    return np.maximum(0.0, low + gradient * s)
 
 
 @register_jitable

@@ -17,7 +17,7 @@ from numba import njit, prange
 from .brownian import kick_normals
 from .engine import EVENT_DTYPE
 from .hydro import wall_factors
-from .fields import UNIFORM, is_general, ligand, ligand_at
+from .fields import UNIFORM, is_general, ligand_at, linear_at
 from .flagella import attachment_flow, relax_bundle
 from .magnetic import field_at
 from .mobility import screw_motion
@@ -129,6 +129,7 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
     general_field = is_general(fpar)
     mixed = rpar[0] > 0.0
     lig0 = receptor_energy(fpar[1], K_i, K_a, rpar) if mixed else ligand_energy(fpar[1], K_i, K_a)
+    f1, f2, f3, f4, f5, f6, f7, f8 = fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8]  # the linear field
     for j in prange(blocks.shape[0] - 1):
         s0, s1 = blocks[j], blocks[j + 1]
         b0, b1 = offsets[s0], offsets[s1]
@@ -143,15 +144,17 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
         # constant during the call: the geometry and propulsion of each cell as the rows of one
         # array (component-contiguous), and the per-cell force/torque as the rows of another;
         # strided loads and many distinct arrays (runtime alias checks) stop the vectoriser
-        geo = np.empty((18, nb))
+        geo = np.empty((21, nb))  # e, u, w, r, the six propulsion constants, the sensing point
         for q in range(nb):
             for d in range(3):
                 geo[d, q] = e[b0 + q, d]
                 geo[3 + d, q] = u[b0 + q, d]
                 geo[6 + d, q] = w[b0 + q, d]
                 geo[9 + d, q] = r[b0 + q, d]
+                geo[18 + d, q] = sense[b0 + q, d]
             for d in range(6):
                 geo[12 + d, q] = bprop[b0 + q, d]
+        bp = np.empty((7, nb))  # each cell's bead pose in the step (quaternion, centre), for the ligand pass
         ft = np.empty((6, nb))
         # the wobble normals of KB steps at a time: one vectorised pass over KB * nb draws, so that
         # small blocks (a single swimmer) vectorise across steps instead of across cells
@@ -186,17 +189,16 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                     for i in range(offsets[s], offsets[s + 1]):
                         lx, ly, lz = quat_rotate(qw, qx, qy, qz, sense[i, 0], sense[i, 1], sense[i, 2])
                         L = ligand_at(fpar, fgrid, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz, t0)
-                        lig[i - b0] = (1.0 + L / K_i) / (1.0 + L / K_a)
-            elif not uniform_field:
+                        lig[i - b0] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
+            elif not uniform_field:  # the linear field: each cell's bead pose as rows, then one vectorised pass
                 for s in range(s0, s1):
-                    qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
-                    for i in range(offsets[s], offsets[s + 1]):
-                        lx, ly, lz = quat_rotate(qw, qx, qy, qz, sense[i, 0], sense[i, 1], sense[i, 2])
-                        L = ligand(fpar, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz)
-                        lig[i - b0] = (1.0 + L / K_i) / (1.0 + L / K_a)
-            if not uniform_field and not mixed:
+                    qw, qx, qy, qz, px, py, pz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3], pos[s, 0], pos[s, 1], pos[s, 2]
+                    for q in range(offsets[s] - b0, offsets[s + 1] - b0):
+                        bp[0, q], bp[1, q], bp[2, q], bp[3, q], bp[4, q], bp[5, q], bp[6, q] = qw, qx, qy, qz, px, py, pz
                 for q in range(nb):
-                    lig[q] = vlog(lig[q])
+                    lx, ly, lz = quat_rotate(bp[0, q], bp[1, q], bp[2, q], bp[3, q], geo[18, q], geo[19, q], geo[20, q])
+                    L = linear_at(f1, f2, f3, f4, f5, f6, f7, f8, bp[4, q] + lx, bp[5, q] + ly, bp[6, q] + lz)
+                    lig[q] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
             # pass 1: the pathway (vectorised). Written out here and in advance_free on purpose: a
             # shared helper taking the arrays (even inline="always") brings reference counting into
             # the step loop, and the threads then serialise on it (measured: 2 threads = 1 thread)
@@ -237,24 +239,29 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                         zq = rq * osz[q, c4] + sq_ * zz[c4, zo + q]
                         zz[c4, zo + q] = zq
                         osz[q, c4] = zq
-            # pass 2': the oscillated force and torque of every cell, body frame
+            # pass 2': the oscillated force, then the torque, of every cell, body frame (two loops: one
+            # with six output rows does not vectorise)
             for q in range(nb):
                 tb = np.float64(mo[q])  # 0 run, 1 tumble: blends, not branches
                 fmag = (1.0 - tb) * geo[12 + F_RUN, q] + tb * geo[12 + F_TUMBLE, q]
-                tsig = (1.0 - tb) * geo[12 + T_RUN, q] - tb * geo[12 + T_TUMBLE, q]
-                osc_f, osc_t = geo[12 + OSC_F, q], geo[12 + OSC_T, q]
+                osc_f = geo[12 + OSC_F, q]
                 ex, ey, ez = geo[0, q], geo[1, q], geo[2, q]
-                ux, uy, uz, wx, wy, wz = geo[3, q], geo[4, q], geo[5, q], geo[6, q], geo[7, q], geo[8, q]
-                dx, dy, dz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, zz[0, zo + q], zz[1, zo + q], osc_f)
+                dx, dy, dz = wobble(ex, ey, ez, geo[3, q], geo[4, q], geo[5, q], geo[6, q], geo[7, q], geo[8, q], zz[0, zo + q], zz[1, zo + q], osc_f)
                 kf = np.float64(osc_f == 0.0)  # no oscillation: exactly e
-                dx, dy, dz = kf * ex + (1.0 - kf) * dx, kf * ey + (1.0 - kf) * dy, kf * ez + (1.0 - kf) * dz
-                qx, qy, qz = wobble(ex, ey, ez, ux, uy, uz, wx, wy, wz, zz[2, zo + q], zz[3, zo + q], osc_t)
+                ft[0, q] = fmag * (kf * ex + (1.0 - kf) * dx)
+                ft[1, q] = fmag * (kf * ey + (1.0 - kf) * dy)
+                ft[2, q] = fmag * (kf * ez + (1.0 - kf) * dz)
+            for q in range(nb):
+                tb = np.float64(mo[q])
+                tsig = (1.0 - tb) * geo[12 + T_RUN, q] - tb * geo[12 + T_TUMBLE, q]
+                osc_t = geo[12 + OSC_T, q]
+                ex, ey, ez = geo[0, q], geo[1, q], geo[2, q]
+                qx, qy, qz = wobble(ex, ey, ez, geo[3, q], geo[4, q], geo[5, q], geo[6, q], geo[7, q], geo[8, q], zz[2, zo + q], zz[3, zo + q], osc_t)
                 kt = np.float64(osc_t == 0.0)
-                qx, qy, qz = kt * ex + (1.0 - kt) * qx, kt * ey + (1.0 - kt) * qy, kt * ez + (1.0 - kt) * qz
-                dx, dy, dz = fmag * dx, fmag * dy, fmag * dz
-                cx, cy, cz = cross(geo[9, q], geo[10, q], geo[11, q], dx, dy, dz)
-                ft[0, q], ft[1, q], ft[2, q] = dx, dy, dz
-                ft[3, q], ft[4, q], ft[5, q] = cx + tsig * qx, cy + tsig * qy, cz + tsig * qz
+                cx, cy, cz = cross(geo[9, q], geo[10, q], geo[11, q], ft[0, q], ft[1, q], ft[2, q])
+                ft[3, q] = cx + tsig * (kt * ex + (1.0 - kt) * qx)
+                ft[4, q] = cy + tsig * (kt * ey + (1.0 - kt) * qy)
+                ft[5, q] = cz + tsig * (kt * ez + (1.0 - kt) * qz)
             # pass 3: the beads
             Bx, By, Bz = field_at(bfield, t0)
             for s in range(s0, s1):
@@ -340,6 +347,7 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
     general_field = is_general(fpar)
     mixed = rpar[0] > 0.0
     lig0 = receptor_energy(fpar[1], K_i, K_a, rpar) if mixed else ligand_energy(fpar[1], K_i, K_a)
+    f1, f2, f3, f4, f5, f6, f7, f8 = fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8]  # the linear field
     F = pos.shape[0]
     for j in prange((F + BLOCK - 1) // BLOCK):
         b0 = j * BLOCK
@@ -391,7 +399,7 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                     lig[q] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
             elif not uniform_field:
                 for q in range(nb):
-                    L = ligand(fpar, ph[0, q], ph[1, q], ph[2, q])
+                    L = linear_at(f1, f2, f3, f4, f5, f6, f7, f8, ph[0, q], ph[1, q], ph[2, q])
                     lig[q] = vlog((1.0 + L / K_i) / (1.0 + L / K_a))
             for q in range(nb):
                 ai = 1.0 / (1.0 + vexp(N * (alpha * (m0 - mm[q]) + lig[q])))
