@@ -174,6 +174,18 @@ def plot(rows: list[dict], out: Path) -> None:
     fig.savefig(out, dpi=110)
 
 
+def scaling_check(rows: list[dict]) -> str:
+    """2-thread over 1-thread throughput of the large cases, flagged below 1.3x: a kernel whose
+    parallel loop numba quietly ran serially (it happened) shows up here, not in the tests."""
+    by = {(r["case"], r["threads"]): r["bacterium_steps_per_s"] for r in rows}
+    parts = []
+    for case in ("swarm_1000x36", "free_channel_1e6"):
+        if (case, 1) in by and (case, 2) in by:
+            x = by[(case, 2)] / by[(case, 1)]
+            parts.append(f"{case} {x:.2f}x" + ("  <- NOT SCALING" if x < 1.3 else ""))
+    return "2 threads / 1 thread: " + ", ".join(parts)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
@@ -190,6 +202,7 @@ def main() -> None:
         print(json.dumps(rows, indent=1))
     else:
         print(table(rows))
+        print("\n" + scaling_check(rows))
         free = [r for r in rows if r["case"] == "free_channel_1e6" and r["threads"] == 2]
         if free and not args.quick:
             r = free[0]

@@ -5,6 +5,13 @@ order inside one iteration and every random number is a counter-based draw (rng.
 result does not depend on the number of threads. The physics is the same source as the
 NumPy reference (pathway.py, rotations.py, mobility.py, propulsion.py, fields.py are
 ``register_jitable``); what differs is the loop structure, the reductions and the walls.
+
+What keeps them fast (each measured; see README, Performance): within a block every pass loops
+from 0 over private arrays (component rows) so that LLVM vectorises it; a loop with many output
+rows does not vectorise and is split; helpers called in the step loops take scalars, never
+arrays (an array argument touches its reference count in every iteration, and the threads then
+serialise on it); no name inside a ``prange`` body may reuse the ``prange`` index (numba then
+runs the loop serially, silently: ``benchmarks/bench_engine.py`` prints the thread scaling).
 """
 
 from __future__ import annotations
