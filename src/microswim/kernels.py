@@ -10,8 +10,10 @@ What keeps them fast (each measured; see README, Performance): within a block ev
 from 0 over private arrays (component rows) so that LLVM vectorises it; a loop with many output
 rows does not vectorise and is split; helpers called in the step loops take scalars, never
 arrays (an array argument touches its reference count in every iteration, and the threads then
-serialise on it); no name inside a ``prange`` body may reuse the ``prange`` index (numba then
-runs the loop serially, silently: ``benchmarks/bench_engine.py`` prints the thread scaling).
+serialise on it). Names inside a ``prange`` body matter: reusing the ``prange`` index as an inner
+loop variable, and once reusing an earlier inner loop's variable, made the threads run no faster
+than one, silently, with unchanged results; ``benchmarks/bench_engine.py`` prints the thread
+scaling: check it after editing a kernel.
 """
 
 from __future__ import annotations
@@ -213,7 +215,10 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 ai = 1.0 / (1.0 + vexp(N * (alpha * (m0 - mm[q]) + lig[q])))
                 aa[q] = ai
                 mm[q] += dt * methylation_rate(ai, K_R, K_B)
-                dG = motor_free_energy(beta * ai, g0, g1, K_D)
+            # the hazard in a loop of its own: the chain m -> a -> m of the next step is the latency
+            # bound of a small block, and its cells' chains overlap better without the second exp
+            for q in range(nb):
+                dG = motor_free_energy(beta * aa[q], g0, g1, K_D)
                 hh[q] -= dt * omega0 * vexp((2.0 * mo[q] - 1.0) * dG)
             # pass 1': switches (rare)
             for q in range(nb):
@@ -225,9 +230,12 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
             kk = k % KB
             zo = kk * nb  # this step's columns of zz
             if kk == 0:
-                nj = min(KB, n_steps - k) * nb
-                for jj in range(nj):
-                    cf[jj] = np.uint64(step + jj // nb) * _NSLOT
+                nk = min(KB, n_steps - k)
+                nj = nk * nb
+                for kq in range(nk):  # (not jj // nb: a 64-bit division per draw cost more than the draws)
+                    ck = np.uint64(step + kq) * _NSLOT
+                    for q in range(nb):
+                        cf[kq * nb + q] = ck
                 for jj in range(nj):
                     sq, cj = stf[jj], cf[jj]
                     rad = math.sqrt(-2.0 * vlog(uniform(sq, cj + np.uint64(SLOT_FORCE))))
