@@ -25,7 +25,7 @@ def main() -> None:
                              "microswimmers": [{"count": 1, "radius": 1.1, "bacteria": args.bacteria}]})
     params, state = init(sc)
     advance(params, state, 1)
-    _, _, kernel, static = state.scratch["swimmer_call"]  # the kernel and its fixed arguments, as the driver keeps them
+    _, _, kernel, static = state.scratch["swimmer_call"]  # the kernel's entry point and its fixed arguments, as the driver keeps them
     a = [0, state.step, *static]
 
     def per_call(fn, n, reps):

@@ -69,7 +69,8 @@ def frame(state: State, record: tuple[str, ...]) -> dict[str, np.ndarray]:
     if "orientation" in record:
         q = np.empty((len(sw.quat) + len(fr.e), 4))
         q[: len(sw.quat)] = sw.quat
-        shortest_arc_into(fr.e, q[len(sw.quat):])  # = shortest_arc(fr.e), compiled and parallel
+        if len(fr.e):  # (a parallel call costs microseconds even on no rows)
+            shortest_arc_into(fr.e, q[len(sw.quat):])  # = shortest_arc(fr.e), compiled and parallel
         out["orientation"] = q
     if "motor_state" in record:
         out["motor_state"] = np.concatenate([sw.motor, fr.motor])

@@ -569,12 +569,26 @@ def _free_call(params: Params, state: State, ev) -> tuple:
                     bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid, params.rpar)
 
 
+def _entry_point(kernel, args: tuple):
+    """The compiled entry point of ``kernel`` for these argument types, which skips numba's type
+    dispatch (about 1 us of the 5 us a call costs; it matters for one swimmer, called every 0.1 s
+    of simulated time); the dispatcher itself where numba does not expose it."""
+    try:
+        return kernel.overloads[tuple(kernel.typeof_pyval(a) for a in args)].entry_point
+    except (AttributeError, KeyError, TypeError):
+        return kernel
+
+
 def _run(params: Params, state: State, n_steps: int, key: str, n: int, make, offset: int) -> np.ndarray:
     ev = _event_buffer(state, key + "_events", n, params.event_slots(n_steps))
     cached = state.scratch.get(key + "_call")
     if cached is None or cached[0] is not params or cached[1] is not ev:  # once per run (and if the event buffer grows)
-        cached = state.scratch[key + "_call"] = (params, ev, *make(params, state, ev))
-    if cached[2](n_steps, state.step, *cached[3]):
+        kernel, args = make(params, state, ev)
+        logged = kernel(int(n_steps), int(state.step), *args)  # compiles or loads the kernel for these types
+        state.scratch[key + "_call"] = (params, ev, _entry_point(kernel, (int(n_steps), int(state.step), *args)), args)
+    else:
+        logged = cached[2](int(n_steps), int(state.step), *cached[3])
+    if logged:
         return _collect(*ev, offset)
     return np.empty(0, EVENT_DTYPE)
 
