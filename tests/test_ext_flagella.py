@@ -7,12 +7,10 @@ import numpy as np
 import pytest
 from numba import njit
 
-import microswim.runner as runner
 from conftest import scenario
 from microswim.config import ScenarioError
 from microswim.engine import advance, init
 from microswim.flagella import attachment_flow, relax_bundle
-from microswim.io import open_result
 from test_engine import states_equal
 
 QUIET = {"force_oscillation": 0.0, "torque_oscillation": 0.0}
@@ -175,20 +173,11 @@ def test_threads_and_chunks_do_not_change_a_soft_run():
 
 
 def test_resume_of_a_soft_run_equals_the_uninterrupted_run(tmp_path, monkeypatch):
-    from test_io_cli import _interrupt_after
+    from test_io_cli import assert_resume_equals_whole
 
     sc = scenario(simulation={"duration": 1.0, "dt": 0.002, "seed": 3, "record_interval": 0.1},
                   microswimmers=[{"count": 4, "radius": 1.1, "bacteria": 3, "propulsion": {"flagella": "soft", "bundle_length": 5.0}}])
-    whole = runner.run_scenario(sc, tmp_path / "whole.nc", progress=False)
-    part = tmp_path / "part.nc"
-    _interrupt_after(monkeypatch, 4)
-    with pytest.raises(runner.RunInterrupted):
-        runner.run_scenario(sc, part, progress=False, flush_seconds=1e9)
-    monkeypatch.undo()
-    runner.resume_run(part, progress=False)
-    with open_result(whole) as x, open_result(part) as y:
-        np.testing.assert_array_equal(x["position"].values, y["position"].values)
-        np.testing.assert_array_equal(x["orientation"].values, y["orientation"].values)
+    assert_resume_equals_whole(sc, tmp_path, monkeypatch)
 
 
 @pytest.mark.parametrize("prop, extra, match", [

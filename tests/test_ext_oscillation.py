@@ -103,19 +103,8 @@ def test_bad_correlation_time_is_an_error():
 
 def test_resume_with_ou_state_equals_uninterrupted(tmp_path, monkeypatch):
     """The OU state is checkpointed: an interrupted and resumed run is bit-identical to a whole one."""
-    from microswim import runner
-    from microswim.io import open_result
-    from test_io_cli import _interrupt_after
+    from test_io_cli import assert_resume_equals_whole
 
     sc = scenario(simulation={"duration": 1.0, "dt": 0.002, "record_interval": 0.1, "seed": 3},
                   microswimmers=[{"count": 4, "bacteria": 2, "propulsion": {"oscillation_correlation_time": 0.05}}])
-    whole = runner.run_scenario(sc, tmp_path / "whole.nc", progress=False)
-    part = tmp_path / "part.nc"
-    _interrupt_after(monkeypatch, 4)
-    with pytest.raises(runner.RunInterrupted):
-        runner.run_scenario(sc, part, progress=False, flush_seconds=1e9)
-    monkeypatch.undo()
-    runner.resume_run(part, progress=False)
-    with open_result(whole) as a, open_result(part) as b:
-        np.testing.assert_array_equal(a["position"].values, b["position"].values)
-        np.testing.assert_array_equal(a["orientation"].values, b["orientation"].values)
+    assert_resume_equals_whole(sc, tmp_path, monkeypatch)

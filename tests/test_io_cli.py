@@ -109,6 +109,20 @@ def _interrupt_after(monkeypatch, calls):
     monkeypatch.setattr(runner, "advance", advance)
 
 
+def assert_resume_equals_whole(sc, tmp_path, monkeypatch, calls=4, names=("position", "orientation")):
+    """Run sc whole, and interrupted after ``calls`` recording intervals then resumed: the same frames."""
+    whole = runner.run_scenario(sc, tmp_path / "whole.nc", progress=False)
+    part = tmp_path / "part.nc"
+    _interrupt_after(monkeypatch, calls)
+    with pytest.raises(runner.RunInterrupted):
+        runner.run_scenario(sc, part, progress=False, flush_seconds=1e9)
+    monkeypatch.undo()
+    runner.resume_run(part, progress=False)
+    with open_result(whole) as a, open_result(part) as b:
+        for name in names:
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+
+
 def test_interrupt_keeps_everything_and_resume_equals_uninterrupted(tmp_path, sc, monkeypatch):
     whole = runner.run_scenario(sc, tmp_path / "whole.nc", progress=False)
     part = tmp_path / "part.nc"
