@@ -113,3 +113,25 @@ def test_msd_units():
     np.testing.assert_allclose(a["msd_um2"], b["msd_um2"], rtol=1e-12)
     np.testing.assert_allclose(a["lag_s"], b["lag_s"], rtol=1e-12)
     assert as_tracks(tr).attrs["dims"] == ("x", "y", "z")
+
+
+def test_analyze_reports_bootstrap_errors_that_match_the_scatter_of_independent_ensembles():
+    """The lags of a track are correlated, so curve_fit's errors on the ensemble MSD are far too
+    small; analyze() reports the spread of refits over resampled tracks instead. Checked against
+    the scatter of the estimates over 12 independent ensembles of 30 PRW tracks: the ratio of the
+    two standard deviations must lie within what 12 samples allow (chi-square, ~0.6-1.6)."""
+    from microswim.analysis import analyze
+
+    rng = np.random.default_rng(11)
+    v, tau = 10.0, 1.0
+    taus, errs = [], []
+    for _ in range(12):
+        tr = synthetic.persistent_random_walk(30, 301, 0.05, v, tau, rng)
+        r = analyze(tr, what="msd", msd_max_lag_s=6.0)
+        taus.append(r["tau_R_s"])
+        errs.append(r["tau_R_err_s"])
+        assert r["msd_errors"].startswith("bootstrap over 30 tracks")
+    ratio = np.std(taus, ddof=1) / np.mean(errs)
+    assert 0.55 < ratio < 1.7, (ratio, taus, errs)
+    few = analyze(synthetic.persistent_random_walk(3, 301, 0.05, v, tau, rng), what="msd", msd_max_lag_s=6.0)
+    assert few["msd_errors"].startswith("curve_fit covariance (3 tracks")

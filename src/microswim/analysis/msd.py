@@ -366,7 +366,7 @@ def fit_persistent_random_walk(lag_s, msd_um2, *, dims=3, max_lag_s=None, sigma=
                   **_range(x))
 
 
-def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, **fit_kwargs):
+def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, sigma=None, **fit_kwargs):
     """Refit resampled ensembles: draw tracks with replacement, form the
     pair-weighted ensemble MSD, apply ``fit``.
 
@@ -376,6 +376,9 @@ def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, **fit_kwargs)
     fit : one of the ``fit_*`` functions of this module.
     n_boot : number of resamples.
     rng : numpy.random.Generator (default: a fresh unseeded one).
+    sigma : optional per-lag weights (um^2) in the order of the table's lags, as
+        given to the fit of the whole ensemble (so that the resamples refit the
+        same estimator).
     **fit_kwargs : passed to ``fit``.
 
     Returns
@@ -391,11 +394,14 @@ def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, **fit_kwargs)
                                    aggfunc="sum", fill_value=0)
     lag_s = msd_table.groupby("lag")["lag_s"].first().reindex(wide_s.columns).to_numpy()
     S, N = wide_s.to_numpy(), wide_n.reindex_like(wide_s).to_numpy(np.float64)
+    if sigma is not None and len(sigma) != len(lag_s):
+        raise AnalysisInputError(f"sigma has {len(sigma)} values for {len(lag_s)} lags")
     n = len(S)
     rows = []
     for _ in range(n_boot):
         w = np.bincount(rng.integers(0, n, n), minlength=n).astype(np.float64)
         num, den = w @ S, w @ N
         ok = den > 0
-        rows.append(fit(lag_s[ok], num[ok] / den[ok], **fit_kwargs).as_dict())
+        sig = None if sigma is None else np.asarray(sigma, dtype=np.float64)[ok]
+        rows.append(fit(lag_s[ok], num[ok] / den[ok], sigma=sig, **fit_kwargs).as_dict())
     return pd.DataFrame(rows)

@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from . import chemotaxis, plots, reorientation, speed, synchrony
-from .msd import ensemble_msd, fit_ballistic, fit_diffusive, fit_persistent_random_walk
+from .msd import bootstrap_over_tracks, ensemble_msd, fit_ballistic, fit_diffusive, fit_persistent_random_walk
 from .msd import msd as msd_table
 from .helix import segment_tracks
 from .tracks import AnalysisInputError, as_tracks, tracks_from_dataset
@@ -53,7 +53,7 @@ UNITS = {
     "diffusion_prw_um2_s": "um^2/s", "diffusion_prw_err_um2_s": "um^2/s",
     "speed_ballistic_um_s": "um/s", "speed_ballistic_err_um_s": "um/s",
     "ballistic_max_lag_s": "s", "diffusion_um2_s": "um^2/s", "diffusion_err_um2_s": "um^2/s",
-    "diffusive_min_lag_s": "s",
+    "diffusive_min_lag_s": "s", "msd_errors": "text",
     "speed_mean_um_s": "um/s", "speed_median_um_s": "um/s", "speed_std_um_s": "um/s",
     "helix_radius_um": "um", "helix_pitch_um": "um", "helix_frequency_hz": "Hz",
     "n_helix_segments": "1",
@@ -66,6 +66,12 @@ UNITS = {
     "sync_within": "1", "sync_between": "1", "sync_pairs_within": "1",
     "sync_pairs_between": "1",
 }
+
+
+#: MSD fit errors are bootstrap standard errors over tracks (``N_BOOTSTRAP``
+#: resamples) when there are at least this many tracks, else curve_fit's.
+MIN_BOOTSTRAP_TRACKS = 5
+N_BOOTSTRAP = 100
 
 
 def _parse_what(what):
@@ -107,11 +113,26 @@ def _msd(tr, res, tables, out, max_lag_s, figs):
     tau = prw.tau
     bal = fit_ballistic(em["lag_s"], em["msd_um2"], max_lag_s=tau / 3, sigma=sig)
     dif = fit_diffusive(em["lag_s"], em["msd_um2"], min_lag_s=3 * tau, dims=dims, sigma=sig)
-    res.update(tau_R_s=tau, tau_R_err_s=prw.tau_err, speed_prw_um_s=prw.v,
-               speed_prw_err_um_s=prw.v_err, diffusion_prw_um2_s=prw.D,
-               diffusion_prw_err_um2_s=prw.D_err, speed_ballistic_um_s=bal.v,
-               speed_ballistic_err_um_s=bal.v_err, ballistic_max_lag_s=tau / 3,
-               diffusion_um2_s=dif.D, diffusion_err_um2_s=dif.D_err, diffusive_min_lag_s=3 * tau)
+    err = {"tau": prw.tau_err, "v_prw": prw.v_err, "D_prw": prw.D_err, "v_bal": bal.v_err, "D_dif": dif.D_err}
+    n_tracks = table["particle"].nunique()
+    if n_tracks >= MIN_BOOTSTRAP_TRACKS:
+        # the lags of one track are correlated, so curve_fit's errors are far too small: resample tracks
+        rng = np.random.default_rng(0)  # reproducible summaries
+        boot = {name: bootstrap_over_tracks(table, fit, n_boot=N_BOOTSTRAP, rng=rng, sigma=sig, **kw)
+                for name, fit, kw in (("prw", fit_persistent_random_walk, {"dims": dims}),
+                                      ("bal", fit_ballistic, {"max_lag_s": tau / 3}),
+                                      ("dif", fit_diffusive, {"min_lag_s": 3 * tau, "dims": dims}))}
+        err = {"tau": boot["prw"]["tau"].std(ddof=1), "v_prw": boot["prw"]["v"].std(ddof=1), "D_prw": boot["prw"]["D"].std(ddof=1),
+               "v_bal": boot["bal"]["v"].std(ddof=1), "D_dif": boot["dif"]["D"].std(ddof=1)}
+        res["msd_errors"] = f"bootstrap over {n_tracks} tracks, {N_BOOTSTRAP} resamples"
+    else:
+        res["msd_errors"] = (f"curve_fit covariance ({n_tracks} tracks, fewer than {MIN_BOOTSTRAP_TRACKS} to resample; "
+                             "the lags are correlated, so these underestimate the error)")
+    res.update(tau_R_s=tau, tau_R_err_s=err["tau"], speed_prw_um_s=prw.v,
+               speed_prw_err_um_s=err["v_prw"], diffusion_prw_um2_s=prw.D,
+               diffusion_prw_err_um2_s=err["D_prw"], speed_ballistic_um_s=bal.v,
+               speed_ballistic_err_um_s=err["v_bal"], ballistic_max_lag_s=tau / 3,
+               diffusion_um2_s=dif.D, diffusion_err_um2_s=err["D_dif"], diffusive_min_lag_s=3 * tau)
     if out:
         figs.append(plots.plot_msd(em, out / "msd.png", prw=prw, ballistic=bal, diffusive=dif,
                                    dims=dims))
