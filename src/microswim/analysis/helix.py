@@ -45,7 +45,6 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 from scipy import optimize, signal
-from scipy.spatial.transform import Rotation
 
 from .tracks import AnalysisInputError, iter_tracks
 
@@ -243,10 +242,24 @@ def _algebraic(t, pos, axis):
     return radius, centre, phi0, omega, v_par
 
 
+def _rotation_matrix(rotvec):
+    """The 3x3 rotation by the rotation vector rotvec (3,): Rodrigues' formula, written out (np.cross
+    and scipy's Rotation cost far more than the fit itself on 3-vectors)."""
+    th = float(np.sqrt(rotvec @ rotvec))
+    if th == 0.0:
+        return np.eye(3)
+    kx, ky, kz = rotvec / th
+    c, s = np.cos(th), np.sin(th)
+    C = 1.0 - c
+    return np.array([[c + kx * kx * C, kx * ky * C - kz * s, kx * kz * C + ky * s],
+                     [ky * kx * C + kz * s, c + ky * ky * C, ky * kz * C - kx * s],
+                     [kz * kx * C - ky * s, kz * ky * C + kx * s, c + kz * kz * C]])
+
+
 def _helix_model(x, t, u0, w0, a0):
     d1, d2, cx, cy, cz, v_par, radius, omega, phi0 = x
-    rot = Rotation.from_rotvec(d1 * u0 + d2 * w0)
-    u, w, a = rot.apply(u0), rot.apply(w0), rot.apply(a0)
+    R = _rotation_matrix(d1 * u0 + d2 * w0)
+    u, w, a = R @ u0, R @ w0, R @ a0
     ang = (omega * t + phi0)[:, None]
     return np.array([cx, cy, cz]) + v_par * t[:, None] * a + radius * (
         np.cos(ang) * u + np.sin(ang) * w), a

@@ -37,6 +37,11 @@ def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, *
     """
     segments, events = segment_tracks(tracks, period_s=period_s, min_angle_deg=min_angle_deg,
                                       min_points=min_points, **units)
+    return angles_between_segments(segments, events)
+
+
+def angles_between_segments(segments, events):
+    """:func:`reorientations` from the output of :func:`segment_tracks` (segments, events)."""
     axes = segments.set_index(["particle", "piece", "segment"])[["axis_x", "axis_y", "axis_z"]]
     key = ["particle", "piece"]
     a = axes.reindex(pd.MultiIndex.from_frame(events[key].assign(segment=events["before"])))

@@ -237,7 +237,7 @@ def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
         res.update(helix_radius_um=med["radius_um"], helix_pitch_um=med["pitch_um"],
                    helix_frequency_hz=med["frequency_hz"], n_helix_segments=len(full))
     if "tumbles" in wanted:
-        ev = reorientation.reorientations(tr, period_s=period_s, min_angle_deg=min_angle_deg)
+        ev = reorientation.angles_between_segments(segs, events)  # the segmentation above, not again
         tables["reorientations"] = ev
         ang = ev["angle_deg"].to_numpy(np.float64)
         ang = ang[np.isfinite(ang)]
