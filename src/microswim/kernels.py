@@ -129,8 +129,9 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
 
     Work is split into blocks of whole beads (``blocks``: bead boundaries, about BLOCK bacteria
     each), fixed by the population, not by the thread count. Within a block each step runs
-    passes over contiguous arrays that vectorise (the pathway, the random draws, Box-Muller and
-    the oscillated forces, with vecmath's exp/log/sincos), then a scalar pass over the beads.
+    passes over contiguous arrays that vectorise (the linear field at each cell, the pathway, the
+    random draws and Box-Muller, for several steps at once in small blocks, the oscillated forces
+    and torques, with vecmath's exp/log/sincos), then a scalar pass over the beads.
     """
     N, alpha, m0, K_R, K_B, beta = ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA]
     omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
