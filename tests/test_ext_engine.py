@@ -20,7 +20,8 @@ ON = dict(
     },
     microswimmers=[
         {"count": 25, "radius": 1.5, "bacteria": [1, 8], "brownian": True, "signalling": "shared", "magnetic_moment": [0.3, 0, 0.1],
-         "drag_factor_translation": 1.3, "drag_factor_rotation": 1.8},
+         "drag_factor_translation": 1.3, "drag_factor_rotation": 1.8, "wall_hydrodynamics": True,
+         "propulsion": {"flagella": "soft", "bundle_length": 4.0, "oscillation_correlation_time": 0.03}},
         {"count": 40, "radius": 0.6, "bacteria": 3, "strain": "smooth", "brownian": True},
         {"count": 5, "radius": 2.5, "bacteria": 3, "strain": "tumbly"},
     ],
@@ -35,6 +36,7 @@ def test_numba_matches_numpy_with_every_extension_on():
     ea = np.concatenate([advance(params, a, 50, "numba") for _ in range(6)])
     eb = advance(params, b, 300, "numpy")
     states_equal(a, b, atol=1e-9)
+    np.testing.assert_allclose(a.swimmers.u, b.swimmers.u, atol=1e-9, rtol=0)  # the soft bundles' frames
     assert len(ea) > 0
     np.testing.assert_array_equal(np.sort(ea, order=("time", "body", "code")), eb)
 
