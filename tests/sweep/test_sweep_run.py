@@ -164,6 +164,18 @@ def test_plot_writes_pngs(done, tmp_path):
         plot_sweep(tmp_path / "empty")
 
 
+def test_plot_axes_carry_the_units_of_their_fields(done):
+    from microswim.sweep.paths import field_unit
+    from microswim.sweep.plots import _axis_units, read_sweep_dir
+
+    sw, out, _ = done
+    plan, _ = read_sweep_dir(out)
+    assert _axis_units(plan) == {"microswimmers.0.radius": "um", "environment.ligand.gradient": "mM/mm"}
+    for path, unit in [("simulation.dt", "s"), ("fluid.viscosity", "pN s / um^2"), ("microswimmers.0.propulsion.run_torque", "pN um"),
+                       ("microswimmers.0.count", None), ("microswimmers.0.brownian", None), ("microswimmers.3.radius", None)]:
+        assert field_unit(sw.base, path) == unit, path
+
+
 def _write_sweep(path, radius=1.0):
     """A one-point sweep file over the tiny base (dotted axis keys quoted, as users write them)."""
     from microswim.config import dumps_toml

@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
-__all__ = ["PathError", "parse_path", "canonical", "set_path", "scenario_location"]
+__all__ = ["PathError", "parse_path", "canonical", "set_path", "scenario_location", "field_unit"]
 
 _PART = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|\d+")
 
@@ -64,3 +64,31 @@ def set_path(data: dict[str, Any], path: str, value: Any) -> None:
             node = node[part]
         else:
             node = node[part]
+
+
+# the unit of a field is the first of these after a comma in its description ("bead radius R, um (...)")
+_UNIT = re.compile(r",\s*(pN s / um\^2|pN um / mT|pN um|pN|mM/um|mM/mm|mM|uM|um\^2/s|rad\^2/s|um/s|1/s|um|mT|Hz|K|degrees|s)(?=$|[\s(;:,])")
+
+
+def field_unit(scenario, path: str) -> str | None:
+    """The unit of the field at ``path`` of a validated scenario, read from its description
+    (``"um"`` for ``microswimmers.0.radius``); None for a dimensionless, boolean or text field or
+    a path that does not resolve."""
+    from pydantic import BaseModel
+
+    node: Any = scenario
+    parent, name = None, None
+    for part in parse_path(path):
+        if isinstance(part, int):
+            if not isinstance(node, (list, tuple)) or part >= len(node):
+                return None
+            node = node[part]
+            continue
+        if not isinstance(node, BaseModel) or part not in type(node).model_fields:
+            return None
+        parent, name = node, part
+        node = getattr(node, part)
+    if parent is None or isinstance(node, (bool, str, BaseModel)):
+        return None
+    m = _UNIT.search(type(parent).model_fields[name].description or "")
+    return m.group(1) if m else None

@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 
 from .observables import units
+from .paths import field_unit
 from .spec import SweepError
 
 __all__ = ["plot_sweep", "MAX_LINES", "ERROR_BARS"]
@@ -30,6 +31,17 @@ ERROR_BARS = "s.d. over replicates"
 
 def _label(path: str, unit: str | None = None) -> str:
     return path if not unit or unit == "1" else f"{path} ({unit})"
+
+
+def _axis_units(plan: dict) -> dict[str, str | None]:
+    """The unit of each sweep axis, from the base scenario's field descriptions (none if unknown)."""
+    from ..config import ScenarioError, scenario_from_dict
+
+    try:
+        base = scenario_from_dict(plan["base"])
+    except (KeyError, ScenarioError):
+        return {}
+    return {x: field_unit(base, x) for x in plan["axes"]}
 
 
 def _safe(name: str) -> str:
@@ -88,6 +100,7 @@ def plot_sweep(out_dir: str | Path, plot_dir: str | Path | None = None) -> list[
         raise SweepError(f"no run of the sweep in {out_dir} finished ok; nothing to plot")
     axes = plan["axes"]
     obs_units = units(plan["observables"])
+    axis_units = _axis_units(plan)
     n_rep = int(df["replicate"].max()) + 1
     paths = []
     for obs in plan["observables"]:
@@ -109,7 +122,7 @@ def plot_sweep(out_dir: str | Path, plot_dir: str | Path | None = None) -> list[
             vals = pd.to_numeric(df[x], errors="coerce") if numeric else None
             if numeric and (info.get("log") or (vals.min() > 0 and vals.max() / vals.min() >= 100)):
                 ax.set_xscale("log")
-            ax.set_xlabel(x)
+            ax.set_xlabel(_label(x, axis_units.get(x)))
             ax.set_ylabel(_label(obs, obs_units[obs]))
             note = f"mean +- {ERROR_BARS} (n <= {n_rep})"
             if pooled:
