@@ -13,24 +13,17 @@ from pathlib import Path
 
 import numpy as np
 
-from microswim.analysis import analyze, as_tracks
-from microswim.analysis.msd import bootstrap_over_tracks, ensemble_msd, fit_persistent_random_walk, msd
+from motion_table import boot_tau  # this folder's script: tau_R of the same bootstrap resamples
+
+from microswim.analysis import analyze
 from microswim.config import load_scenario, scenario_from_dict
-from microswim.io import open_result, tracks_table
+from microswim.io import open_result
 from microswim.runner import run_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 DTS = (0.0005, 0.001, 0.002, 0.005)
 NOISES = {"white (paper)": ROOT / "examples" / "motion_study_fig3.toml",
           "OU, tau_c 50 ms": ROOT / "examples" / "extensions" / "correlated_oscillation.toml"}
-
-
-def boot_tau(path, n_boot=200):
-    with open_result(path) as ds:
-        tr = as_tracks(tracks_table(ds))
-    table = msd(tr, max_lag_s=tr.groupby("particle")["t"].agg(np.ptp).max() / 2)
-    sig = ensemble_msd(table)["msd_sem_um2"].to_numpy()
-    return bootstrap_over_tracks(table, fit_persistent_random_walk, n_boot=n_boot, rng=np.random.default_rng(0), sigma=sig)["tau"].to_numpy()
 
 
 def main():
