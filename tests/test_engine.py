@@ -106,3 +106,13 @@ def test_microswimmer_statistics_converge_as_dt_shrinks():
     # different dt draw different noise: compare within the combined statistical error
     assert abs(msd[2] - msd[1]) < 4 * np.hypot(se[2], se[1])
     assert abs(msd[1] - msd[0]) < 4 * np.hypot(se[1], se[0])
+
+
+def test_serial_and_parallel_kernels_do_not_share_a_cache_entry():
+    """numba names cache files after the function, not its flags: the serial variants must be
+    distinct functions, or a single-swimmer run would leave serial code for the swarm kernel."""
+    import microswim.kernels as K
+
+    kernels = (K.advance_swimmers, K.advance_swimmers_serial, K.advance_free, K.advance_free_serial)
+    assert len({k._cache._cache_file._index_name for k in kernels}) == 4
+    assert [bool(k.targetoptions.get("parallel")) for k in kernels] == [True, False, True, False]

@@ -19,7 +19,9 @@ scaling: check it after editing a kernel.
 from __future__ import annotations
 
 import math
+import types
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -108,6 +110,18 @@ def _count(ev_n):
     return n
 
 
+@njit(**_OPTS)
+def _constants(ppar, fpar, rpar):
+    """The scalars both kernels read once per call: the pathway parameters (state.P_*), the kind
+    of field, the mixed-cluster flag, the ligand energy of a uniform field, and the linear field's
+    eight parameters (fields.linear_at)."""
+    K_i, K_a = ppar[P_KI], ppar[P_KA]
+    mixed = rpar[0] > 0.0
+    lig0 = receptor_energy(fpar[1], K_i, K_a, rpar) if mixed else ligand_energy(fpar[1], K_i, K_a)
+    return (ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA], ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD],
+            K_i, K_a, fpar[0] == UNIFORM, is_general(fpar), mixed, lig0, fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8])
+
+
 BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectorised passes
 NORMALS_BATCH = 64  # at least this many wobble draws per vectorised Box-Muller pass (several steps of a small block)
 
@@ -133,13 +147,8 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
     random draws and Box-Muller, for several steps at once in small blocks, the oscillated forces
     and torques, with vecmath's exp/log/sincos), then a scalar pass over the beads.
     """
-    N, alpha, m0, K_R, K_B, beta = ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA]
-    omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
-    uniform_field = fpar[0] == UNIFORM
-    general_field = is_general(fpar)
-    mixed = rpar[0] > 0.0
-    lig0 = receptor_energy(fpar[1], K_i, K_a, rpar) if mixed else ligand_energy(fpar[1], K_i, K_a)
-    f1, f2, f3, f4, f5, f6, f7, f8 = fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8]  # the linear field
+    (N, alpha, m0, K_R, K_B, beta, omega0, g0, g1, K_D, K_i, K_a, uniform_field, general_field, mixed, lig0,
+     f1, f2, f3, f4, f5, f6, f7, f8) = _constants(ppar, fpar, rpar)
     for j in prange(blocks.shape[0] - 1):
         s0, s1 = blocks[j], blocks[j + 1]
         b0, b1 = offsets[s0], offsets[s1]
@@ -357,13 +366,8 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
     copies of its cells' state, positions and headings as component rows (``ph``: x, y, z, then
     the heading's x, y, z), written back at the end of the call.
     """
-    N, alpha, m0, K_R, K_B, beta = ppar[P_N], ppar[P_ALPHA], ppar[P_M0], ppar[P_KR], ppar[P_KB], ppar[P_BETA]
-    omega0, g0, g1, K_D, K_i, K_a = ppar[P_OMEGA0], ppar[P_G0], ppar[P_G1], ppar[P_KD], ppar[P_KI], ppar[P_KA]
-    uniform_field = fpar[0] == UNIFORM
-    general_field = is_general(fpar)
-    mixed = rpar[0] > 0.0
-    lig0 = receptor_energy(fpar[1], K_i, K_a, rpar) if mixed else ligand_energy(fpar[1], K_i, K_a)
-    f1, f2, f3, f4, f5, f6, f7, f8 = fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8]  # the linear field
+    (N, alpha, m0, K_R, K_B, beta, omega0, g0, g1, K_D, K_i, K_a, uniform_field, general_field, mixed, lig0,
+     f1, f2, f3, f4, f5, f6, f7, f8) = _constants(ppar, fpar, rpar)
     F = pos.shape[0]
     for j in prange((F + BLOCK - 1) // BLOCK):
         b0 = j * BLOCK
@@ -533,9 +537,21 @@ def _collect(ev_t, ev_face, ev_code, ev_n, offset: int) -> np.ndarray:
     return out
 
 
-# the same kernels without threads, for populations of one block (no thread start-up per call)
-advance_swimmers_serial = njit(**_OPTS)(advance_swimmers.py_func)
-advance_free_serial = njit(**_OPTS)(advance_free.py_func)
+def _renamed(fn, name: str):
+    """A copy of the Python function fn under another name. numba's on-disk cache names its files
+    after the function's qualified name and first line, not its compile flags: a serial compile of
+    the same function would share the parallel one's cache entry, and whichever was compiled last
+    would then be loaded for both (a swarm ran on one thread after a single-swimmer run)."""
+    g = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__, fn.__closure__)
+    g.__qualname__ = name
+    g.__doc__ = fn.__doc__
+    return g
+
+
+# the same kernels without threads, for populations of one block and for one thread (no thread
+# start-up per call; LLVM also optimises the serial loop better: ~20% faster on one thread)
+advance_swimmers_serial = njit(**_OPTS)(_renamed(advance_swimmers.py_func, "advance_swimmers_serial"))
+advance_free_serial = njit(**_OPTS)(_renamed(advance_free.py_func, "advance_free_serial"))
 
 
 def _event_buffer(state: State, key: str, n: int, K: int):
@@ -549,10 +565,11 @@ def _event_buffer(state: State, key: str, n: int, K: int):
 
 def _swimmer_call(params: Params, state: State, ev) -> tuple:
     """The swimmer kernel and its arguments after (n_steps, step0): fixed for a run (the state's
-    arrays are updated in place, never replaced: its dataclasses are frozen)."""
+    arrays are updated in place, never replaced: its dataclasses are frozen). The serial kernel
+    serves one block or one thread (numba's thread count when the run's first step is taken)."""
     sw = state.swimmers
     blocks = swimmer_blocks(sw.offsets)
-    kernel = advance_swimmers if len(blocks) > 2 else advance_swimmers_serial
+    kernel = advance_swimmers if len(blocks) > 2 and numba.get_num_threads() > 1 else advance_swimmers_serial
     return kernel, (params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high,
                     *params.walls_swim, sw.pos, sw.quat, sw.mu_t, sw.mu_r, sw.radius, np.ascontiguousarray(sw.prop[sw.owner]), sw.offsets,
                     blocks, sw.trap, sw.trap_face, sw.release, sw.r, sw.e, sw.u, sw.w, sw.m, sw.motor, sw.a, sw.hazard, sw.start, *ev,
@@ -564,7 +581,7 @@ def _swimmer_call(params: Params, state: State, ev) -> tuple:
 def _free_call(params: Params, state: State, ev) -> tuple:
     """The free-cell kernel and its arguments after (n_steps, step0), as :func:`_swimmer_call`."""
     fr = state.free
-    kernel = advance_free if len(fr.m) > BLOCK else advance_free_serial
+    kernel = advance_free if len(fr.m) > BLOCK and numba.get_num_threads() > 1 else advance_free_serial
     return kernel, (params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high, *params.walls_free, params.gpar,
                     fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m, fr.motor, fr.a, fr.hazard, fr.start, *ev,
                     bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid, params.rpar)
