@@ -1,11 +1,21 @@
 """With every extension option off, a seed gives bit-identical results to the engine before them.
 
-The reference values in ``tests/test_ext_default_unchanged.npz`` were recorded with the engine
-as it was before the extensions (commit 75c75e7), by running this file as a script:
+The reference values in ``tests/test_ext_default_unchanged.npz`` are the results of the engine
+as it was before the extensions (commit 75c75e7), recorded by running this file as a script
+with that commit's ``src`` first on ``sys.path``:
 
     .venv/bin/python tests/test_ext_default_unchanged.py --regenerate
 
 Do not regenerate them to make this test pass: a difference means the default model changed.
+
+They were first recorded on an AVX-512 machine, where NumPy's float64 log1p, exp, sin and cos
+are its own SIMD code, and some initial hazards came out an ulp away from the C library's: the
+file then failed on AVX2 machines. The initial state now uses the C library's functions
+(``microswim.libm``), like the kernels, and the file was recorded again from 75c75e7 on an AVX2
+machine, where NumPy's functions are the C library's (so that commit's results there are the
+ones the engine now gives everywhere). The NumPy reference backend still uses NumPy's ufuncs in
+every step, so its results are compared to rounding (the discrete state exactly); the numba
+backend's bit for bit.
 """
 
 from __future__ import annotations
@@ -64,7 +74,11 @@ def test_default_model_is_bit_identical_to_before_the_extensions(name, backend, 
     want = np.load(DATA)
     got = run_case(name, backend, steps)
     for k, v in got.items():
-        np.testing.assert_array_equal(v, want[f"{name}-{backend}-{k}"], err_msg=f"{name} {backend} {k}")
+        ref = want[f"{name}-{backend}-{k}"]
+        if backend == "numpy" and v.dtype.kind == "f":  # NumPy's ufuncs differ by an ulp between CPUs
+            np.testing.assert_allclose(v, ref, rtol=1e-12, atol=1e-12, err_msg=f"{name} {backend} {k}")
+        else:
+            np.testing.assert_array_equal(v, ref, err_msg=f"{name} {backend} {k}")
 
 
 if __name__ == "__main__" and "--regenerate" in sys.argv:

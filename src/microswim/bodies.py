@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import libm
 from .rotations import perpendicular_basis
 
 
@@ -35,7 +36,7 @@ def random_axes(rng: np.random.Generator, rhat: np.ndarray, tilt_max: float = 0.
     w = np.stack([wx, wy, wz], axis=1)
     p = rng.uniform(0.0, 2 * np.pi, n)[:, None]
     t = rng.uniform(0.0, tilt_max, n)[:, None] if tilt_max > 0 else np.zeros((n, 1))
-    e = np.cos(t) * (np.cos(p) * u + np.sin(p) * w) + np.sin(t) * rhat
+    e = libm.cos(t) * (libm.cos(p) * u + libm.sin(p) * w) + libm.sin(t) * rhat  # libm: the same bits on every machine
     return e / np.linalg.norm(e, axis=1, keepdims=True)
 
 

@@ -25,6 +25,7 @@ import math
 
 import numpy as np
 
+from . import libm
 from . import pathway as pw
 from .bodies import axis_basis, explicit_attachment, random_attachment
 from .brownian import body_streams, thermal_energy
@@ -33,7 +34,7 @@ from .fields import encode_field, encode_grid, field_values
 from .flagella import drag_rate
 from .magnetic import encode_magnetic
 from .mobility import rotational_mobility, translational_mobility
-from .rng import normal_pair, run_key, stream_start, uniform
+from .rng import run_key, stream_start, uniform
 from .rotations import random_quaternions, rotate
 from .state import GPAR_SIZE, PPAR_SIZE, FreeCells, Params, State, Swimmers
 from .walls import STICKY, encode_box, encode_walls
@@ -92,6 +93,15 @@ def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
     return np.broadcast_to(arr, (n, 3)).copy() if arr.ndim == 1 else arr.copy()
 
 
+def _mixed(L, K_i, K_a, w, K_i2, K_a2):
+    return pw.receptor_energy(L, K_i, K_a, (w, K_i2, K_a2))
+
+
+_adapted_methylation = libm.elementwise(pw.adapted_methylation, 7)
+_mixed_energy = libm.elementwise(_mixed, 6)
+_tumble_bias = libm.elementwise(pw.tumble_bias, 4)
+
+
 def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarray, locked: np.ndarray) -> tuple[np.ndarray, ...]:
     """Adapted methylation (a = a0 at the local L), motor states (stationary draw, or fixed),
     activity a0 and the switching hazard left, Exp(1) (see pathway.spend_hazard).
@@ -100,14 +110,15 @@ def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarr
     ``initial_motor`` and its hazard is +inf, so that it never switches (inf - k dt = inf)."""
     N, alpha, m0, K_i, K_a, K_R, K_B, beta, _, g0, g1, K_D = params.ppar
     a0 = pw.adapted_activity(K_R, K_B)
+    # the transcendental parts through libm: the same bits on every machine (see libm.py)
     if params.rpar[0] > 0:  # mixed receptor cluster (extension)
-        m = m0 + (pw.receptor_energy(L, K_i, K_a, params.rpar) - np.log(1.0 / a0 - 1.0) / N) / alpha
+        m = m0 + (_mixed_energy(L, K_i, K_a, *params.rpar) - math.log(1.0 / a0 - 1.0) / N) / alpha
     else:
-        m = pw.adapted_methylation(L, N, alpha, m0, K_i, K_a, a0)
-    bias = pw.tumble_bias(beta * a0, g0, g1, K_D)
+        m = _adapted_methylation(L, N, alpha, m0, K_i, K_a, a0)
+    bias = _tumble_bias(beta * a0, g0, g1, K_D)
     drawn = (rng.random(L.shape) < bias).astype(np.int8)
     motor = np.where(initial_motor < 0, drawn, initial_motor).astype(np.int8)
-    hazard = -np.log1p(-rng.random(L.shape))  # -ln(1 - U), U in [0, 1): Exp(1)
+    hazard = -libm.log1p(-rng.random(L.shape))  # -ln(1 - U), U in [0, 1): Exp(1)
     hazard[locked] = np.inf
     return m, motor, np.full(L.shape, a0), hazard
 
@@ -216,8 +227,8 @@ def initial_oscillation(start: np.ndarray, rho: np.ndarray) -> np.ndarray:
     on = rho > 0
     if on.any():
         u = [uniform(start[on], np.full(1, _OSC_INIT_COUNTER + np.uint64(k))) for k in range(4)]
-        z[on, 0], z[on, 1] = normal_pair(u[0], u[1])
-        z[on, 2], z[on, 3] = normal_pair(u[2], u[3])
+        z[on, 0], z[on, 1] = libm.normal_pairs(u[0], u[1])
+        z[on, 2], z[on, 3] = libm.normal_pairs(u[2], u[3])
     return z
 
 

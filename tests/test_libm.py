@@ -1,0 +1,51 @@
+"""The initial state's transcendental functions are the C library's (Python's math module), not
+NumPy's CPU-dispatched ufuncs, so that a seed starts from the same bits on every machine."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from microswim import libm
+from microswim.rng import normal_pair
+
+
+def test_libm_ufuncs_are_the_c_librarys_bit_for_bit():
+    x = np.random.default_rng(3).uniform(-30.0, 30.0, 20_000)
+    for ours, theirs, arg in ((libm.cos, math.cos, x), (libm.sin, math.sin, x), (libm.log1p, math.log1p, np.abs(x) - 0.999)):
+        want = np.array([theirs(v) for v in arg])
+        np.testing.assert_array_equal(ours(arg), want)
+
+
+def test_normal_pairs_match_the_scalar_box_muller():
+    u = np.random.default_rng(4).random((2, 5000)) + 1e-12
+    z1, z2 = libm.normal_pairs(u[0], u[1])
+    want = np.array([normal_pair(a, b) for a, b in zip(u[0], u[1])])  # numpy scalars -> the same formula
+    np.testing.assert_allclose(np.stack([z1, z2], 1), want, rtol=1e-14, atol=1e-14)
+    r = np.sqrt(-2.0 * np.array([math.log(a) for a in u[0]]))
+    np.testing.assert_array_equal(z1, r * np.array([math.cos(2.0 * math.pi * b) for b in u[1]]))
+
+
+def test_initial_state_uses_the_c_library():
+    """engine._initial_pathway: hazards -log1p(-U) and adapted methylation with math's functions, bit for bit."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from conftest import scenario
+
+    from microswim import engine
+    from microswim.pathway import adapted_activity
+
+    params, _ = engine.init(scenario(simulation={"duration": 0.1, "dt": 0.01, "seed": 9}, free_bacteria=[{"count": 5}]))
+    n = 3000
+    L = np.random.default_rng(1).uniform(0.0, 2.0, n)
+    m, _, _, hazard = engine._initial_pathway(np.random.default_rng(5), params, L, np.full(n, -1), np.zeros(n, bool))
+    rng = np.random.default_rng(5)
+    rng.random(n)  # the motor draw
+    np.testing.assert_array_equal(hazard, [-math.log1p(-u) for u in rng.random(n)])
+    N, alpha, m0, K_i, K_a, K_R, K_B = params.ppar[:7]
+    a0 = adapted_activity(K_R, K_B)
+    want = [m0 + (math.log((1.0 + x / K_i) / (1.0 + x / K_a)) - math.log(1.0 / a0 - 1.0) / N) / alpha for x in L]
+    np.testing.assert_array_equal(m, want)
