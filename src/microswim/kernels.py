@@ -25,6 +25,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+from . import codegen  # noqa: F401  (sets LLVM's interleave count before the kernels compile)
 from .brownian import kick_normals
 from .engine import EVENT_DTYPE
 from .hydro import wall_factors

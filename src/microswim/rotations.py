@@ -12,6 +12,8 @@ import numpy as np
 from numba import njit, prange
 from numba.extending import register_jitable
 
+from . import codegen  # noqa: F401  (sets LLVM's interleave count before anything compiles)
+
 
 @register_jitable
 def quat_mul(aw, ax, ay, az, bw, bx, by, bz):
