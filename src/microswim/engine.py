@@ -253,18 +253,27 @@ def init(scenario: Scenario) -> tuple[Params, State]:
     return params, State(sw, fr, 0)
 
 
-def advance(params: Params, state: State, n_steps: int, backend: str = "numba") -> np.ndarray:
-    """Advance ``state`` by ``n_steps`` steps of params.dt, in place; return wall events.
+_BACKENDS: dict = {}  # name -> advance function, imported on first use (the kernels compile or load then)
 
-    Events: structured array with fields time (s), body (global index), face (0-5), code
-    (walls.EVENT_TRAP / EVENT_RELEASE), sorted by (time, body).
-    """
+
+def _load_backend(backend: str):
     if backend == "numba":
         from .kernels import advance_numba as run
     elif backend == "numpy":
         from .reference import advance_numpy as run
     else:
         raise ValueError(f"backend must be 'numba' or 'numpy', got {backend!r}")
+    _BACKENDS[backend] = run
+    return run
+
+
+def advance(params: Params, state: State, n_steps: int, backend: str = "numba") -> np.ndarray:
+    """Advance ``state`` by ``n_steps`` steps of params.dt, in place; return wall events.
+
+    Events: structured array with fields time (s), body (global index), face (0-5), code
+    (walls.EVENT_TRAP / EVENT_RELEASE), sorted by (time, body).
+    """
+    run = _BACKENDS.get(backend) or _load_backend(backend)
     events = run(params, state, n_steps)
     state.step += n_steps
     if len(events) > 1:

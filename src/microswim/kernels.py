@@ -598,6 +598,10 @@ def _entry_point(kernel, args: tuple):
         return kernel
 
 
+_NO_EVENTS = np.empty(0, EVENT_DTYPE)  # shared (read-only) result of a call that logged nothing
+_NO_EVENTS.flags.writeable = False
+
+
 def _run(params: Params, state: State, n_steps: int, key: str, n: int, make, offset: int) -> np.ndarray:
     ev = _event_buffer(state, key + "_events", n, params.event_slots(n_steps))
     cached = state.scratch.get(key + "_call")
@@ -609,7 +613,7 @@ def _run(params: Params, state: State, n_steps: int, key: str, n: int, make, off
         logged = cached[2](int(n_steps), int(state.step), *cached[3])
     if logged:
         return _collect(*ev, offset)
-    return np.empty(0, EVENT_DTYPE)
+    return _NO_EVENTS
 
 
 def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
