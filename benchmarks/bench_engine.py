@@ -106,6 +106,18 @@ def naive_worker(spec: dict) -> dict:
             "wall_s": el, "wall_s_no_recording": el, "peak_memory_mb": float("nan"), "compile_s": 0.0, "state_bytes_per_bacterium": float("nan")}
 
 
+def floor_worker(spec: dict) -> list[dict]:
+    """The scalar floor of the model on this CPU (floor.py), as two records (imported before numba)."""
+    import floor
+
+    t = floor.measure()
+    nan = float("nan")
+    return [{"case": case, "threads": 1, "swimmers": 0, "bacteria_per_swimmer": 0, "free_bacteria": 0, "steps": 0,
+             "bacterium_steps_per_s": 1e9 / t[key], "ns_per_bacterium_step": t[key], "wall_s": nan, "wall_s_no_recording": nan,
+             "peak_memory_mb": nan, "compile_s": 0.0, "state_bytes_per_bacterium": nan, "libm_ns_per_call": {k: v for k, v in t.items() if "floor" not in k}}
+            for case, key in (("scalar_floor_swimmer", "floor_swimmer_bacterium_step"), ("scalar_floor_free", "floor_free_cell_step"))]
+
+
 def run_isolated(spec: dict) -> dict:
     env = {**os.environ, "NUMBA_NUM_THREADS": str(max(2, spec["threads"]))}
     code = f"import json, sys; sys.path.insert(0, {str(HERE)!r}); import bench_engine as b; print(json.dumps(b.{spec.get('fn', 'worker')}(json.loads(sys.argv[1]))))"
@@ -186,6 +198,16 @@ def scaling_check(rows: list[dict]) -> str:
     return "2 threads / 1 thread: " + ", ".join(parts)
 
 
+def floor_check(rows: list[dict]) -> str:
+    """One thread against the scalar floor of this CPU (floor.py): below 1 is faster than any scalar code."""
+    by = {(r["case"], r["threads"]): r["ns_per_bacterium_step"] for r in rows}
+    parts = []
+    for case, floor in (("swarm_1000x36", "scalar_floor_swimmer"), ("swarm_100x5", "scalar_floor_swimmer"), ("free_channel_1e6", "scalar_floor_free")):
+        if (case, 1) in by and (floor, 1) in by:
+            parts.append(f"{case} {by[(case, 1)] / by[(floor, 1)]:.2f}")
+    return "1 thread / scalar floor (libm calls alone, floor.py): " + ", ".join(parts)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
@@ -194,6 +216,7 @@ def main() -> None:
     args = ap.parse_args()
     rows = [run_isolated(c) for c in cases(args.quick)]
     rows.append(run_isolated({"fn": "naive_worker", "swimmers": 10, "bacteria": 5, "steps": 40 if args.quick else 200, "threads": 1}))
+    rows += run_isolated({"fn": "floor_worker", "threads": 1})
     if args.plot:
         scale = [dict(run_isolated(c), axis=c["axis"]) for c in scaling_cases(args.quick)]
         rows += scale
@@ -203,6 +226,7 @@ def main() -> None:
     else:
         print(table(rows))
         print("\n" + scaling_check(rows))
+        print(floor_check(rows))
         free = [r for r in rows if r["case"] == "free_channel_1e6" and r["threads"] == 2]
         if free and not args.quick:
             r = free[0]
