@@ -289,7 +289,9 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
                 ft[4, q] = cy + tsig * (kt * ey + (1.0 - kt) * qy)
                 ft[5, q] = cz + tsig * (kt * ez + (1.0 - kt) * qz)
             # pass 3: the beads
-            Bx, By, Bz = field_at(bfield, t0)
+            Bx = By = Bz = 0.0
+            if magnetic:
+                Bx, By, Bz = field_at(bfield, t0)
             for s in range(s0, s1):
                 Fx = Fy = Fz = Tx = Ty = Tz = 0.0
                 for q in range(offsets[s] - b0, offsets[s + 1] - b0):
