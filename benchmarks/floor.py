@@ -41,34 +41,18 @@ N = 4096
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 
 
-@njit(error_model="numpy")
-def _exp(x, out):
-    for i in range(x.size):
-        out[i] = math.exp(x[i])
+def _calls(f):
+    """A compiled loop out[i] = f(x[i]) for a math-module function f (one libm call per value)."""
+
+    @njit(error_model="numpy")
+    def loop(x, out):
+        for i in range(x.size):
+            out[i] = f(x[i])
+
+    return loop
 
 
-@njit(error_model="numpy")
-def _log(x, out):
-    for i in range(x.size):
-        out[i] = math.log(x[i])
-
-
-@njit(error_model="numpy")
-def _sin(x, out):
-    for i in range(x.size):
-        out[i] = math.sin(x[i])
-
-
-@njit(error_model="numpy")
-def _cos(x, out):
-    for i in range(x.size):
-        out[i] = math.cos(x[i])
-
-
-@njit(error_model="numpy")
-def _sqrt(x, out):
-    for i in range(x.size):
-        out[i] = math.sqrt(x[i])
+_exp, _log, _sin, _cos, _sqrt = (_calls(f) for f in (math.exp, math.log, math.sin, math.cos, math.sqrt))
 
 
 @njit(error_model="numpy")
