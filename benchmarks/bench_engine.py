@@ -128,12 +128,12 @@ def run_isolated(spec: dict) -> dict:
 
 
 def cases(quick: bool) -> list[dict]:
-    k = 0.2 if quick else 1.0
+    k = 0.1 if quick else 1.0
     main = [
         ("swarm_100x5", "swarm", 100, 5, 0.002, int(5000 * k)),
         ("swarm_1000x36", "swarm", 1000, 36, 0.002, int(300 * k)),
         ("single_swimmer_1x3", "single", 1, 3, 0.001, int(100000 * k)),
-        ("free_channel_1e6", "free", 1_000_000 if not quick else 200_000, 0, 0.01, 100 if not quick else 50),
+        ("free_channel_1e6", "free", 1_000_000 if not quick else 200_000, 0, 0.01, 100 if not quick else 30),
     ]
     out = []
     for name, kind, s, n, dt, steps in main:
