@@ -37,7 +37,11 @@ CHANNEL = {
 
 
 def case_scenario(kind: str, swimmers: int, bacteria: int, dt: float) -> dict:
-    sim = {"duration": 1.0, "dt": dt, "record_interval": 0.1, "seed": 1, "record": ["position", "orientation"]}
+    """``kind``: swarm (channel), single (open fluid), motion (the motion study as the reproduction
+    runs it, studies/fig3.py: beads of 1-3 bacteria together, open fluid, a frame every 0.01 s), free."""
+    sim = {"duration": 1.0, "dt": dt, "record_interval": 0.01 if kind == "motion" else 0.1, "seed": 1, "record": ["position", "orientation"]}
+    if kind == "motion":
+        return {"simulation": sim, "environment": {}, "microswimmers": [{"count": swimmers, "radius": 1.1, "bacteria": [1, 3]}]}
     if kind == "free":
         return {"simulation": sim, "environment": CHANNEL, "free_bacteria": [{"count": swimmers}]}
     env = CHANNEL if kind == "swarm" else {}
@@ -87,10 +91,10 @@ def worker(spec: dict) -> dict:
     nb = state.n_bacteria
     state_bytes = sum(getattr(obj, f).nbytes for obj in (state.swimmers, state.free) for f in obj.__dataclass_fields__)
     return {"case": spec["case"], "threads": spec["threads"], "swimmers": spec["swimmers"] if spec["kind"] != "free" else 0,
-            "bacteria_per_swimmer": spec["bacteria"] if spec["kind"] != "free" else 0, "free_bacteria": spec["swimmers"] if spec["kind"] == "free" else 0,
+            "bacteria_per_swimmer": 0 if spec["kind"] == "free" else (nb / spec["swimmers"] if spec["kind"] == "motion" else spec["bacteria"]), "free_bacteria": spec["swimmers"] if spec["kind"] == "free" else 0,
             "steps": steps, "bacterium_steps_per_s": nb * steps / el, "ns_per_bacterium_step": el / (nb * steps) * 1e9,
             "wall_s": el, "wall_s_no_recording": bare, "peak_memory_mb": peak / 2**20, "compile_s": max(0.0, first - warm),
-            "state_bytes_per_bacterium": state_bytes / nb}
+            "state_bytes_per_bacterium": state_bytes / nb, "bacteria": nb}
 
 
 def naive_worker(spec: dict) -> dict:
@@ -133,6 +137,7 @@ def cases(quick: bool) -> list[dict]:
         ("swarm_100x5", "swarm", 100, 5, 0.002, int(5000 * k)),
         ("swarm_1000x36", "swarm", 1000, 36, 0.002, int(300 * k)),
         ("single_swimmer_1x3", "single", 1, 3, 0.001, int(100000 * k)),
+        ("motion_study_90x1-3", "motion", 90, 2, 0.001, int(10000 * k)),
         ("free_channel_1e6", "free", 1_000_000 if not quick else 200_000, 0, 0.01, 100 if not quick else 30),
     ]
     out = []
@@ -159,7 +164,7 @@ def table(rows: list[dict]) -> str:
     lines = [head, "-" * len(head)]
     naive = next((r for r in rows if r["case"] == "naive"), None)
     for r in rows:
-        nb = r["swimmers"] * r["bacteria_per_swimmer"] + r["free_bacteria"]
+        nb = r.get("bacteria", r["swimmers"] * r["bacteria_per_swimmer"] + r["free_bacteria"])
         speedup = r["bacterium_steps_per_s"] / naive["bacterium_steps_per_s"] if naive else float("nan")
         lines.append(f"{r['case']:26s} {r['threads']:3d} {nb:9d} {r['bacterium_steps_per_s']:13.3e} {r['ns_per_bacterium_step']:10.1f} "
                      f"{r['peak_memory_mb']:8.1f} {r['compile_s']:9.2f} {r['state_bytes_per_bacterium']:7.0f} {speedup:8.0f}")

@@ -77,6 +77,22 @@ def test_thread_count_does_not_change_results():
     states_equal(results[0], results[1], atol=0)
 
 
+def test_block_partition_does_not_change_results(monkeypatch):
+    """Small populations are cut into about four blocks (kernels.block_target) so that two threads
+    share them; the results are those of one block of all cells, bit for bit."""
+    from microswim import kernels
+
+    assert [kernels.block_target(n) for n in (10, 181, 1000, 5000)] == [32, 46, 250, 256]
+    params, a = init(scenario(**FULL))
+    b = a.copy()
+    advance(params, a, 300)
+    assert len(kernels.swimmer_blocks(a.swimmers.offsets)) > 3
+    monkeypatch.setattr(kernels, "block_target", lambda n: 10**9)  # one block
+    advance(params, b, 300)
+    assert len(b.scratch["swimmer_call"][3][16]) == 2  # the blocks argument: one block
+    states_equal(a, b, atol=0)
+
+
 def test_chunking_does_not_change_results():
     params, a = init(scenario(**FULL))
     b = a.copy()

@@ -509,8 +509,25 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
     return _count(ev_n)
 
 
-def swimmer_blocks(offsets: np.ndarray, target: int = BLOCK) -> np.ndarray:
-    """Bead boundaries of blocks of whole beads with about ``target`` bacteria each."""
+MIN_BLOCK = 32  # the smallest swimmer block a small population is cut into
+SMALL_BLOCKS = 4  # ... and into about this many (an even number: two threads share them evenly)
+
+
+def block_target(n_bacteria: int) -> int:
+    """Bacteria per swimmer block: BLOCK, or for a population under 4 BLOCK about a quarter of it
+    (at least MIN_BLOCK), so that two threads have blocks to share: the motion study's 90 beads of
+    1-3 cells (181 cells) ran as one block, on one thread whatever the thread count (measured,
+    README Performance: 2 threads 9.2e6 -> 1.39e7 bacterium-steps/s, 1 thread 8% slower). A
+    function of the population only, never of the thread count; results do not depend on it
+    (every cell's arithmetic and draws are the same in any block)."""
+    return int(min(BLOCK, max(MIN_BLOCK, -(-n_bacteria // SMALL_BLOCKS))))
+
+
+def swimmer_blocks(offsets: np.ndarray, target: int | None = None) -> np.ndarray:
+    """Bead boundaries of blocks of whole beads with about ``target`` bacteria each (default
+    :func:`block_target` of the population)."""
+    if target is None:
+        target = block_target(int(offsets[-1]))
     counts = np.diff(offsets)
     bounds = [0]
     acc = 0
