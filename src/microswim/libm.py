@@ -26,8 +26,19 @@ from .rng import normal_pair
 
 def elementwise(fn, nargs: int):
     """The scalar function fn of nargs float64 arguments as a NumPy ufunc compiled by numba
-    (broadcasting like any ufunc; its np.log, np.exp, ... are the C library's)."""
-    return vectorize([float64(*([float64] * nargs))], cache=True)(fn)
+    (broadcasting like any ufunc; its np.log, np.exp, ... are the C library's). Compiled, or loaded
+    from numba's cache, on the first call, so that importing costs nothing."""
+    ufunc = None
+
+    def call(*args):
+        nonlocal ufunc
+        if ufunc is None:
+            ufunc = vectorize([float64(*([float64] * nargs))], cache=True)(fn)
+        return ufunc(*args)
+
+    call.__name__ = call.__qualname__ = fn.__name__.lstrip("_")
+    call.__doc__ = f"{fn.__name__} elementwise with the C library's functions (compiled on first use)."
+    return call
 
 
 def _log1p(x):
