@@ -142,8 +142,9 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
     ``soft_any``: soft flagella, each bundle frame (e, u, w) turns toward its local flow at the
     rate ``soft`` (flagella.py) and is written back at the end of the call.
 
-    Work is split into blocks of whole beads (``blocks``: bead boundaries, about BLOCK bacteria
-    each), fixed by the population, not by the thread count. Within a block each step runs
+    Work is split into blocks of whole beads (``blocks``: bead boundaries, about
+    :func:`block_target` bacteria each: BLOCK, fewer in a small population), fixed by the
+    population, not by the thread count. Within a block each step runs
     passes over contiguous arrays that vectorise (the linear field at each cell, the pathway, the
     random draws and Box-Muller, for several steps at once in small blocks, the oscillated forces
     and torques, with vecmath's exp/log/sincos), then a scalar pass over the beads.
