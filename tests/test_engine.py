@@ -78,8 +78,8 @@ def test_thread_count_does_not_change_results():
 
 
 def test_block_partition_does_not_change_results(monkeypatch):
-    """Small populations are cut into about four blocks (kernels.block_target) so that two threads
-    share them; the results are those of one block of all cells, bit for bit."""
+    """Small populations (beads and free cells) are cut into about four blocks (kernels.block_target)
+    so that two threads share them; the results are those of one block of all cells, bit for bit."""
     from microswim import kernels
 
     assert [kernels.block_target(n) for n in (10, 181, 1000, 5000)] == [32, 46, 250, 256]
@@ -90,6 +90,7 @@ def test_block_partition_does_not_change_results(monkeypatch):
     monkeypatch.setattr(kernels, "block_target", lambda n: 10**9)  # one block
     advance(params, b, 300)
     assert len(b.scratch["swimmer_call"][3][16]) == 2  # the blocks argument: one block
+    assert b.scratch["free_call"][3][-1] == 10**9 and a.scratch["free_call"][3][-1] == 32  # the free cells' block size
     states_equal(a, b, atol=0)
 
 

@@ -360,10 +360,10 @@ def advance_swimmers(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, 
 @njit(parallel=True, **_OPTS)
 def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res, dist, gpar,
                  pos, hd, group, trap, trap_face, release, m, motor, a, hazard, start, ev_t, ev_face, ev_code, ev_n,
-                 brownian, bstart, fgrid, rpar):
+                 brownian, bstart, fgrid, rpar, bsize):
     """Advance F free bacteria by n_steps (see engine.py for the order of a step).
 
-    Blocks of BLOCK cells; per step a vectorised pass for the pathway, a scalar pass for the
+    Blocks of ``bsize`` cells (:func:`block_target`); per step a vectorised pass for the pathway, a scalar pass for the
     (rare) switches and tumble turns, a vectorised pass for rotational diffusion and the move,
     (with ``brownian``, an extension: a vectorised pass of thermal kicks from the body streams
     ``bstart``) and a scalar pass for the cells that reached a wall. Each block works on private
@@ -373,9 +373,9 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
     (N, alpha, m0, K_R, K_B, beta, omega0, g0, g1, K_D, K_i, K_a, uniform_field, general_field, mixed, lig0,
      f1, f2, f3, f4, f5, f6, f7, f8) = _constants(ppar, fpar, rpar)
     F = pos.shape[0]
-    for j in prange((F + BLOCK - 1) // BLOCK):
-        b0 = j * BLOCK
-        b1 = min(F, b0 + BLOCK)
+    for j in prange((F + bsize - 1) // bsize):
+        b0 = j * bsize
+        b1 = min(F, b0 + bsize)
         nb = b1 - b0
         # private copies of the block's state (written back at the end): loops over them, indexed
         # from 0, vectorise, and the threads share no reference counts in the step loop
@@ -510,13 +510,13 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
     return _count(ev_n)
 
 
-MIN_BLOCK = 32  # the smallest swimmer block a small population is cut into
+MIN_BLOCK = 32  # the smallest block a small population is cut into
 SMALL_BLOCKS = 4  # ... and into about this many (an even number: two threads share them evenly)
 
 
 def block_target(n_bacteria: int) -> int:
-    """Bacteria per swimmer block: BLOCK, or for a population under 4 BLOCK about a quarter of it
-    (at least MIN_BLOCK), so that two threads have blocks to share: the motion study's 90 beads of
+    """Bacteria per block (whole beads, or free cells): BLOCK, or for a population under 4 BLOCK
+    about a quarter of it (at least MIN_BLOCK), so that two threads have blocks to share: the motion study's 90 beads of
     1-3 cells (181 cells) ran as one block, on one thread whatever the thread count (measured,
     README Performance: 2 threads 9.2e6 -> 1.39e7 bacterium-steps/s, 1 thread 8% slower). A
     function of the population only, never of the thread count; results do not depend on it
@@ -602,10 +602,11 @@ def _swimmer_call(params: Params, state: State, ev) -> tuple:
 def _free_call(params: Params, state: State, ev) -> tuple:
     """The free-cell kernel and its arguments after (n_steps, step0), as :func:`_swimmer_call`."""
     fr = state.free
-    kernel = advance_free if len(fr.m) > BLOCK and numba.get_num_threads() > 1 else advance_free_serial
+    bsize = block_target(len(fr.m))
+    kernel = advance_free if len(fr.m) > bsize and numba.get_num_threads() > 1 else advance_free_serial
     return kernel, (params.dt, params.ppar, params.fpar, params.has_box, params.low, params.high, *params.walls_free, params.gpar,
                     fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m, fr.motor, fr.a, fr.hazard, fr.start, *ev,
-                    bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid, params.rpar)
+                    bool((params.gpar[:, G_BROWN] > 0).any()), fr.bstart, params.fgrid, params.rpar, bsize)
 
 
 def _entry_point(kernel, args: tuple):
