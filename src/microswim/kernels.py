@@ -363,9 +363,9 @@ def advance_free(n_steps, step0, dt, ppar, fpar, has_box, low, high, rules, res,
                  brownian, bstart, fgrid, rpar, bsize):
     """Advance F free bacteria by n_steps (see engine.py for the order of a step).
 
-    Blocks of ``bsize`` cells (:func:`block_target`); per step a vectorised pass for the pathway, a scalar pass for the
-    (rare) switches and tumble turns, a vectorised pass for rotational diffusion and the move,
-    (with ``brownian``, an extension: a vectorised pass of thermal kicks from the body streams
+    Blocks of ``bsize`` cells (:func:`block_target`); per step a vectorised pass for the pathway,
+    a scalar pass for the (rare) switches and tumble turns, a vectorised pass for rotational
+    diffusion and the move, (with ``brownian``, an extension: a vectorised pass of thermal kicks from the body streams
     ``bstart``) and a scalar pass for the cells that reached a wall. Each block works on private
     copies of its cells' state, positions and headings as component rows (``ph``: x, y, z, then
     the heading's x, y, z), written back at the end of the call.
@@ -516,11 +516,11 @@ SMALL_BLOCKS = 4  # ... and into about this many (an even number: two threads sh
 
 def block_target(n_bacteria: int) -> int:
     """Bacteria per block (whole beads, or free cells): BLOCK, or for a population under 4 BLOCK
-    about a quarter of it (at least MIN_BLOCK), so that two threads have blocks to share: the motion study's 90 beads of
-    1-3 cells (181 cells) ran as one block, on one thread whatever the thread count (measured,
-    README Performance: 2 threads 9.2e6 -> 1.39e7 bacterium-steps/s, 1 thread 8% slower). A
-    function of the population only, never of the thread count; results do not depend on it
-    (every cell's arithmetic and draws are the same in any block)."""
+    about a quarter of it (at least MIN_BLOCK), so that two threads have blocks to share (the
+    motion study's 90 beads of 1-3 cells, 181 cells, ran as one block, on one thread whatever the
+    thread count; README Performance: 2 threads 9.2e6 -> 1.39e7 bacterium-steps/s, 1 thread 8%
+    slower). A function of the population only, never of the thread count; results do not depend
+    on it (every cell's arithmetic and draws are the same in any block)."""
     return int(min(BLOCK, max(MIN_BLOCK, -(-n_bacteria // SMALL_BLOCKS))))
 
 
