@@ -51,11 +51,15 @@ def interleave_count(environ=os.environ) -> int:
 def _apply() -> int:
     count = interleave_count()
     if count:
-        import llvmlite.binding as llvm
+        try:
+            import llvmlite.binding as llvm
 
-        # LLVM parses this like a command line; an option given twice in one process is refused
-        # (the first value stays), so set it once per process, here, at import
-        llvm.set_option("microswim", f"-force-vector-interleave={count}")
+            # LLVM parses this like a command line; an option given twice in one process is refused
+            # (the first value stays), so set it once per process, here, at import
+            llvm.set_option("microswim", f"-force-vector-interleave={count}")
+        except (ImportError, AttributeError) as err:  # a speed setting only: never a reason not to run
+            warnings.warn(f"could not set LLVM's interleave count ({err}); the kernels run slower", RuntimeWarning, stacklevel=2)
+            return 0
     return count
 
 
