@@ -37,8 +37,10 @@ os.environ["NUMBA_SLP_VECTORIZE"] = "0"
 import numpy as np  # noqa: E402
 from numba import njit  # noqa: E402
 
+from microswim.rng import uniform  # noqa: E402
+
 N = 4096
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_START = np.uint64(0x243F6A8885A308D3)  # any stream's start state
 
 
 def _calls(f):
@@ -57,14 +59,9 @@ _exp, _log, _sin, _cos, _sqrt = (_calls(f) for f in (math.exp, math.log, math.si
 
 @njit(error_model="numpy")
 def _uniform(x, out):
-    """SplitMix64 uniforms of successive draw indices."""
-    z = np.uint64(12345)
+    """The kernels' uniforms (rng.uniform: SplitMix64) of successive draw indices of one stream."""
     for i in range(x.size):
-        z = z + _GOLDEN
-        y = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
-        y = (y ^ (y >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
-        y = y ^ (y >> np.uint64(31))
-        out[i] = ((y >> np.uint64(11)) + np.uint64(1)) * (1.0 / 9007199254740992.0)
+        out[i] = uniform(_START, np.uint64(i))
 
 
 def _per_call_ns(fn, x, reps: int = 200, rounds: int = 5) -> float:
