@@ -9,6 +9,12 @@ and recording every 0.1 s (a frame of positions and orientations copied out each
     python benchmarks/bench_engine.py --json     # the same as a list of records
     python benchmarks/bench_engine.py --plot scaling.png   # cost against swimmers and bacteria per swimmer
 
+Cases: swarms of 100 x 5 and 1000 x 36 in the channel, one swimmer of 3 cells in open fluid, the
+motion study as the reproduction runs it (90 beads of 1-3 cells, a frame every 0.01 s), a
+million free cells in the channel, the naive reference, and the scalar floor of this CPU
+(floor.py: what the step's exp/log/sin/cos/sqrt and uniforms cost as libm calls, one value at a
+time), with the kernels' one-thread cost in units of it.
+
 Each case runs in a fresh subprocess per thread count (numba's thread count and the
 compile-time measurement need a fresh process). ``compile_s`` is the time of the first
 kernel call minus that of a warm one: with the on-disk cache warm it is loading, not
