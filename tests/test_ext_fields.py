@@ -6,23 +6,18 @@ import math
 
 import numpy as np
 import pytest
-from numba import njit
 from scipy.special import erfc
 
 from conftest import scenario
 from microswim.config import ScenarioError, load_scenario
 from microswim.engine import advance, init
-from microswim.fields import encode_field, encode_grid, ligand_array, ligand_at
+from microswim.fields import encode_field, encode_grid, ligand_array
+from microswim.libm import ligand_points
 from microswim.pathway import activity
 from test_engine import states_equal
 
 
-@njit
-def _compiled(fpar, grid, x, y, z, t):
-    out = np.empty(x.shape[0])
-    for i in range(x.shape[0]):
-        out[i] = ligand_at(fpar, grid, x[i], y[i], z[i], t)
-    return out
+_compiled = ligand_points  # the kernels' ligand_at, compiled elementwise
 
 
 def both(field, x, y, z, t, **env):

@@ -49,3 +49,24 @@ def test_initial_state_uses_the_c_library():
     a0 = adapted_activity(K_R, K_B)
     want = [m0 + (math.log((1.0 + x / K_i) / (1.0 + x / K_a)) - math.log(1.0 / a0 - 1.0) / N) / alpha for x in L]
     np.testing.assert_array_equal(m, want)
+
+
+def test_initial_state_of_an_extension_field_uses_the_c_library():
+    """An exponential profile's initial ligand (and so the adapted methylation) with math.exp, bit for bit."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from conftest import scenario
+
+    from microswim.engine import init
+    from microswim.pathway import adapted_activity
+
+    sc = scenario(environment={"ligand": {"kind": "exponential_profile", "low": 0.05, "length": 80.0}}, free_bacteria=[{"count": 400}])
+    params, st = init(sc)
+    f = params.fpar
+    L = [f[1] * math.exp(f[2] * (f[3] * (x - f[6]) + f[4] * (y - f[7]) + f[5] * (z - f[8]))) for x, y, z in st.free.pos]
+    N, alpha, m0, K_i, K_a, K_R, K_B = params.ppar[:7]
+    a0 = adapted_activity(K_R, K_B)
+    want = [m0 + (math.log((1.0 + v / K_i) / (1.0 + v / K_a)) - math.log(1.0 / a0 - 1.0) / N) / alpha for v in L]
+    np.testing.assert_array_equal(st.free.m, want)

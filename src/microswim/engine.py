@@ -30,7 +30,7 @@ from . import pathway as pw
 from .bodies import axis_basis, explicit_attachment, random_attachment
 from .brownian import body_streams, thermal_energy
 from .config import FreeBacteria, Microswimmers, Scenario, Walls
-from .fields import encode_field, encode_grid, field_values
+from .fields import encode_field, encode_grid
 from .flagella import drag_rate
 from .magnetic import encode_magnetic
 from .mobility import rotational_mobility, translational_mobility
@@ -178,7 +178,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
     # copies of the pathway start equal and stay equal (one m, a, CheY-P per bead)
     sense = np.where(cat(shared, (0,)).astype(bool)[:, None], 0.0, r) if len(r) else r
     lab = pos[owner] + rotate(quat[owner], sense) if len(r) else np.zeros((0, 3))
-    L = field_values(params.fpar, params.fgrid, lab[:, 0], lab[:, 1], lab[:, 2], 0.0)
+    L = libm.initial_ligand(params.fpar, params.fgrid, lab[:, 0], lab[:, 1], lab[:, 2])
     m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,)).astype(np.int64), cat(locked, (0,)).astype(bool))
     mu_t, mu_r, brown = cat(mu_t, (0,)), cat(mu_r, (0,)), cat(brown, (0,))
     sw = Swimmers(
@@ -206,7 +206,7 @@ def _init_free(rng, scenario: Scenario, params: Params) -> FreeCells:
     F = sum(g.count for g in scenario.free_bacteria)
     cat = lambda xs, shape, dt=float: np.concatenate(xs) if xs else np.zeros(shape, dt)  # noqa: E731
     pos = cat(pos, (0, 3))
-    L = field_values(params.fpar, params.fgrid, pos[:, 0], pos[:, 1], pos[:, 2], 0.0)
+    L = libm.initial_ligand(params.fpar, params.fgrid, pos[:, 0], pos[:, 1], pos[:, 2])
     m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64), cat(locked, (0,), bool))
     return FreeCells(
         pos=pos, e=cat(e, (0, 3)), group=cat(group, (0,), np.int16), trap=np.zeros(F, np.int8), trap_face=np.zeros(F, np.int8),
