@@ -7,8 +7,17 @@ import math
 
 import numpy as np
 
-from microswim import libm
+from conftest import scenario
+from microswim import engine, libm
+from microswim.pathway import adapted_activity
 from microswim.rng import normal_pair
+
+
+def _adapted_methylation_with_math(L, ppar):
+    """pathway.adapted_methylation at each ligand value of L, with math.log (the C library's)."""
+    N, alpha, m0, K_i, K_a, K_R, K_B = ppar[:7]
+    a0 = adapted_activity(K_R, K_B)
+    return [m0 + (math.log((1.0 + v / K_i) / (1.0 + v / K_a)) - math.log(1.0 / a0 - 1.0) / N) / alpha for v in L]
 
 
 def test_libm_ufuncs_are_the_c_librarys_bit_for_bit():
@@ -29,15 +38,6 @@ def test_normal_pairs_match_the_scalar_box_muller():
 
 def test_initial_state_uses_the_c_library():
     """engine._initial_pathway: hazards -log1p(-U) and adapted methylation with math's functions, bit for bit."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).parent))
-    from conftest import scenario
-
-    from microswim import engine
-    from microswim.pathway import adapted_activity
-
     params, _ = engine.init(scenario(simulation={"duration": 0.1, "dt": 0.01, "seed": 9}, free_bacteria=[{"count": 5}]))
     n = 3000
     L = np.random.default_rng(1).uniform(0.0, 2.0, n)
@@ -45,28 +45,13 @@ def test_initial_state_uses_the_c_library():
     rng = np.random.default_rng(5)
     rng.random(n)  # the motor draw
     np.testing.assert_array_equal(hazard, [-math.log1p(-u) for u in rng.random(n)])
-    N, alpha, m0, K_i, K_a, K_R, K_B = params.ppar[:7]
-    a0 = adapted_activity(K_R, K_B)
-    want = [m0 + (math.log((1.0 + x / K_i) / (1.0 + x / K_a)) - math.log(1.0 / a0 - 1.0) / N) / alpha for x in L]
-    np.testing.assert_array_equal(m, want)
+    np.testing.assert_array_equal(m, _adapted_methylation_with_math(L, params.ppar))
 
 
 def test_initial_state_of_an_extension_field_uses_the_c_library():
     """An exponential profile's initial ligand (and so the adapted methylation) with math.exp, bit for bit."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).parent))
-    from conftest import scenario
-
-    from microswim.engine import init
-    from microswim.pathway import adapted_activity
-
     sc = scenario(environment={"ligand": {"kind": "exponential_profile", "low": 0.05, "length": 80.0}}, free_bacteria=[{"count": 400}])
-    params, st = init(sc)
+    params, st = engine.init(sc)
     f = params.fpar
     L = [f[1] * math.exp(f[2] * (f[3] * (x - f[6]) + f[4] * (y - f[7]) + f[5] * (z - f[8]))) for x, y, z in st.free.pos]
-    N, alpha, m0, K_i, K_a, K_R, K_B = params.ppar[:7]
-    a0 = adapted_activity(K_R, K_B)
-    want = [m0 + (math.log((1.0 + v / K_i) / (1.0 + v / K_a)) - math.log(1.0 / a0 - 1.0) / N) / alpha for v in L]
-    np.testing.assert_array_equal(st.free.m, want)
+    np.testing.assert_array_equal(st.free.m, _adapted_methylation_with_math(L, params.ppar))
