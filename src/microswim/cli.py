@@ -24,6 +24,7 @@ class LazyGroup(click.Group):
         "sweep": "microswim.sweep.cli:sweep",
         "optimize": "microswim.sweep.cli:optimize",
         "reproduce": "microswim.studies.cli:reproduce",
+        "calibrate": "microswim.calibration.cli:calibrate",
     }
 
     def list_commands(self, ctx):
