@@ -197,7 +197,7 @@ def error_text(err: ValidationError, source: str, what: str, allowed: dict[tuple
     lines = []
     for e in err.errors():
         raw = e["loc"]
-        keyed = len(raw) >= 2 and raw[0] in ("axes", "params")  # loc[1] is a user's dotted path
+        keyed = len(raw) >= 2 and raw[0] in ("axes", "params", "parameters")  # loc[1] is a user's dotted path
         loc = raw[:2] + tuple(p for p in raw[2:] if not tag(p)) if keyed else tuple(p for p in raw if not tag(p))
         if keyed:
             where = f"{loc[0]}.{json.dumps(loc[1])}" + "".join(f".{p}" for p in loc[2:])

@@ -1,0 +1,117 @@
+"""The simulator seen by the inference: parameters in, statistics out.
+
+:class:`Simulator` is a picklable callable (it travels to worker processes and Dask workers)
+holding the base scenario as a dict, the free parameters' paths and the :class:`SummaryPlan`.
+For one parameter set it builds the scenario, simulates it on one thread, takes the tracks of
+every body and returns the statistics vector (order of ``plan.labels()``). A statistic a run
+cannot give (no reorientation in a run of smooth swimmers, a fit that fails) is replaced by the
+target plus ``FAR`` uncertainties, so that the distance is large but finite (pyabc's adaptive
+distance takes medians over the population and breaks on NaN).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..engine import advance, init
+from ..sweep.spec import point_scenario
+from .statistics import SummaryPlan, TrackSet
+
+__all__ = ["FAR", "Simulator", "simulate_positions", "z_scores", "distance"]
+
+#: a statistic a simulation cannot give counts as this many uncertainties away
+FAR = 1000.0
+
+
+def z_scores(stats: np.ndarray, target: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+    """(stats - target) / sigma, entry by entry; non-finite statistics count as FAR."""
+    z = (np.asarray(stats, dtype=np.float64) - target) / sigma
+    return np.where(np.isfinite(z), z, FAR)
+
+
+def distance(stats: np.ndarray, target: np.ndarray, sigma: np.ndarray) -> float:
+    """The calibration distance: the Euclidean norm of the z-scores, sqrt(sum_j z_j^2)."""
+    return float(np.sqrt(np.sum(z_scores(stats, target, sigma) ** 2)))
+
+
+def simulate_positions(scenario, threads: int | None = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Run ``scenario`` in memory and return its recorded times (T,) s and positions (T, B, 3)
+    um of every body (beads, then free cells): the frames a result file would hold, without the
+    file (``microswim.runner.simulate`` writes and reads a netCDF file, ~0.1 s per run).
+    Bodies held by a wall keep their position, as in the file."""
+    if threads:
+        import numba
+
+        numba.set_num_threads(int(threads))
+    params, state = init(scenario)
+    sim = scenario.simulation
+    total = int(round(sim.duration / sim.dt))
+    spr = sim.steps_per_record
+    frames, times = [np.concatenate([state.swimmers.pos, state.free.pos])], [state.step * sim.dt]
+    while state.step < total:
+        advance(params, state, min(spr, total - state.step))
+        frames.append(np.concatenate([state.swimmers.pos, state.free.pos]))
+        times.append(state.step * sim.dt)
+    return np.array(times), np.stack(frames)
+
+
+@dataclass(frozen=True)
+class Simulator:
+    """``Simulator(...)(params, seed) -> statistics vector`` (see the module docstring).
+
+    base : the base scenario as a dict.  paths : free parameters (dotted paths) in order.
+    plan : the statistics.  target, sigma : the targets, for the FAR replacement.
+    """
+
+    base: dict
+    paths: tuple[str, ...]
+    plan: SummaryPlan
+    target: np.ndarray
+    sigma: np.ndarray
+    source: str = "calibration"
+
+    def scenario(self, values, seed: int):
+        params = {p: float(v) for p, v in zip(self.paths, values)}
+        return point_scenario(self.base, params, seed, self.source, what="parameter")
+
+    def pieces(self, values, seed: int) -> TrackSet:
+        """The per-track pieces of one simulation at ``values`` with ``seed``."""
+        return self.plan.pieces_from_arrays(*simulate_positions(self.scenario(values, seed)))
+
+    def statistics(self, values, seed: int) -> np.ndarray:
+        """The raw statistics vector of one simulation (NaN where none)."""
+        return self.plan.vector(self.plan.evaluate(self.pieces(values, seed)))
+
+    def __call__(self, values, seed: int) -> np.ndarray:
+        s = self.statistics(values, seed)
+        return np.where(np.isfinite(s), s, self.target + FAR * self.sigma)
+
+
+class PyabcModel:
+    """The :class:`Simulator` as a pyabc model: ``model(parameter) -> {"s": statistics}``.
+
+    pyabc hands a ``Parameter`` (a dict by the names ``p0, p1, ...``); the simulation's seed is
+    drawn from NumPy's global generator of the process that runs it.
+    """
+
+    def __init__(self, sim: Simulator):
+        self.sim = sim
+
+    def __call__(self, parameter) -> dict:
+        values = [parameter[f"p{i}"] for i in range(len(self.sim.paths))]
+        seed = int(np.random.randint(0, 2**62))
+        return {"s": self.sim(values, seed)}
+
+
+class PyabcDistance:
+    """:func:`distance` as a pyabc distance function of two summary-statistics dicts."""
+
+    def __init__(self, sigma: np.ndarray):
+        self.sigma = np.asarray(sigma, dtype=np.float64)
+
+    def __call__(self, x: dict, x0: dict) -> float:
+        d = distance(x["s"], np.asarray(x0["s"], dtype=np.float64), self.sigma)
+        return d if math.isfinite(d) else FAR * math.sqrt(len(self.sigma))

@@ -1,0 +1,477 @@
+"""Calibration files: the experiment's scenario, the free parameters with their priors, the
+targets (measured tracks or a table of statistics) and the statistics that enter the distance.
+
+A calibration file is TOML, validated on load like a scenario or sweep file (unknown keys, bad
+paths, empty or inverted bounds, a prior outside the field's allowed range, a statistic the
+setup cannot give, tracks too short or too few: each one named error before anything runs)::
+
+    name = "fig3_fit"
+    base = "../motion_study_fig3.toml"     # the experiment's scenario (relative to this file),
+                                            # or an inline [base] table; record_interval = the
+                                            # experiment's frame interval
+    statistics = ["speed_mean_um_s", "helix_frequency_hz", "angle_mode_deg", "msd"]
+
+    [parameters."microswimmers.0.propulsion.run_force"]    # a float field, by dotted path
+    prior = "uniform"        # "uniform" | "loguniform" | "normal"
+    low = 0.1                # pN (the field's unit)
+    high = 0.8
+    # normal: mean = ..., sd = ... (and optionally low / high to truncate it)
+
+    [targets.tracks]         # measured tracks, read as `microswim analyze` reads them ...
+    file = "tracks.csv"      # CSV or Parquet: particle, t (or frame), x, y, z
+    length_unit = "um"
+    time_unit = "s"
+    # frame_interval = 10    # needed for a table with 'frame' and no 't' (time_unit)
+    bootstrap = 200          # resamples of whole tracks for the statistics' uncertainties
+
+    # ... or a table of target statistics with their uncertainties (one standard error):
+    # [targets.table]
+    # speed_mean_um_s = { value = 10.9, error = 0.5 }
+
+    [statistics_options]
+    msd_lags = 10            # log-spaced lags of the msd vector
+    angle_bins = 9           # bins of the angle histogram on [0, 180] deg
+
+    [inference]
+    method = "abc"           # "abc" (ABC-SMC posterior, pyabc) or "optuna" (point estimate)
+    population_size = 200    # particles per ABC generation
+    generations = 8          # at most
+    budget = 2000            # simulations in all (the CLI's --budget overrides)
+    distance = "uncertainty" # each statistic / its uncertainty ("adaptive": pyabc's adaptive p-norm)
+    seed = 0
+
+Statistics are listed in :mod:`microswim.calibration.statistics`.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, Union
+
+import annotated_types
+import numpy as np
+import pandas as pd
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from ..analysis.tracks import AnalysisInputError, as_tracks
+from ..config import Scenario
+from ..sweep.paths import PathError, canonical, field_unit, parse_path
+from ..sweep.spec import SweepError, error_text, point_scenario, resolve_base
+from .statistics import FAST, SLOW, VECTORS, SummaryPlan, TrackSet, known_statistics, statistic_unit
+
+__all__ = ["CalibrationError", "Prior", "CalibrationSpec", "Calibration", "load_calibration",
+           "calibration_from_dict", "read_tracks"]
+
+
+class CalibrationError(ValueError):
+    """A calibration file that cannot be used; the message is meant for the user."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Prior(_Model):
+    """The prior of one free parameter, in the unit of its field."""
+
+    prior: Literal["uniform", "loguniform", "normal"] = Field("uniform", description="prior family")
+    low: float | None = Field(None, description="uniform/loguniform: lower bound; normal: optional truncation")
+    high: float | None = Field(None, description="uniform/loguniform: upper bound; normal: optional truncation")
+    mean: float | None = Field(None, description="normal: mean")
+    sd: float | None = Field(None, description="normal: standard deviation (> 0)")
+
+    @model_validator(mode="after")
+    def _form(self) -> "Prior":
+        for k in ("low", "high", "mean", "sd"):
+            v = getattr(self, k)
+            if v is not None and not math.isfinite(v):
+                raise ValueError(f"{k} must be a finite number, got {v}")
+        if self.prior in ("uniform", "loguniform"):
+            if self.low is None or self.high is None:
+                raise ValueError(f"a {self.prior} prior needs 'low' and 'high'")
+            if self.mean is not None or self.sd is not None:
+                raise ValueError(f"'mean' and 'sd' belong to a normal prior, not {self.prior}")
+            if self.prior == "loguniform" and not self.low > 0:
+                raise ValueError(f"a loguniform prior needs low > 0, got {self.low}")
+        else:
+            if self.mean is None or self.sd is None:
+                raise ValueError("a normal prior needs 'mean' and 'sd'")
+            if not self.sd > 0:
+                raise ValueError(f"sd must be > 0, got {self.sd}")
+        if self.low is not None and self.high is not None and not self.high > self.low:
+            raise ValueError(f"empty or inverted bounds: high ({self.high}) must exceed low ({self.low})")
+        return self
+
+    def support(self) -> tuple[float, float]:
+        """The interval the prior puts its mass on (a normal without truncation: +-inf)."""
+        lo = -math.inf if self.low is None else self.low
+        hi = math.inf if self.high is None else self.high
+        return lo, hi
+
+    def search_range(self) -> tuple[float, float]:
+        """A finite range for a point search (a normal: mean +- 4 sd, within its truncation)."""
+        if self.prior != "normal":
+            return self.low, self.high
+        lo, hi = self.support()
+        return max(lo, self.mean - 4 * self.sd), min(hi, self.mean + 4 * self.sd)
+
+    def rv(self):
+        """The prior as a pyabc random variable."""
+        import pyabc
+
+        if self.prior == "uniform":
+            return pyabc.RV("uniform", self.low, self.high - self.low)
+        if self.prior == "loguniform":
+            return pyabc.RV("loguniform", self.low, self.high)
+        lo, hi = self.support()
+        if lo == -math.inf and hi == math.inf:
+            return pyabc.RV("norm", self.mean, self.sd)
+        return pyabc.RV("truncnorm", (lo - self.mean) / self.sd, (hi - self.mean) / self.sd, self.mean, self.sd)
+
+    def describe(self) -> str:
+        if self.prior == "normal":
+            trunc = "" if self.low is None and self.high is None else f", truncated to [{self.low}, {self.high}]"
+            return f"normal({self.mean}, {self.sd}{trunc})"
+        return f"{self.prior}[{self.low}, {self.high}]"
+
+
+class TracksTarget(_Model):
+    file: str = Field(description="CSV or Parquet track table (particle, t or frame, x, y, z), relative to the calibration file")
+    length_unit: Union[str, float] = Field("um", description="unit of x, y, z: um, nm, mm, m or um per unit")
+    time_unit: Union[str, float] = Field("s", description="unit of t and frame_interval: s, ms, min, h or s per unit")
+    frame_interval: float | None = Field(None, gt=0, description="time between frames (time_unit), for a table without t")
+    bootstrap: int = Field(200, ge=20, le=100000, description="resamples of whole tracks for the uncertainties")
+
+
+class TargetValue(_Model):
+    value: float = Field(description="target value, in the statistic's unit")
+    error: float = Field(gt=0, description="its uncertainty (one standard error), same unit")
+
+
+class Targets(_Model):
+    tracks: TracksTarget | None = None
+    table: dict[str, TargetValue] | None = None
+
+    @model_validator(mode="after")
+    def _one(self) -> "Targets":
+        if (self.tracks is None) == (self.table is None):
+            raise ValueError("give exactly one of [targets.tracks] (measured tracks) or [targets.table] (statistics with errors)")
+        return self
+
+
+class StatisticsOptions(_Model):
+    msd_lags: int = Field(10, ge=2, le=60, description="log-spaced lags of the msd vector")
+    angle_bins: int = Field(9, ge=2, le=90, description="bins of the angle histogram on [0, 180] deg")
+    msd_max_lag_s: float | None = Field(None, gt=0, description="largest MSD lag, s (default: half the longest target track)")
+    min_angle_deg: float = Field(20.0, ge=0, lt=180, description="smallest axis change that counts as a reorientation, deg")
+    period_s: float | None = Field(None, gt=0, description="helix period for the segmentation, s (default: estimated per track)")
+
+
+class Inference(_Model):
+    method: Literal["abc", "optuna"] = Field("abc", description="abc: ABC-SMC posterior (pyabc); optuna: point estimate (TPE)")
+    population_size: int = Field(200, ge=10, description="particles per ABC generation")
+    generations: int = Field(8, ge=1, le=100, description="ABC generations at most")
+    budget: int = Field(2000, ge=1, description="simulations in all")
+    distance: Literal["uncertainty", "adaptive"] = Field(
+        "uncertainty", description="uncertainty: Euclidean distance of the statistics in units of their uncertainties; "
+        "adaptive: pyabc's AdaptivePNormDistance (weights 1/MAD over each generation)")
+    min_acceptance: float = Field(0.01, gt=0, lt=1, description="stop when the acceptance rate of a generation falls below this")
+    min_epsilon: float = Field(0.0, ge=0, description="stop when epsilon falls below this")
+    seed: int = Field(0, ge=0, description="seed of the sampler and of the simulations' seeds")
+    predictive: int = Field(16, ge=0, description="posterior-predictive simulations for the plots")
+    best_replicates: int = Field(4, ge=1, description="simulations of the best point, fresh seeds, for its z-scores")
+
+
+class CalibrationSpec(_Model):
+    """A validated calibration file (see the module docstring)."""
+
+    name: str = Field("calibration", description="short name")
+    description: str = Field("", description="free text")
+    base: Union[str, dict[str, Any]] = Field(description="scenario file (relative to this file) or inline [base] table")
+    parameters: dict[str, Prior] = Field(min_length=1, description="dotted scenario path -> prior")
+    targets: Targets
+    statistics: list[str] = Field(min_length=1, description="statistics entering the distance")
+    statistics_options: StatisticsOptions = Field(default_factory=StatisticsOptions)
+    inference: Inference = Field(default_factory=Inference)
+
+    @field_validator("parameters")
+    @classmethod
+    def _paths(cls, v):
+        out = {}
+        for path, prior in v.items():
+            try:
+                key = canonical(path)
+            except PathError as e:
+                raise ValueError(f"parameter {path!r}: {e}") from None
+            if key in out:
+                raise ValueError(f"parameter {path!r} is given twice (as {key!r})")
+            out[key] = prior
+        return out
+
+    @field_validator("statistics")
+    @classmethod
+    def _stats(cls, v):
+        bad = [s for s in v if s not in known_statistics()]
+        if bad:
+            raise ValueError(f"unknown statistic(s) {bad}; choose from {known_statistics()}")
+        if len(set(v)) != len(v):
+            raise ValueError(f"a statistic is listed twice: {v}")
+        return v
+
+
+_ALLOWED = {(): list(CalibrationSpec.model_fields), ("parameters", "*"): list(Prior.model_fields),
+            ("targets",): list(Targets.model_fields), ("targets", "tracks"): list(TracksTarget.model_fields),
+            ("statistics_options",): list(StatisticsOptions.model_fields), ("inference",): list(Inference.model_fields)}
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """A calibration ready to run: the spec, the base scenario, the plan of statistics and
+    the targets as vectors (``target`` and ``sigma``, in the order of ``plan.labels()``).
+
+    ``data`` is the target tracks' :class:`TrackSet` (None for a table of targets);
+    ``target_values`` name -> value (arrays for vectors).
+    """
+
+    spec: CalibrationSpec
+    base: Scenario
+    plan: SummaryPlan
+    target: np.ndarray
+    sigma: np.ndarray
+    target_values: dict
+    data: TrackSet | None
+    source: str
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.spec.parameters)
+
+    @property
+    def priors(self) -> dict[str, Prior]:
+        return dict(self.spec.parameters)
+
+    def scenario(self, params: dict[str, float], seed: int | None = None) -> Scenario:
+        """The base scenario with ``params`` (path -> value) and ``seed`` set."""
+        return point_scenario(self.base.to_dict(), params, seed, self.source, what="parameter")
+
+    def units(self) -> dict[str, str | None]:
+        return {p: field_unit(self.base, p) for p in self.names}
+
+
+def read_tracks(path: Path, target: TracksTarget) -> pd.DataFrame:
+    """The target tracks, in canonical form (um, s), read as ``microswim analyze`` reads them."""
+    suffix = path.suffix.lower()
+    if not path.is_file():
+        raise CalibrationError(f"targets.tracks.file: no such file {path}")
+    try:
+        if suffix == ".csv":
+            df = pd.read_csv(path)
+        elif suffix in (".parquet", ".pq"):
+            df = pd.read_parquet(path)
+        else:
+            raise CalibrationError(f"targets.tracks.file: {path.name} is not a track table (.csv or .parquet)")
+    except CalibrationError:
+        raise
+    except Exception as e:  # noqa: BLE001 - a damaged or foreign file: one line, no traceback
+        raise CalibrationError(f"targets.tracks.file: cannot read {path}: {e}") from None
+    try:
+        return as_tracks(df, length_unit=target.length_unit, time_unit=target.time_unit,
+                         frame_interval=target.frame_interval)
+    except AnalysisInputError as e:
+        raise CalibrationError(f"targets.tracks.file {path}: {e}") from None
+
+
+def _field(base: Scenario, path: str, source: str):
+    """(FieldInfo, value) of the field at ``path``; CalibrationError if it is not a float field."""
+    node: Any = base
+    parent = name = None
+    for part in parse_path(path):
+        if isinstance(part, int):
+            if not isinstance(node, (list, tuple)) or part >= len(node):
+                n = len(node) if isinstance(node, (list, tuple)) else 0
+                raise CalibrationError(f"{source}: parameter {path!r}: the base scenario has {n} group(s) there; "
+                                       f"index {part} does not exist")
+            node = node[part]
+            continue
+        if not isinstance(node, BaseModel) or part not in type(node).model_fields:
+            allowed = sorted(type(node).model_fields) if isinstance(node, BaseModel) else []
+            raise CalibrationError(f"{source}: parameter {path!r}: no field {part!r} here"
+                                   + (f"; fields here: {', '.join(allowed)}" if allowed else ""))
+        parent, name = node, part
+        node = getattr(node, part)
+    info = type(parent).model_fields[name] if parent is not None else None
+    ann = str(info.annotation) if info is not None else ""
+    if info is None or isinstance(node, (bool, str, BaseModel, tuple, list)) or "float" not in ann:
+        raise CalibrationError(f"{source}: parameter {path!r} is not a continuous (float) field "
+                               f"(it holds {node!r}); calibration varies float fields only")
+    return info, node
+
+
+def _field_bounds(info) -> tuple[float, float, bool, bool]:
+    """(low, high, low inclusive, high inclusive) allowed by the field's constraints."""
+    lo, hi, lo_inc, hi_inc = -math.inf, math.inf, True, True
+    for m in info.metadata:
+        if isinstance(m, annotated_types.Ge):
+            lo, lo_inc = float(m.ge), True
+        elif isinstance(m, annotated_types.Gt):
+            lo, lo_inc = float(m.gt), False
+        elif isinstance(m, annotated_types.Le):
+            hi, hi_inc = float(m.le), True
+        elif isinstance(m, annotated_types.Lt):
+            hi, hi_inc = float(m.lt), False
+    return lo, hi, lo_inc, hi_inc
+
+
+def _check_parameter(base: Scenario, path: str, prior: Prior, source: str) -> None:
+    info, _ = _field(base, path, source)
+    lo, hi, lo_inc, hi_inc = _field_bounds(info)
+    plo, phi = prior.support()
+    bad_lo = plo < lo or (plo == lo and not lo_inc)
+    bad_hi = phi > hi or (phi == hi and not hi_inc)
+    if bad_lo or bad_hi:
+        allowed = f"{'[' if lo_inc else '('}{lo:g}, {hi:g}{']' if hi_inc else ')'}"
+        hint = " (truncate the normal prior with low/high)" if prior.prior == "normal" else ""
+        raise CalibrationError(f"{source}: parameter {path!r}: the prior {prior.describe()} reaches outside the "
+                               f"field's allowed range {allowed}{hint}")
+    for end in (v for v in prior.search_range() if math.isfinite(v)):  # model-level rules (e.g. a bead fits the box)
+        try:
+            point_scenario(base.to_dict(), {path: end}, None, source, what="parameter")
+        except SweepError as e:
+            raise CalibrationError(f"the prior's bound {end:g} gives an invalid scenario: {e}") from None
+
+
+def _check_statistics(spec: CalibrationSpec, base: Scenario, source: str) -> None:
+    for s in spec.statistics:
+        m = FAST.get(s) or SLOW.get(s)
+        if m == "cmc" and base.environment.box is None:
+            raise CalibrationError(f"{source}: statistic {s!r} needs a channel: the base scenario has no [environment.box]")
+    if not base.microswimmers and not base.free_bacteria:
+        raise CalibrationError(f"{source}: the base scenario has no bodies to track")
+    if "position" not in base.simulation.record:
+        raise CalibrationError(f"{source}: the base scenario must record 'position' (simulation.record)")
+
+
+def _bootstrap_sigma(plan: SummaryPlan, ts: TrackSet, values: dict, n_boot: int, rng) -> np.ndarray:
+    vec = plan.vector(values)
+    boots = np.array([plan.vector(plan.evaluate(ts, np.bincount(rng.integers(0, ts.n, ts.n), minlength=ts.n)))
+                      for _ in range(n_boot)])
+    with np.errstate(invalid="ignore"):
+        sigma = np.nanstd(boots, axis=0, ddof=1)
+    labels = plan.labels()
+    if "angle_histogram" in plan.statistics:  # an empty bin has no spread: floor at one angle's share
+        n_ang = max(sum(len(a) for a in ts.angles), 1)
+        hist = np.array([lab.startswith("angle_histogram") for lab in labels])
+        sigma[hist] = np.maximum(sigma[hist], 1.0 / n_ang)
+    bad = [lab for lab, s in zip(labels, sigma) if not (np.isfinite(s) and s > 0)]
+    if bad:
+        raise CalibrationError(f"statistic(s) {bad} have no spread over {n_boot} bootstrap resamples of the target "
+                               f"tracks, so they cannot be weighted by their uncertainty; leave them out")
+    return sigma
+
+
+def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path | None = None,
+                          *, budget: int | None = None, method: str | None = None) -> Calibration:
+    """Validate a calibration given as a dict (the parsed TOML); compute the targets and their
+    uncertainties. ``budget`` and ``method`` override ``[inference]``. Raises CalibrationError."""
+    if budget is not None or method is not None:
+        inf = dict(data.get("inference", {}))
+        inf.update({k: v for k, v in (("budget", budget), ("method", method)) if v is not None})
+        data = {**data, "inference": inf}
+    try:
+        spec = CalibrationSpec.model_validate(data)
+    except ValidationError as err:
+        raise CalibrationError(error_text(err, source, "calibration file", _ALLOWED)) from None
+    try:
+        base = resolve_base(spec.base, folder, source)
+    except SweepError as e:
+        raise CalibrationError(str(e)) from None
+    for path, prior in spec.parameters.items():
+        _check_parameter(base, path, prior, source)
+    _check_statistics(spec, base, source)
+    opts = spec.statistics_options
+    box = None
+    if base.environment.box is not None:
+        d = base.environment.ligand.direction if hasattr(base.environment.ligand, "direction") else "x"
+        axis = d if isinstance(d, str) else "xyz"[int(np.argmax(np.abs(d)))]
+        k = "xyz".index(axis)
+        box = (base.environment.box.low[k], base.environment.box.high[k])
+    else:
+        axis = "x"
+    dt = base.simulation.record_interval
+    if spec.targets.table is not None:
+        vec = [s for s in spec.statistics if s in VECTORS]
+        if vec:
+            raise CalibrationError(f"{source}: the vector statistic(s) {vec} need measured tracks ([targets.tracks]); "
+                                   f"a [targets.table] gives scalars only")
+        missing = [s for s in spec.statistics if s not in spec.targets.table]
+        extra = [s for s in spec.targets.table if s not in spec.statistics]
+        if missing:
+            raise CalibrationError(f"{source}: [targets.table] has no value for statistic(s) {missing}")
+        if extra:
+            raise CalibrationError(f"{source}: [targets.table] gives {extra}, which are not in 'statistics' "
+                                   f"({spec.statistics}); add them there or remove them")
+        max_lag = opts.msd_max_lag_s if opts.msd_max_lag_s is not None else base.simulation.duration / 2
+        plan = SummaryPlan(tuple(spec.statistics), int(math.floor(max_lag / dt + 1e-9)), opts.msd_lags,
+                           opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis)
+        values = {s: spec.targets.table[s].value for s in spec.statistics}
+        sigma = np.array([spec.targets.table[s].error for s in spec.statistics])
+        return Calibration(spec, base, plan, plan.vector(values), sigma, values, None, source)
+    tt = spec.targets.tracks
+    path = Path(tt.file)
+    if not path.is_absolute() and folder is not None:
+        path = folder / path
+    tracks = read_tracks(path, tt)
+    data_dt = float(tracks.attrs["frame_interval_s"])
+    if not math.isclose(data_dt, dt, rel_tol=1e-6):
+        raise CalibrationError(f"{source}: the target tracks' frame interval is {data_dt:g} s but the base scenario "
+                               f"records every {dt:g} s (simulation.record_interval); make them equal")
+    n_tracks = tracks["particle"].nunique()
+    if n_tracks < 5:
+        raise CalibrationError(f"{source}: {n_tracks} target track(s): too few to bootstrap the statistics' "
+                               f"uncertainties (need at least 5)")
+    longest = float(tracks.groupby("particle")["t"].agg(np.ptp).max())
+    if base.simulation.duration < longest * (1 - 1e-9):
+        raise CalibrationError(f"{source}: base simulation.duration ({base.simulation.duration:g} s) is shorter than "
+                               f"the longest target track ({longest:g} s)")
+    if longest < 20 * dt:
+        raise CalibrationError(f"{source}: the longest target track has {longest / dt + 1:.0f} frames; the statistics "
+                               f"need at least 21")
+    if {FAST.get(s) for s in spec.statistics} & {"helix", "tumbles"} and len(tracks.attrs["dims"]) != 3:
+        raise CalibrationError(f"{source}: helix and reorientation statistics need 3D tracks (x, y, z)")
+    max_lag = opts.msd_max_lag_s if opts.msd_max_lag_s is not None else longest / 2
+    plan = SummaryPlan(tuple(spec.statistics), int(math.floor(max_lag / dt + 1e-9)), opts.msd_lags,
+                       opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis)
+    ts = plan.pieces(tracks)
+    values = plan.evaluate(ts)
+    vec = plan.vector(values)
+    bad = [lab for lab, v in zip(plan.labels(), vec) if not np.isfinite(v)]
+    if bad:
+        raise CalibrationError(f"{source}: statistic(s) {bad} cannot be computed from the target tracks "
+                               f"({n_tracks} tracks, longest {longest:g} s): too short or too few for them")
+    sigma = _bootstrap_sigma(plan, ts, values, tt.bootstrap, np.random.default_rng(spec.inference.seed))
+    return Calibration(spec, base, plan, vec, sigma, values, ts, source)
+
+
+def load_calibration(path: str | Path, *, budget: int | None = None, method: str | None = None) -> Calibration:
+    """Read and validate a calibration file (see the module docstring)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise CalibrationError(f"calibration file not found: {path}") from None
+    except OSError as e:
+        raise CalibrationError(f"cannot read calibration file {path}: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise CalibrationError(f"invalid TOML in {path}: {e}") from None
+    return calibration_from_dict(data, source=str(path), folder=path.parent, budget=budget, method=method)
+
+
+def units_of(cal: Calibration) -> dict[str, str]:
+    """Unit of each entry of the statistics vector."""
+    out = {}
+    for s in cal.plan.statistics:
+        out[s] = statistic_unit(s)
+    return out

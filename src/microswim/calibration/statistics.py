@@ -1,0 +1,310 @@
+"""Summary statistics for calibration: the analysis toolkit's numbers, computed once per track
+and combined over any multiset of tracks, so that the uncertainty of a measured statistic is a
+cheap bootstrap over tracks and every simulation is summarised without plots or refits.
+
+Definitions are those of :func:`microswim.analysis.analyze` (``summary.json`` keys, same units);
+``tests/calibration/test_statistics.py`` holds the two equal on the same tracks. Per track ``i``
+the set keeps (lags k = 0 .. K in frames, dt the frame interval):
+
+- ``S[i, k] = N_i(k) MSD_i(k)`` and ``N[i, k]``, the displacement sums and pair counts of the
+  time-averaged MSD (:func:`microswim.analysis.msd.msd_fft`); the ensemble MSD over a multiset of
+  tracks with multiplicities ``w_i`` is ``sum_i w_i S_i / sum_i w_i N_i`` and its standard error
+  the weighted standard deviation of ``MSD_i`` over tracks with a pair, over sqrt(count), as in
+  :func:`microswim.analysis.ensemble_msd`; the fits then run as in ``analyze``;
+- the instantaneous speeds (um/s) of consecutive frames;
+- the fitted helical segments (radius um, pitch um, frequency Hz, turns) and the reorientation
+  angles between them (deg), from one call of :func:`microswim.analysis.segment_tracks` over all
+  tracks; the track duration (s).
+
+Vectors beside the scalar keys:
+
+``msd``
+    log10 of the ensemble MSD (um^2) at ``msd_lags`` log-spaced lags from one frame to the
+    largest lag (default half the longest target track, as ``analyze`` does).
+``angle_histogram``
+    the fraction of reorientation angles in each of ``angle_bins`` equal bins on [0, 180] deg.
+
+Any other ``analyze`` summary key (e.g. ``cmc_steady``, ``reversal_bias``) is computed by
+``analyze`` itself on the (resampled) tracks table: correct, but slower.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from ..analysis import reorientation
+from ..analysis.helix import segment_tracks
+from ..analysis.msd import fit_ballistic, fit_diffusive, fit_persistent_random_walk, msd_fft
+from ..analysis.summary import UNITS
+from ..analysis.tracks import AnalysisInputError, as_tracks, iter_tracks
+
+__all__ = ["VECTORS", "FAST", "SummaryPlan", "TrackSet", "statistic_unit", "known_statistics"]
+
+#: the fast families: statistic -> the analysis measure it comes from
+FAST = {
+    **dict.fromkeys(("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s", "speed_ballistic_um_s",
+                     "diffusion_um2_s", "msd"), "msd"),
+    **dict.fromkeys(("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"), "speed"),
+    **dict.fromkeys(("helix_radius_um", "helix_pitch_um", "helix_frequency_hz", "n_helix_segments"), "helix"),
+    **dict.fromkeys(("angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz", "n_reorientations",
+                     "angle_histogram"), "tumbles"),
+}
+#: vector statistics and their unit
+VECTORS = {"msd": "log10(um^2)", "angle_histogram": "1"}
+#: analyze summary keys computed by analyze itself (slow path), and their measure
+SLOW = {
+    **dict.fromkeys(("cmc_steady", "cmc_steady_std", "drift_um_s"), "cmc"),
+    **dict.fromkeys(("reversal_bias", "reversal_rate_up_hz", "reversal_rate_down_hz"), "reversal"),
+}
+
+
+def known_statistics() -> list[str]:
+    """Every statistic name a calibration file may use."""
+    return sorted({*FAST, *SLOW})
+
+
+def statistic_unit(name: str) -> str:
+    return VECTORS.get(name) or UNITS.get(name, "1")
+
+
+def _weighted_std(x, w):
+    """Standard deviation (ddof = 1) of the multiset with values x and multiplicities w."""
+    c = w.sum(axis=0)
+    m = (w * x).sum(axis=0) / np.where(c > 0, c, 1)
+    var = (w * (x - m) ** 2).sum(axis=0) / np.where(c > 1, c - 1, 1)
+    return np.sqrt(var), c
+
+
+@dataclass
+class TrackSet:
+    """Per-track pieces of every statistic of a :class:`SummaryPlan` (see the module docstring).
+
+    ``particles`` (n,); ``S``, ``N`` (n, K + 1) MSD sums (um^2) and pair counts; ``speeds`` list of
+    (m_i,) um/s; ``helix`` list of (s_i, 4) [radius um, pitch um, frequency Hz, turns];
+    ``angles`` list of (a_i,) finite reorientation angles (deg); ``n_events`` (n,) interruptions
+    (with or without an angle); ``duration_s`` (n,); ``table`` the canonical tracks table (for the
+    slow statistics).
+    """
+
+    particles: np.ndarray
+    dt: float
+    dims: int
+    S: np.ndarray | None = None
+    N: np.ndarray | None = None
+    speeds: list = field(default_factory=list)
+    helix: list = field(default_factory=list)
+    angles: list = field(default_factory=list)
+    n_events: np.ndarray | None = None
+    duration_s: np.ndarray | None = None
+    table: pd.DataFrame | None = None
+
+    @property
+    def n(self) -> int:
+        return len(self.particles)
+
+
+@dataclass(frozen=True)
+class SummaryPlan:
+    """Which statistics to compute and how (fixed once from the targets, used on every simulation).
+
+    statistics : names (scalar ``analyze`` keys and the vectors ``msd``, ``angle_histogram``).
+    max_lag_frames : K, the largest MSD lag in frames (analyze's default: half the longest track).
+    msd_lags : number of log-spaced lags of the ``msd`` vector.  angle_bins : bins on [0, 180] deg.
+    min_angle_deg, period_s : helix segmentation (``segment_tracks``).
+    box, axis : channel walls (um) and gradient axis for ``cmc_*``; up: +1 / -1.
+    """
+
+    statistics: tuple[str, ...]
+    max_lag_frames: int
+    msd_lags: int = 10
+    angle_bins: int = 9
+    min_angle_deg: float = 20.0
+    period_s: float | None = None
+    box: tuple[float, float] | None = None
+    axis: str = "x"
+    up: int = 1
+
+    @property
+    def measures(self) -> set[str]:
+        return {FAST.get(s) or SLOW[s] for s in self.statistics}
+
+    def lag_indices(self) -> np.ndarray:
+        """Lags (frames) of the ``msd`` vector: unique rounded geomspace(1, K, msd_lags)."""
+        return np.unique(np.rint(np.geomspace(1, max(self.max_lag_frames, 1), self.msd_lags)).astype(int))
+
+    def labels(self) -> list[str]:
+        """One label per entry of :meth:`vector`: ``msd[0.01s]``, ``angle_histogram[0-20deg]``, scalars."""
+        out = []
+        for s in self.statistics:
+            if s == "msd":
+                out += [f"msd[{k}f]" for k in self.lag_indices()]
+            elif s == "angle_histogram":
+                e = np.linspace(0, 180, self.angle_bins + 1)
+                out += [f"angle_histogram[{a:g}-{b:g}deg]" for a, b in zip(e[:-1], e[1:])]
+            else:
+                out.append(s)
+        return out
+
+    def vector(self, values: dict) -> np.ndarray:
+        """The statistics of :meth:`evaluate` as one flat float vector (order of :meth:`labels`)."""
+        return np.concatenate([np.atleast_1d(np.asarray(values[s], dtype=np.float64)) for s in self.statistics])
+
+    # ---------------------------------------------------------------- pieces of each track
+    def pieces(self, tracks) -> TrackSet:
+        """The per-track pieces of ``tracks`` (a tracks table, see ``as_tracks``)."""
+        tr = as_tracks(tracks)
+        dims = len(tr.attrs["dims"])
+        if self.measures & {"helix", "tumbles"} and dims != 3:
+            raise AnalysisInputError("helix and reorientation statistics need 3D tracks (x, y, z)")
+        trks = list(iter_tracks(tr, min_points=1))
+        ts = TrackSet(np.array([t.particle for t in trks]), float(tr.attrs["frame_interval_s"]), dims,
+                      duration_s=np.array([np.ptp(t.t) for t in trks]))
+        if "msd" in self.measures:
+            ts.S, ts.N = self._msd_sums([t.gridded() for t in trks if len(t.t) >= 2],
+                                        [i for i, t in enumerate(trks) if len(t.t) >= 2], ts.n)
+        if "speed" in self.measures:
+            for t in trks:
+                step = np.diff(t.frame) == 1
+                ts.speeds.append(np.linalg.norm(np.diff(t.pos, axis=0)[step], axis=1) / np.diff(t.t)[step])
+        self._segments(ts, tr)
+        return ts
+
+    def pieces_from_arrays(self, t: np.ndarray, pos: np.ndarray) -> TrackSet:
+        """The pieces of B gap-free tracks on one time grid: ``t`` (T,) s, ``pos`` (T, B, d) um
+        (a simulation's recorded positions); the same numbers as :meth:`pieces` of their table."""
+        T, B, d = pos.shape
+        dt = float(t[1] - t[0]) if T > 1 else math.nan
+        ts = TrackSet(np.arange(B), dt, d, duration_s=np.full(B, float(t[-1] - t[0])))
+        if self.measures & {"helix", "tumbles"} and d != 3:
+            raise AnalysisInputError("helix and reorientation statistics need 3D tracks (x, y, z)")
+        if "msd" in self.measures:
+            ts.S, ts.N = self._msd_sums([pos[:, b] for b in range(B)] if T >= 2 else [], list(range(B)) if T >= 2 else [], B)
+        if "speed" in self.measures:
+            v = np.linalg.norm(np.diff(pos, axis=0), axis=2) / np.diff(t)[:, None]
+            ts.speeds = [v[:, b] for b in range(B)]
+        if self.measures & {"helix", "tumbles"} or self.measures & set(SLOW.values()):
+            table = pd.DataFrame({"particle": np.repeat(np.arange(B), T), "t": np.tile(t, B),
+                                  **{c: pos[:, :, i].T.ravel() for i, c in enumerate("xyz"[:d])}})
+            self._segments(ts, as_tracks(table))
+        return ts
+
+    def _msd_sums(self, gridded, rows, n):
+        K = self.max_lag_frames
+        S, N = np.zeros((n, K + 1)), np.zeros((n, K + 1))
+        for i, g in zip(rows, gridded):
+            value, cnt = msd_fft(g, K)
+            ok = cnt > 0
+            S[i, : len(cnt)][ok], N[i, : len(cnt)][ok] = (value * cnt)[ok], cnt[ok]
+        return S, N
+
+    def _segments(self, ts: TrackSet, tr: pd.DataFrame) -> None:
+        if self.measures & {"helix", "tumbles"}:
+            index = {p: i for i, p in enumerate(ts.particles)}
+            segs, events = segment_tracks(tr, period_s=self.period_s, min_angle_deg=self.min_angle_deg)
+            ts.helix = [np.empty((0, 4)) for _ in range(ts.n)]
+            if len(segs):
+                cols = segs[["radius_um", "pitch_um", "frequency_hz", "turns"]].to_numpy(np.float64)
+                for p, rows in segs.groupby("particle", sort=False).indices.items():
+                    ts.helix[index[p]] = cols[rows]
+            ev = reorientation.angles_between_segments(segs, events)
+            ts.angles = [np.empty(0) for _ in range(ts.n)]
+            ts.n_events = np.zeros(ts.n)
+            ang = ev["angle_deg"].to_numpy(np.float64)
+            for p, rows in ev.groupby("particle", sort=False).indices.items():
+                a = ang[rows]
+                ts.angles[index[p]] = a[np.isfinite(a)]
+                ts.n_events[index[p]] = len(rows)
+        if self.measures & set(SLOW.values()):
+            ts.table = tr
+
+    # ---------------------------------------------------------------- combination
+    def evaluate(self, ts: TrackSet, weights=None) -> dict:
+        """The statistics over the multiset of tracks with multiplicities ``weights`` (n,)
+        (default: each track once). Returns name -> float (or array for vectors); NaN where
+        ``analyze`` would give none."""
+        w = np.ones(ts.n) if weights is None else np.asarray(weights, dtype=np.float64)
+        need = self.measures
+        out: dict = {}
+        if "msd" in need:
+            out.update(self._msd(ts, w))
+        if "speed" in need:
+            s = np.concatenate([np.repeat(x, int(k)) for x, k in zip(ts.speeds, w)]) if ts.n else np.empty(0)
+            out.update(speed_mean_um_s=float(np.mean(s)) if len(s) else math.nan,
+                       speed_median_um_s=float(np.median(s)) if len(s) else math.nan,
+                       speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan)
+        if "helix" in need:
+            h = np.concatenate([np.repeat(x, int(k), axis=0) for x, k in zip(ts.helix, w)])
+            full = h[h[:, 3] >= 1]
+            med = np.median(full[:, :3], axis=0) if len(full) else np.full(3, math.nan)
+            out.update(helix_radius_um=float(med[0]), helix_pitch_um=float(med[1]),
+                       helix_frequency_hz=float(med[2]), n_helix_segments=float(len(full)))
+        if "tumbles" in need:
+            a = np.concatenate([np.repeat(x, int(k)) for x, k in zip(ts.angles, w)])
+            total = float(w @ ts.duration_s)
+            n_ev = float(w @ ts.n_events)
+            hist = np.histogram(a, bins=self.angle_bins, range=(0.0, 180.0))[0] / len(a) if len(a) else \
+                np.full(self.angle_bins, math.nan)
+            out.update(angle_mode_deg=reorientation.angle_mode(a),
+                       angle_mean_deg=float(a.mean()) if len(a) else math.nan,
+                       n_reorientations=n_ev, angle_histogram=hist,
+                       reorientation_rate_hz=n_ev / total if total > 0 else math.nan)
+        slow = [s for s in self.statistics if s in SLOW]
+        if slow:
+            out.update(self._slow(ts, w, slow))
+        return {s: out[s] for s in self.statistics}
+
+    def _msd(self, ts: TrackSet, w) -> dict:
+        num, den = w @ ts.S, w @ ts.N
+        lag = np.arange(len(num))
+        keep = (lag > 0) & (den > 0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            per = np.where(ts.N > 0, ts.S / np.where(ts.N > 0, ts.N, 1), 0.0)
+        ww = w[:, None] * (ts.N > 0)
+        std, count = _weighted_std(per, ww)
+        sem = np.where(count > 1, std / np.sqrt(np.where(count > 0, count, 1)), np.nan)
+        lag_s, m, sig = lag[keep] * ts.dt, num[keep] / den[keep], sem[keep]
+        res = {}
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            try:
+                prw = fit_persistent_random_walk(lag_s, m, dims=ts.dims, sigma=sig)
+                tau = prw.tau
+                bal = fit_ballistic(lag_s, m, max_lag_s=tau / 3, sigma=sig)
+                dif = fit_diffusive(lag_s, m, min_lag_s=3 * tau, dims=ts.dims, sigma=sig)
+                res.update(tau_R_s=tau, speed_prw_um_s=prw.v, diffusion_prw_um2_s=prw.D,
+                           speed_ballistic_um_s=bal.v, diffusion_um2_s=dif.D)
+            except (RuntimeError, ValueError, TypeError):
+                res.update(dict.fromkeys(("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s",
+                                          "speed_ballistic_um_s", "diffusion_um2_s"), math.nan))
+        k = self.lag_indices()
+        full = np.full(len(num), np.nan)
+        full[keep] = num[keep] / den[keep]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            res["msd"] = np.log10(full[np.clip(k, 0, len(full) - 1)]) if len(full) > k.max() else \
+                np.full(len(k), np.nan)
+        return {key: float(v) if np.ndim(v) == 0 else v for key, v in res.items()}
+
+    def _slow(self, ts: TrackSet, w, names) -> dict:
+        from ..analysis import analyze
+
+        tr = ts.table
+        if weights_are_ones(w):
+            table = tr
+        else:  # each copy of a resampled track becomes its own particle
+            rows = tr.groupby("particle", sort=False).indices
+            parts = [tr.iloc[rows[p]].assign(particle=f"{j}_{c}") for j, p in enumerate(ts.particles)
+                     for c in range(int(w[j]))]
+            table = pd.concat(parts, ignore_index=True)
+        kw = {} if self.box is None else {"box_low": self.box[0], "box_high": self.box[1]}
+        res = analyze(table, what=sorted({SLOW[n] for n in names}), plots_on=False,
+                      axis=self.axis, up=self.up, **kw)
+        return {n: float(res.get(n, math.nan)) if res.get(n) is not None else math.nan for n in names}
+
+
+def weights_are_ones(w) -> bool:
+    return bool(np.all(np.asarray(w) == 1))
