@@ -53,7 +53,10 @@ def main():
 @click.option("--threads", type=click.IntRange(min=1), help="numba threads (default: all cores); results do not depend on it")
 @click.option("--backend", type=click.Choice(["numba", "numpy"]), default="numba", show_default=True, help="compiled kernels or the NumPy reference")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
-def run(scenario, output, resume, overwrite, threads, backend, no_progress):
+@click.option("--flush-seconds", type=click.FloatRange(min=0), default=5.0, show_default=True,
+              help="wall time between commits to the result file (at least 9x a commit's own cost; "
+                   "0: at every recording point); a hard kill loses only the frames since the last commit")
+def run(scenario, output, resume, overwrite, threads, backend, no_progress, flush_seconds):
     """Run SCENARIO.toml into a result file, or --resume an interrupted one."""
     from .io import ResultError
     from .runner import RunInterrupted, resume_run, run_scenario
@@ -62,12 +65,14 @@ def run(scenario, output, resume, overwrite, threads, backend, no_progress):
         if resume is not None:
             if scenario is not None or output is not None:
                 _fail("--resume RESULT takes no SCENARIO and no -o (the scenario is in the result file)")
-            path = resume_run(resume, backend=backend, threads=threads, progress=not no_progress)
+            path = resume_run(resume, backend=backend, threads=threads, progress=not no_progress,
+                              flush_seconds=flush_seconds)
         else:
             if scenario is None or output is None:
                 _fail("give SCENARIO.toml and -o RESULT.nc (or --resume RESULT.nc)")
             sc = load_scenario(scenario)
-            path = run_scenario(sc, output, backend=backend, threads=threads, progress=not no_progress, overwrite=overwrite)
+            path = run_scenario(sc, output, backend=backend, threads=threads, progress=not no_progress,
+                                overwrite=overwrite, flush_seconds=flush_seconds)
     except (ScenarioError, ResultError) as e:
         _fail(str(e))
     except RunInterrupted as e:

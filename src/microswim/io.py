@@ -34,6 +34,9 @@ The group ``checkpoint`` holds the full dynamic state at the last committed fram
 
 from __future__ import annotations
 
+import errno
+import os
+import shutil
 import time as _time
 from pathlib import Path
 
@@ -47,6 +50,8 @@ from .rotations import shortest_arc_into
 from .state import DYNAMIC, DYNAMIC_OPTIONAL, State
 
 KIND_SWIMMER, KIND_FREE = 0, 1
+#: version of the file layout, in the attribute ``result_format`` (absent in files before it)
+RESULT_FORMAT = 2
 
 
 class ResultError(ValueError):
@@ -90,159 +95,331 @@ _VARS = {
 }
 
 
+class ResultWriteError(ResultError):
+    """A commit that could not be written (disk full, file size limit, I/O error); the result
+    file keeps everything up to its previous commit."""
+
+
+def partial_path(path: Path) -> Path:
+    """Where the next commit of ``path`` is built before it is renamed over ``path``."""
+    path = Path(path)
+    return path.with_name(f".{path.name}.partial")
+
+
+def _copy_file(src: Path, dst: Path) -> None:
+    """Copy ``src`` to a new file ``dst`` inside the kernel (copy_file_range: a reflink where the
+    filesystem shares blocks, else an in-kernel copy), falling back to shutil."""
+    with open(src, "rb") as fi, open(dst, "xb") as fo:
+        n = os.fstat(fi.fileno()).st_size
+        try:
+            done = 0
+            while done < n:
+                k = os.copy_file_range(fi.fileno(), fo.fileno(), n - done)
+                if k == 0:
+                    break
+                done += k
+            if done == n:
+                return
+        except (AttributeError, OSError) as e:
+            if isinstance(e, OSError) and e.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EIO):
+                raise
+        fi.seek(0)
+        fo.seek(0)
+        fo.truncate()
+        shutil.copyfileobj(fi, fo, 1 << 20)
+
+
+def _fsync(path: Path, directory: bool = False) -> None:
+    fd = os.open(path, os.O_RDONLY | (getattr(os, "O_DIRECTORY", 0) if directory else 0))
+    try:
+        os.fsync(fd)
+    except OSError:
+        if not directory:
+            raise
+    finally:
+        os.close(fd)
+
+
+def _write_failure(e: BaseException) -> bool:
+    """Whether ``e`` (or what it wraps) is the disk refusing a write: full, over a limit, I/O error."""
+    while e is not None:
+        if isinstance(e, OSError) and e.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EIO):
+            return True
+        text = str(e)
+        if any(k in text for k in ("No space left", "File too large", "Disk quota", "file write failed",
+                                   "errno = 28", "errno = 27", "Input/output error")):
+            return True
+        e = e.__cause__ or e.__context__
+    return False
+
+
 class ResultWriter:
-    """Appends frames to a result file; flushes frames, events and a checkpoint together.
+    """Appends frames to a result file; commits frames, events and a checkpoint together.
+
+    Crash safety: the file at ``path`` is only ever replaced whole. A commit copies the last
+    committed file to ``.<name>.partial`` beside it (in the kernel), appends the buffered frames,
+    events and the new checkpoint there with h5netcdf, closes it (HDF5 writes all its metadata),
+    fsyncs it and renames it over ``path`` (atomic on POSIX), then fsyncs the directory. A
+    process killed at any instant leaves ``path`` as the complete file of the previous commit
+    (plus perhaps a stale ``.partial``, removed by the next commit); the machine stopping too,
+    thanks to the fsyncs. A commit costs a copy of the file; commits are spaced so that they take
+    at most a tenth of the run's wall time (and at least ``flush_seconds`` apart; with
+    ``flush_seconds = 0``, at every recording point, whatever it costs).
 
     Use :meth:`create` for a new run and :meth:`reopen` to resume one.
     """
 
-    def __init__(self, f: h5netcdf.File, scenario: Scenario, flush_seconds: float):
-        self.f = f
+    #: commits take at most 1 / (1 + OVERHEAD) of the wall time: the next waits OVERHEAD x the last's cost
+    OVERHEAD = 9.0
+    #: buffered frames beyond this many bytes are committed at once
+    BUFFER_BYTES = 256 << 20
+
+    def __init__(self, path: Path, scenario: Scenario, flush_seconds: float, frames: int = 0, events: int = 0):
+        self.path = Path(path)
         self.scenario = scenario
         self.record = scenario.simulation.record
         self.flush_seconds = flush_seconds
+        self.frames_committed = frames
+        self.events_committed = events
         self._frames: list[tuple[float, dict]] = []
         self._events: list[np.ndarray] = []
+        self._buffered = 0
         self._last_flush = _time.monotonic()
+        self._last_cost = 0.0
+        self.commits = 0
+        self.committed_time = 0.0  # s, simulated time of the last committed frame
 
     # -- creation ---------------------------------------------------------------------------
     @classmethod
     def create(cls, path: Path, scenario: Scenario, state: State, flush_seconds: float = 5.0) -> "ResultWriter":
-        f = h5netcdf.File(path, "w")
-        sw, fr = state.swimmers, state.free
-        nb, nbac = state.n_bodies, state.n_bacteria
-        f.dimensions = {"time": None, "body": nb, "bacterium": nbac, "xyz": 3, "quat": 4, "event": None}
-        v = f.create_variable("time", ("time",), "f8")
-        v.attrs.update(units="s", long_name="simulated time")
-        for name, data, units, long in (
-            ("xyz", np.arange(3), "1", "x, y, z"),
-            ("quat", np.arange(4), "1", "w, x, y, z"),
-        ):
-            var = f.create_variable(name, (name,), "i4", data=data)
-            var.attrs.update(units=units, long_name=long)
-        static = {
-            "body_kind": (("body",), np.concatenate([np.full(len(sw.radius), KIND_SWIMMER), np.full(len(fr.m), KIND_FREE)]).astype(np.int8), "1", "0 microswimmer, 1 free bacterium"),
-            "body_radius": (("body",), np.concatenate([sw.radius, np.zeros(len(fr.m))]), "um", "bead radius"),
-            "bacterium_body": (("bacterium",), np.concatenate([sw.owner, len(sw.radius) + np.arange(len(fr.m))]).astype(np.int64), "1", "index of the body a bacterium belongs to"),
-            "attachment": (("bacterium", "xyz"), np.concatenate([sw.r, np.zeros((len(fr.m), 3))]), "um", "attachment point, body frame"),
-            "cell_axis": (("bacterium", "xyz"), np.concatenate([sw.e, np.tile([1.0, 0, 0], (len(fr.m), 1))]), "1", "cell axis, body frame"),
-        }
-        for name, (dims, data, units, long) in static.items():
-            var = f.create_variable(name, dims, data=data)
-            var.attrs.update(units=units, long_name=long)
-        for name in scenario.simulation.record:
-            dims, dtype, units, long = _VARS[name]
-            n = nb if dims[0] == "body" else nbac
-            var = f.create_variable(name, ("time",) + dims, dtype, chunks=_chunks(n, 3 if len(dims) == 2 and dims[1] == "xyz" else (4 if len(dims) == 2 else None)))
-            var.attrs.update(units=units, long_name=long)
-        for name, dtype, units in (("event_time", "f8", "s"), ("event_body", "i8", "1"), ("event_face", "i1", "1"), ("event_code", "i1", "1")):
-            var = f.create_variable(name, ("event",), dtype, chunks=(4096,))
-            var.attrs["units"] = units
-        f.variables["event_face"].attrs["long_name"] = "0 x_low, 1 x_high, 2 y_low, 3 y_high, 4 z_low, 5 z_high"
-        f.variables["event_code"].attrs["long_name"] = "1 trapped, 2 released"
-        sim = scenario.simulation
-        attrs = {
-            "title": f"microswim run: {scenario.name}",
-            "Conventions": "CF-1.8",
-            "microswim_version": __version__,
-            "scenario_toml": scenario.to_toml(),
-            "seed": sim.seed,
-            "dt": sim.dt,
-            "record_interval": sim.record_interval,
-            "duration": sim.duration,
-            "status": "running",
-            "frames_committed": 0,
-            "events_committed": 0,
-        }
-        box = scenario.environment.box
-        if box is not None:
-            attrs["box_low"] = np.array(box.low)
-            attrs["box_high"] = np.array(box.high)
-        lig = scenario.environment.ligand
-        attrs["ligand_kind"] = lig.kind
-        if isinstance(lig, LinearField):
-            attrs["ligand_direction"] = np.array(lig.direction)
-            attrs["ligand_gradient_mM_per_mm"] = lig.gradient
-        f.attrs.update(attrs)
-        f.create_group("checkpoint")
-        w = cls(f, scenario, flush_seconds)
+        w = cls(path, scenario, flush_seconds)
         w.append(state, np.empty(0, EVENT_DTYPE))
-        w.flush(state)
+        w._commit(state, "running", lambda f: _create_layout(f, scenario, state))
         return w
 
     @classmethod
     def reopen(cls, path: Path, flush_seconds: float = 5.0) -> "ResultWriter":
-        """Open an interrupted run for appending, dropping anything after the last committed frame."""
-        f = _open(path, "a")
-        try:
+        """Open an interrupted run for appending; anything after its last committed frame is dropped."""
+        path = Path(path)
+        with _open(path, "r") as f:
             scenario = scenario_from_toml(str(f.attrs["scenario_toml"]), source=f"{path} (scenario_toml)")
             n = int(f.attrs["frames_committed"])
             ne = int(f.attrs["events_committed"])
-            f.resize_dimension("time", n)
-            f.resize_dimension("event", ne)
-        except Exception:
-            f.close()
-            raise
-        return cls(f, scenario, flush_seconds)
+            t = float(f.variables["time"][n - 1]) if n else 0.0
+        w = cls(path, scenario, flush_seconds, n, ne)
+        w.committed_time = t
+        return w
 
     def restore(self, state: State) -> State:
         """Overwrite the dynamic parts of a freshly initialised ``state`` from the checkpoint."""
-        g = self.f["checkpoint"]
-        for kind, obj in (("Swimmers", state.swimmers), ("FreeCells", state.free)):
-            for name in DYNAMIC[kind]:
-                key = f"{kind}_{name}"
-                target = getattr(obj, name)
-                if key not in g.variables and name in DYNAMIC_OPTIONAL[kind] and not state.swimmers.soft.any():
-                    continue  # constant without soft flagella: the freshly initialised value is right
-                if key not in g.variables or g.variables[key].shape != target.shape:
-                    version = self.f.attrs.get("microswim_version", "unknown")
-                    raise ResultError(
-                        f"{self.f.filename}: its checkpoint lacks '{key}' (written by microswim {version}); "
-                        f"this version cannot resume it: run the scenario again"
-                    )
-                target[...] = g.variables[key][...]
-        state.step = int(g.attrs["step"])
+        with _open(self.path, "r") as f:
+            if "checkpoint" not in f.groups:
+                raise ResultError(f"{self.path}: a microswim result without a checkpoint group; it cannot be resumed")
+            g = f["checkpoint"]
+            version = f.attrs.get("microswim_version", "unknown")
+            for kind, obj in (("Swimmers", state.swimmers), ("FreeCells", state.free)):
+                for name in DYNAMIC[kind]:
+                    key = f"{kind}_{name}"
+                    target = getattr(obj, name)
+                    if key not in g.variables and name in DYNAMIC_OPTIONAL[kind] and not state.swimmers.soft.any():
+                        continue  # constant without soft flagella: the freshly initialised value is right
+                    if key not in g.variables or g.variables[key].shape != target.shape:
+                        raise ResultError(
+                            f"{self.path}: its checkpoint lacks '{key}' (written by microswim {version}); "
+                            f"this version cannot resume it: run the scenario again"
+                        )
+                    target[...] = g.variables[key][...]
+            if "step" not in g.attrs:
+                raise ResultError(f"{self.path}: its checkpoint has no step (written by microswim {version}); "
+                                  f"this version cannot resume it: run the scenario again")
+            state.step = int(g.attrs["step"])
         return state
 
     # -- appending --------------------------------------------------------------------------
     def append(self, state: State, events: np.ndarray) -> None:
-        self._frames.append((state.step * self.scenario.simulation.dt, frame(state, self.record)))
+        fr = frame(state, self.record)
+        self._frames.append((state.step * self.scenario.simulation.dt, fr))
+        self._buffered += sum(a.nbytes for a in fr.values())
         if len(events):
             self._events.append(events)
+            self._buffered += events.nbytes
+
+    def due(self) -> bool:
+        if self.flush_seconds <= 0:
+            return True  # every recording point (slow; for tests)
+        wait = max(self.flush_seconds, self.OVERHEAD * self._last_cost)
+        return _time.monotonic() - self._last_flush >= wait or self._buffered >= self.BUFFER_BYTES
 
     def maybe_flush(self, state: State) -> None:
-        if _time.monotonic() - self._last_flush >= self.flush_seconds:
+        if self.due():
             self.flush(state)
 
     def flush(self, state: State, status: str | None = None) -> None:
-        """Write the buffered frames and events, then the checkpoint of ``state`` (the last frame's)."""
-        f = self.f
-        if self._frames:
-            n0 = int(f.dimensions["time"].size)
-            n1 = n0 + len(self._frames)
-            f.resize_dimension("time", n1)
-            f.variables["time"][n0:n1] = [t for t, _ in self._frames]
-            for name in self.record:
-                f.variables[name][n0:n1] = np.stack([fr[name] for _, fr in self._frames])
-            self._frames.clear()
-        if self._events:
-            ev = np.concatenate(self._events)
-            e0 = int(f.dimensions["event"].size)
-            e1 = e0 + len(ev)
-            f.resize_dimension("event", e1)
-            for k in ("time", "body", "face", "code"):
-                f.variables[f"event_{k}"][e0:e1] = ev[k]
-            self._events.clear()
-        write_checkpoint(f["checkpoint"], state)
-        f.attrs["frames_committed"] = int(f.dimensions["time"].size)
-        f.attrs["events_committed"] = int(f.dimensions["event"].size)
-        if status:
-            f.attrs["status"] = status
-        f.flush()
+        """Commit the buffered frames and events with the checkpoint of ``state`` (the last frame's)."""
+        self._commit(state, status, None)
+
+    def _commit(self, state: State, status: str | None, layout) -> None:
+        t0 = _time.monotonic()
+        tmp = partial_path(self.path)
+        frames, events = self._frames, self._events
+        n1 = self.frames_committed + len(frames)
+        ev = np.concatenate(events) if events else np.empty(0, EVENT_DTYPE)
+        e1 = self.events_committed + len(ev)
+        try:
+            tmp.unlink(missing_ok=True)  # a stale one from a killed commit
+            if layout is None:
+                _copy_file(self.path, tmp)
+                _append_h5py(tmp, self.record, self.frames_committed, frames, self.events_committed, ev, state,
+                             {"frames_committed": n1, "events_committed": e1, **({"status": status} if status else {})})
+            else:
+                with h5netcdf.File(tmp, "w") as f:
+                    layout(f)
+                    _append(f, self.record, self.frames_committed, frames, self.events_committed, ev)
+                    write_checkpoint(f["checkpoint"], state)
+                    f.attrs["frames_committed"] = n1
+                    f.attrs["events_committed"] = e1
+                    if status:
+                        f.attrs["status"] = status
+            _fsync(tmp)
+            os.replace(tmp, self.path)
+            _fsync(self.path.parent, directory=True)
+        except BaseException as e:
+            try:
+                tmp.unlink(missing_ok=True)
+            except OSError:
+                pass
+            if isinstance(e, Exception) and _write_failure(e):
+                what = f"cannot write {tmp} (disk full, over a file size limit or an I/O error: {_reason(e)})"
+                if layout is not None:
+                    raise ResultWriteError(f"{what}; nothing was written to {self.path}") from None
+                raise ResultWriteError(
+                    f"{what}; {self.path} keeps every frame up to t = {self.committed_time:g} s; "
+                    f"free space and run `microswim run --resume {self.path}` to continue") from None
+            raise
+        self.frames_committed, self.events_committed = n1, e1
+        if frames:
+            self.committed_time = frames[-1][0]
+        self._frames, self._events, self._buffered = [], [], 0
+        self.commits += 1
         self._last_flush = _time.monotonic()
+        self._last_cost = self._last_flush - t0
 
     def close(self) -> None:
-        self.f.close()
+        """Nothing is held open between commits; kept for the callers' symmetry."""
+
+
+def _reason(e: BaseException) -> str:
+    text = str(e).strip().splitlines()
+    return text[-1][:200] if text else type(e).__name__
+
+
+def _create_layout(f: h5netcdf.File, scenario: Scenario, state: State) -> None:
+    """Dimensions, static variables, empty record variables and attributes of a new result."""
+    sw, fr = state.swimmers, state.free
+    nb, nbac = state.n_bodies, state.n_bacteria
+    f.dimensions = {"time": None, "body": nb, "bacterium": nbac, "xyz": 3, "quat": 4, "event": None}
+    v = f.create_variable("time", ("time",), "f8")
+    v.attrs.update(units="s", long_name="simulated time")
+    for name, data, units, long in (
+        ("xyz", np.arange(3), "1", "x, y, z"),
+        ("quat", np.arange(4), "1", "w, x, y, z"),
+    ):
+        var = f.create_variable(name, (name,), "i4", data=data)
+        var.attrs.update(units=units, long_name=long)
+    static = {
+        "body_kind": (("body",), np.concatenate([np.full(len(sw.radius), KIND_SWIMMER), np.full(len(fr.m), KIND_FREE)]).astype(np.int8), "1", "0 microswimmer, 1 free bacterium"),
+        "body_radius": (("body",), np.concatenate([sw.radius, np.zeros(len(fr.m))]), "um", "bead radius"),
+        "bacterium_body": (("bacterium",), np.concatenate([sw.owner, len(sw.radius) + np.arange(len(fr.m))]).astype(np.int64), "1", "index of the body a bacterium belongs to"),
+        "attachment": (("bacterium", "xyz"), np.concatenate([sw.r, np.zeros((len(fr.m), 3))]), "um", "attachment point, body frame"),
+        "cell_axis": (("bacterium", "xyz"), np.concatenate([sw.e, np.tile([1.0, 0, 0], (len(fr.m), 1))]), "1", "cell axis, body frame"),
+    }
+    for name, (dims, data, units, long) in static.items():
+        var = f.create_variable(name, dims, data=data)
+        var.attrs.update(units=units, long_name=long)
+    for name in scenario.simulation.record:
+        dims, dtype, units, long = _VARS[name]
+        n = nb if dims[0] == "body" else nbac
+        var = f.create_variable(name, ("time",) + dims, dtype, chunks=_chunks(n, 3 if len(dims) == 2 and dims[1] == "xyz" else (4 if len(dims) == 2 else None)))
+        var.attrs.update(units=units, long_name=long)
+    for name, dtype, units in (("event_time", "f8", "s"), ("event_body", "i8", "1"), ("event_face", "i1", "1"), ("event_code", "i1", "1")):
+        var = f.create_variable(name, ("event",), dtype, chunks=(4096,))
+        var.attrs["units"] = units
+    f.variables["event_face"].attrs["long_name"] = "0 x_low, 1 x_high, 2 y_low, 3 y_high, 4 z_low, 5 z_high"
+    f.variables["event_code"].attrs["long_name"] = "1 trapped, 2 released"
+    sim = scenario.simulation
+    attrs = {
+        "title": f"microswim run: {scenario.name}",
+        "Conventions": "CF-1.8",
+        "microswim_version": __version__,
+        "result_format": RESULT_FORMAT,
+        "scenario_toml": scenario.to_toml(),
+        "seed": sim.seed,
+        "dt": sim.dt,
+        "record_interval": sim.record_interval,
+        "duration": sim.duration,
+        "status": "running",
+        "frames_committed": 0,
+        "events_committed": 0,
+    }
+    box = scenario.environment.box
+    if box is not None:
+        attrs["box_low"] = np.array(box.low)
+        attrs["box_high"] = np.array(box.high)
+    lig = scenario.environment.ligand
+    attrs["ligand_kind"] = lig.kind
+    if isinstance(lig, LinearField):
+        attrs["ligand_direction"] = np.array(lig.direction)
+        attrs["ligand_gradient_mM_per_mm"] = lig.gradient
+    f.attrs.update(attrs)
+    f.create_group("checkpoint")
+
+
+def _append_h5py(path: Path, record, n0: int, frames, e0: int, ev: np.ndarray, state: State, attrs: dict) -> None:
+    """:func:`_append` and :func:`write_checkpoint` through h5py on a copy of a committed file
+    (h5netcdf's bookkeeping costs ~50 ms a commit; the layout is known and fixed)."""
+    import h5py
+
+    n1, e1 = n0 + len(frames), e0 + len(ev)
+    with h5py.File(path, "r+") as f:
+        for name in ("time", *record):
+            f[name].resize(n1, axis=0)
+        for name in ("event", "event_time", "event_body", "event_face", "event_code"):
+            f[name].resize(e1, axis=0)
+        if frames:
+            f["time"][n0:n1] = [t for t, _ in frames]
+            for name in record:
+                f[name][n0:n1] = np.stack([fr[name] for _, fr in frames])
+        if len(ev):
+            for k in ("time", "body", "face", "code"):
+                f[f"event_{k}"][e0:e1] = ev[k]
+        g = f["checkpoint"]
+        for kind, obj in (("Swimmers", state.swimmers), ("FreeCells", state.free)):
+            for name in DYNAMIC[kind]:
+                key = f"{kind}_{name}"
+                data = getattr(obj, name)
+                if key not in g or g[key].shape != data.shape:
+                    raise ResultError(f"{path}: checkpoint variable {key} missing or of another shape")
+                g[key][...] = data
+        g.attrs["step"] = np.array([state.step], np.int64)  # as h5netcdf writes an integer
+        for k, v in attrs.items():
+            f.attrs[k] = np.array([v], np.int64) if isinstance(v, int) else v
+
+
+def _append(f: h5netcdf.File, record, n0: int, frames, e0: int, ev: np.ndarray) -> None:
+    """Cut the file to ``n0`` frames and ``e0`` events (what was committed), then append."""
+    n1 = n0 + len(frames)
+    if int(f.dimensions["time"].size) != n1:
+        f.resize_dimension("time", n1)
+    if frames:
+        f.variables["time"][n0:n1] = [t for t, _ in frames]
+        for name in record:
+            f.variables[name][n0:n1] = np.stack([fr[name] for _, fr in frames])
+    e1 = e0 + len(ev)
+    if int(f.dimensions["event"].size) != e1:
+        f.resize_dimension("event", e1)
+    if len(ev):
+        for k in ("time", "body", "face", "code"):
+            f.variables[f"event_{k}"][e0:e1] = ev[k]
 
 
 def write_checkpoint(g, state: State) -> None:
