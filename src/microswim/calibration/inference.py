@@ -245,9 +245,9 @@ def _run_optuna(cal: Calibration, out: Path, pool, progress: bool) -> None:
     url = "sqlite:///" + str((out / "optuna.db").resolve())
     study = optuna.create_study(study_name=cal.spec.name, storage=url, load_if_exists=True, direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=inf.seed))
-    for tr in study.get_trials(deep=False, states=(optuna.trial.TrialState.RUNNING,)):
+    for tr in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
         study.tell(tr.number, state=optuna.trial.TrialState.FAIL)  # left by an interrupted session
-    done = len([t for t in study.get_trials(deep=False) if t.state.is_finished()])
+    done = len([t for t in study.get_trials(deepcopy=False) if t.state.is_finished()])
     todo = max(0, inf.budget - done)
     dists = {}
     for i, p in enumerate(cal.names):
@@ -278,7 +278,7 @@ def _run_optuna(cal: Calibration, out: Path, pool, progress: bool) -> None:
                 stats = fut.result()["stats"]
                 study.tell(trial, distance(stats, cal.target, cal.sigma))
             bar.update(1)
-            best = study.best_value if any(t.state == optuna.trial.TrialState.COMPLETE for t in study.get_trials(deep=False)) else math.nan
+            best = study.best_value if any(t.state == optuna.trial.TrialState.COMPLETE for t in study.get_trials(deepcopy=False)) else math.nan
             bar.set_postfix_str(f"best distance {best:.3g}")
     finally:
         for trial in asked.values():  # in flight when stopped: failed, redone by a rerun

@@ -117,7 +117,8 @@ def plot_overlay(cal, best_runs, pred_runs, path):
             ax1.loglog(*r["msd"], color="C3", lw=1, alpha=0.8, label="best point" if k == 0 else None)
     ax1.set_xlabel("lag (s)")
     ax1.set_ylabel("MSD (um^2)")
-    ax1.legend(fontsize=7)
+    if ax1.get_legend_handles_labels()[0]:
+        ax1.legend(fontsize=7)
     bins = np.linspace(0, 180, cal.plan.angle_bins + 1)
     if ts is not None and ts.angles:
         a = np.concatenate(ts.angles)
@@ -132,7 +133,10 @@ def plot_overlay(cal, best_runs, pred_runs, path):
         ax2.hist(a, bins=bins, density=True, histtype="step", color="C0", lw=1, label="posterior predictive")
     ax2.set_xlabel("reorientation angle (deg)")
     ax2.set_ylabel("density (1/deg)")
-    ax2.legend(fontsize=7)
+    if ax2.get_legend_handles_labels()[0]:
+        ax2.legend(fontsize=7)
+    else:
+        ax2.text(0.5, 0.5, "no reorientations detected", ha="center", transform=ax2.transAxes)
     fig.suptitle(f"{cal.spec.name}: data and fit", fontsize=10)
     return _save(fig, path)
 

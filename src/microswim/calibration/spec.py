@@ -332,7 +332,8 @@ def _check_parameter(base: Scenario, path: str, prior: Prior, source: str) -> No
     bad_lo = plo < lo or (plo == lo and not lo_inc)
     bad_hi = phi > hi or (phi == hi and not hi_inc)
     if bad_lo or bad_hi:
-        allowed = f"{'[' if lo_inc else '('}{lo:g}, {hi:g}{']' if hi_inc else ')'}"
+        allowed = (f"{'[' if lo_inc and math.isfinite(lo) else '('}{lo:g}, "
+                   f"{hi:g}{']' if hi_inc and math.isfinite(hi) else ')'}")
         hint = " (truncate the normal prior with low/high)" if prior.prior == "normal" else ""
         raise CalibrationError(f"{source}: parameter {path!r}: the prior {prior.describe()} reaches outside the "
                                f"field's allowed range {allowed}{hint}")
@@ -415,7 +416,7 @@ def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: 
                                    f"({spec.statistics}); add them there or remove them")
         max_lag = opts.msd_max_lag_s if opts.msd_max_lag_s is not None else base.simulation.duration / 2
         plan = SummaryPlan(tuple(spec.statistics), int(math.floor(max_lag / dt + 1e-9)), opts.msd_lags,
-                           opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis)
+                           opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis, dt=dt)
         values = {s: spec.targets.table[s].value for s in spec.statistics}
         sigma = np.array([spec.targets.table[s].error for s in spec.statistics])
         return Calibration(spec, base, plan, plan.vector(values), sigma, values, None, source)
@@ -443,7 +444,7 @@ def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: 
         raise CalibrationError(f"{source}: helix and reorientation statistics need 3D tracks (x, y, z)")
     max_lag = opts.msd_max_lag_s if opts.msd_max_lag_s is not None else longest / 2
     plan = SummaryPlan(tuple(spec.statistics), int(math.floor(max_lag / dt + 1e-9)), opts.msd_lags,
-                       opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis)
+                       opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis, dt=dt)
     ts = plan.pieces(tracks)
     values = plan.evaluate(ts)
     vec = plan.vector(values)

@@ -117,6 +117,7 @@ class SummaryPlan:
     msd_lags : number of log-spaced lags of the ``msd`` vector.  angle_bins : bins on [0, 180] deg.
     min_angle_deg, period_s : helix segmentation (``segment_tracks``).
     box, axis : channel walls (um) and gradient axis for ``cmc_*``; up: +1 / -1.
+    dt : the frame interval, s (for the labels).
     """
 
     statistics: tuple[str, ...]
@@ -128,6 +129,7 @@ class SummaryPlan:
     box: tuple[float, float] | None = None
     axis: str = "x"
     up: int = 1
+    dt: float = math.nan
 
     @property
     def measures(self) -> set[str]:
@@ -138,11 +140,13 @@ class SummaryPlan:
         return np.unique(np.rint(np.geomspace(1, max(self.max_lag_frames, 1), self.msd_lags)).astype(int))
 
     def labels(self) -> list[str]:
-        """One label per entry of :meth:`vector`: ``msd[0.01s]``, ``angle_histogram[0-20deg]``, scalars."""
+        """One label per entry of :meth:`vector`: ``msd[0.01s]`` (``msd[1f]`` in frames without dt),
+        ``angle_histogram[0-20deg]``, and the scalar names."""
         out = []
         for s in self.statistics:
             if s == "msd":
-                out += [f"msd[{k}f]" for k in self.lag_indices()]
+                out += [f"msd[{k * self.dt:.4g}s]" if math.isfinite(self.dt) else f"msd[{k}f]"
+                        for k in self.lag_indices()]
             elif s == "angle_histogram":
                 e = np.linspace(0, 180, self.angle_bins + 1)
                 out += [f"angle_histogram[{a:g}-{b:g}deg]" for a, b in zip(e[:-1], e[1:])]
@@ -258,16 +262,21 @@ class SummaryPlan:
             out.update(self._slow(ts, w, slow))
         return {s: out[s] for s in self.statistics}
 
-    def _msd(self, ts: TrackSet, w) -> dict:
+    def ensemble_msd(self, ts: TrackSet, w) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Lags (s), ensemble MSD (um^2) and its standard error over tracks (um^2) of the
+        multiset ``w``, on the lags >= 1 frame with a pair (``analyze``'s MSD table)."""
         num, den = w @ ts.S, w @ ts.N
         lag = np.arange(len(num))
         keep = (lag > 0) & (den > 0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            per = np.where(ts.N > 0, ts.S / np.where(ts.N > 0, ts.N, 1), 0.0)
-        ww = w[:, None] * (ts.N > 0)
-        std, count = _weighted_std(per, ww)
+        per = ts.S / np.where(ts.N > 0, ts.N, 1)
+        std, count = _weighted_std(per, w[:, None] * (ts.N > 0))
         sem = np.where(count > 1, std / np.sqrt(np.where(count > 0, count, 1)), np.nan)
-        lag_s, m, sig = lag[keep] * ts.dt, num[keep] / den[keep], sem[keep]
+        return lag[keep] * ts.dt, num[keep] / den[keep], sem[keep]
+
+    def _msd(self, ts: TrackSet, w) -> dict:
+        lag_s, m, sig = self.ensemble_msd(ts, w)
+        num, den = w @ ts.S, w @ ts.N
+        keep = (np.arange(len(num)) > 0) & (den > 0)
         res = {}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
