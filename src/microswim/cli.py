@@ -96,7 +96,11 @@ def info(result):
         t = ds["time"].values
         kinds = ds["body_kind"].values
         click.echo(f"file:              {result}")
-        click.echo(f"status:            {a.get('status')}")
+        status = a.get("status")
+        if status == "running":
+            status = (f"running (if no run is writing it, it was stopped without warning: "
+                      f"`microswim run --resume {result}` continues it)")
+        click.echo(f"status:            {status}")
         click.echo(f"microswim version: {a.get('microswim_version')}")
         click.echo(f"seed:              {a.get('seed')}")
         click.echo(f"dt:                {a.get('dt')} s; recorded every {a.get('record_interval')} s")

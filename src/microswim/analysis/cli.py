@@ -22,6 +22,15 @@ def _unit(value, table, name):
                                  param_hint=name) from None
 
 
+class _BadInputFile(click.ClickException):
+    """An input file that is damaged or not what it claims: one line, no traceback (exit status
+    1, as for analyze's other input errors and tests/analysis/test_analysis_cli.py)."""
+
+
+def _one_line(err) -> str:
+    return " ".join(str(err).split())
+
+
 def _read(path, length_unit, time_unit, frame_interval):
     suffix = path.suffix.lower()
     if suffix in (".nc", ".h5", ".hdf5"):
@@ -32,7 +41,9 @@ def _read(path, length_unit, time_unit, frame_interval):
         try:
             return open_result(path)
         except Exception as err:  # a corrupt or foreign file: say so, no traceback
-            raise click.ClickException(f"cannot open result file {path}: {err}") from None
+            msg = _one_line(err)
+            raise _BadInputFile(msg if msg.startswith(("cannot open", "result file not found"))
+                                else f"cannot open result file {path}: {msg}") from None
     import pandas as pd
 
     try:
@@ -41,7 +52,7 @@ def _read(path, length_unit, time_unit, frame_interval):
         if suffix in (".parquet", ".pq"):
             return pd.read_parquet(path)
     except Exception as err:
-        raise click.ClickException(f"cannot read track table {path}: {err}") from None
+        raise _BadInputFile(f"cannot read track table {path}: {_one_line(err)}") from None
     raise click.UsageError(f"INPUT {path.name}: expected a result file (.nc, .h5) or a track "
                            f"table (.csv, .parquet)")
 
