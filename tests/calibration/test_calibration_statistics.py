@@ -89,6 +89,9 @@ def test_arrays_equal_table(tracks):
     table = pd.DataFrame({"particle": np.repeat(np.arange(B), T), "t": np.tile(t, B),
                           **{c: pos[:, :, i].T.ravel() for i, c in enumerate("xyz")}})
     plan, _ = _plan(as_tracks(table))
-    a, b = plan.evaluate(plan.pieces_from_arrays(t, pos)), plan.evaluate(plan.pieces(table))
+    pa, pb = plan.pieces_from_arrays(t, pos), plan.pieces(table)
+    np.testing.assert_allclose(pa.S, pb.S, rtol=1e-10, atol=1e-9 * pb.S.max())  # batched FFT against msd_fft
+    np.testing.assert_array_equal(pa.N, pb.N)
+    a, b = plan.evaluate(pa), plan.evaluate(pb)
     for s in plan.statistics:
-        np.testing.assert_array_equal(a[s], b[s], err_msg=s)
+        np.testing.assert_allclose(a[s], b[s], rtol=FIT_RTOL.get(s, 1e-9), err_msg=s)

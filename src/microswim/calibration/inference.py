@@ -43,7 +43,7 @@ from ..sweep.runner import write_json
 from .model import PyabcDistance, PyabcModel, Simulator, distance, z_scores
 from .spec import Calibration, CalibrationError
 
-__all__ = ["CalibrationResult", "run_calibration", "simulator_of", "weighted_quantile", "cpu_name"]
+__all__ = ["CalibrationResult", "abc_posterior", "run_calibration", "simulator_of", "weighted_quantile", "cpu_name"]
 
 
 def cpu_name() -> str:
@@ -207,7 +207,10 @@ def _run_abc(cal: Calibration, out: Path, pool, progress: bool) -> None:
         abc.history.done() if hasattr(abc.history, "done") else None
 
 
-def _abc_posterior(cal: Calibration, out: Path) -> tuple[pd.DataFrame, list[dict]]:
+def abc_posterior(cal: Calibration, out: Path) -> tuple[pd.DataFrame, list[dict], list[dict]]:
+    """From ``out/abc.db``: the last generation's particles (one column per parameter, weight,
+    distance, generation), one record per generation (epsilon, simulations, acceptance), and
+    every generation's particles and weights (for the plots)."""
     import pyabc
 
     _quiet_pyabc()
@@ -374,7 +377,7 @@ def run_calibration(cal: Calibration, out_dir: str | Path, workers: int | None =
     with open_pool(workers, scheduler) as pool:
         if inf.method == "abc":
             _run_abc(cal, out, pool, progress)
-            post, gens, hist = _abc_posterior(cal, out)
+            post, gens, hist = abc_posterior(cal, out)
             best_values = [float(v) for v in post.sort_values("distance")[cal.names].iloc[0]]
             post.to_parquet(out / "posterior.parquet", index=False)
             n_sims = sum(g["simulations"] for g in gens)

@@ -187,7 +187,7 @@ class SummaryPlan:
         if self.measures & {"helix", "tumbles"} and d != 3:
             raise AnalysisInputError("helix and reorientation statistics need 3D tracks (x, y, z)")
         if "msd" in self.measures:
-            ts.S, ts.N = self._msd_sums([pos[:, b] for b in range(B)] if T >= 2 else [], list(range(B)) if T >= 2 else [], B)
+            ts.S, ts.N = msd_sums_batched(pos, self.max_lag_frames)
         if "speed" in self.measures:
             v = np.linalg.norm(np.diff(pos, axis=0), axis=2) / np.diff(t)[:, None]
             ts.speeds = [v[:, b] for b in range(B)]
@@ -313,6 +313,34 @@ class SummaryPlan:
         res = analyze(table, what=sorted({SLOW[n] for n in names}), plots_on=False,
                       axis=self.axis, up=self.up, **kw)
         return {n: float(res.get(n, math.nan)) if res.get(n) is not None else math.nan for n in names}
+
+
+def msd_sums_batched(pos: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndarray]:
+    """MSD sums of B gap-free tracks at once: ``pos`` (T, B, d) um -> S, N (B, K + 1) with
+    S[b, k] = sum_j |r_{j+k} - r_j|^2 (um^2) and N[b, k] = T - k pairs, K = min(max_lag, T - 1).
+
+    The same FFT identity as :func:`microswim.analysis.msd.msd_fft` (positions shifted to their
+    mean; sum_j |r_{j+k} - r_j|^2 = Q(k) + Q'(k) - 2 C(k) with Q, Q' the partial sums of |r|^2
+    and C the autocorrelation), one real FFT over all tracks and components; equal to it to
+    rounding (tested).
+    """
+    T, B, d = pos.shape
+    K = int(min(max_lag, T - 1))
+    S, N = np.zeros((B, max_lag + 1)), np.zeros((B, max_lag + 1))
+    if T < 2:
+        return S, N
+    r = pos - pos.mean(axis=0)
+    n = 1 << int(np.ceil(np.log2(2 * T)))
+    f = np.fft.rfft(r, n=n, axis=0)
+    C = np.fft.irfft((f * f.conj()).real, n=n, axis=0)[: K + 1].sum(axis=2)  # (K + 1, B)
+    sq = np.sum(r * r, axis=2)  # (T, B)
+    c = np.concatenate([np.zeros((1, B)), np.cumsum(sq, axis=0)])  # c[i] = sum_{j < i} sq[j]
+    k = np.arange(K + 1)
+    total = c[T]
+    # sum_{j=0}^{T-k-1} sq[j + k] = total - c[k];  sum_{j=0}^{T-k-1} sq[j] = c[T - k]
+    S[:, : K + 1] = np.maximum((total - c[k]) + c[T - k] - 2.0 * C, 0.0).T
+    N[:, : K + 1] = (T - k)[None, :]
+    return S, N
 
 
 def weights_are_ones(w) -> bool:
