@@ -31,6 +31,7 @@ import logging
 import math
 import os
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -312,7 +313,10 @@ def _summarise(cal: Calibration, out: Path, pool, post: pd.DataFrame | None, bes
     best_runs, pred_runs = results[: len(best_seeds)], results[len(best_seeds):]
     labels = cal.plan.labels()
     B = np.array([r["stats"] for r in best_runs])
-    fit, fit_sd = np.nanmean(B, axis=0), (np.nanstd(B, axis=0, ddof=1) if len(B) > 1 else np.full(len(labels), np.nan))
+    with warnings.catch_warnings():  # a statistic no replicate gave: NaN, reported as such
+        warnings.simplefilter("ignore", RuntimeWarning)
+        fit = np.nanmean(B, axis=0)
+        fit_sd = np.nanstd(B, axis=0, ddof=1) if len(B) > 1 else np.full(len(labels), np.nan)
     z = z_scores(fit, cal.target, cal.sigma)
     units = cal.units()
     params = {}
