@@ -105,3 +105,68 @@ def test_worker_processes(experiment, tmp_path):
                           workers=2, progress=False)
     assert res.summary["generations"][0]["simulations"] >= 10
     assert res.posterior["weight"].sum() == pytest.approx(1.0)
+
+
+def test_dask_cluster(experiment, tmp_path):
+    """--scheduler: pyabc's DaskDistributedSampler on a Dask cluster."""
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        res = run_calibration(_cal(experiment, generations=1, population_size=10, predictive=0), tmp_path / "out",
+                              scheduler=cluster.scheduler_address, progress=False)
+    assert res.summary["generations"][0]["simulations"] >= 10
+    assert res.posterior["weight"].sum() == pytest.approx(1.0)
+
+
+def test_hard_kill_then_resume(experiment, tmp_path):
+    """SIGKILL of a running `microswim calibrate` after its first generation: the database is
+    intact (SQLite transactions) and the same command continues without redoing it."""
+    import os
+    import signal
+    import time
+
+    import pyabc
+
+    f = tmp_path / "cal.toml"
+    f.write_text(f'''name = "kill"
+base = {{ simulation = {{ duration = 5.0, dt = 0.001, record_interval = 0.01, seed = 1, record = ["position"] }}, microswimmers = [{{ count = 20, radius = 1.1, bacteria = 1 }}] }}
+statistics = ["speed_mean_um_s", "msd"]
+[parameters."{FORCE}"]
+low = 0.1
+high = 0.6
+[targets.tracks]
+file = "{experiment / 'tracks.csv'}"
+bootstrap = 40
+[inference]
+population_size = 20
+generations = 4
+budget = 1000
+predictive = 0
+best_replicates = 1
+''')
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "microswim", "calibrate", str(f), "-o", str(out), "--workers", "0", "--no-progress"]
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    db = out / "abc.db"
+    deadline = time.time() + 240
+    n = 0
+    while time.time() < deadline and p.poll() is None:
+        time.sleep(0.5)
+        if db.exists():
+            try:
+                n = pyabc.History("sqlite:///" + str(db)).n_populations
+            except Exception:  # noqa: BLE001 - the database is being created
+                n = 0
+            if n >= 1:
+                break
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    assert n >= 1, "no generation finished before the deadline"
+    kept = pyabc.History("sqlite:///" + str(db)).get_all_populations()
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert [g["generation"] for g in s["generations"]] == [0, 1, 2, 3]
+    kept = kept[kept["t"] >= 0]
+    for g, (_, row) in zip(s["generations"], kept.iterrows()):  # the generations before the kill, unchanged
+        assert g["epsilon"] == pytest.approx(float(row["epsilon"]))
