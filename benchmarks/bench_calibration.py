@@ -54,7 +54,7 @@ def main():
             sims.append(t1 - t0)
             stats.append(t2 - t1)
     t0 = time.perf_counter()
-    _bootstrap_sigma(plan, ts, plan.evaluate(ts), 200, np.random.default_rng(0))
+    _bootstrap_sigma(plan, ts, 200, np.random.default_rng(0))
     boot = time.perf_counter() - t0
     sim, st = float(np.median(sims)), float(np.median(stats))
     per = sim + st

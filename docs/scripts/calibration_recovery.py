@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from microswim.calibration import calibration_from_dict, run_calibration
-from microswim.calibration.inference import abc_posterior, cpu_name, weighted_quantile
+from microswim.calibration.inference import abc_posterior, cpu_name
 from microswim.calibration.model import simulate_positions
 from microswim.calibration.plots import plot_marginals, plot_pairs
 from microswim.config import load_scenario, scenario_from_dict

@@ -384,7 +384,10 @@ def run_calibration(cal: Calibration, out_dir: str | Path, workers: int | None =
             post, gens, hist = abc_posterior(cal, out)
             best_values = [float(v) for v in post.sort_values("distance")[cal.names].iloc[0]]
             post.to_parquet(out / "posterior.parquet", index=False)
-            n_sims = sum(g["simulations"] for g in gens)
+            import pyabc
+
+            # every simulation, the prior sample that sets the first epsilon included
+            n_sims = int(pyabc.History("sqlite:///" + str((out / "abc.db").resolve())).total_nr_simulations)
         else:
             _run_optuna(cal, out, pool, progress)
             post, gens, hist = None, [], None

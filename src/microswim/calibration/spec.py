@@ -58,9 +58,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from ..analysis.tracks import AnalysisInputError, as_tracks
 from ..config import Scenario
-from ..sweep.paths import PathError, canonical, field_unit, parse_path
+from ..sweep.paths import canonical_keys, field_unit, parse_path
 from ..sweep.spec import SweepError, error_text, point_scenario, resolve_base
-from .statistics import FAST, SLOW, VECTORS, SummaryPlan, TrackSet, known_statistics, statistic_unit
+from .statistics import FAST, SLOW, VECTORS, SummaryPlan, TrackSet, known_statistics
 
 __all__ = ["CalibrationError", "Prior", "CalibrationSpec", "Calibration", "load_calibration",
            "calibration_from_dict", "read_tracks"]
@@ -200,16 +200,7 @@ class CalibrationSpec(_Model):
     @field_validator("parameters")
     @classmethod
     def _paths(cls, v):
-        out = {}
-        for path, prior in v.items():
-            try:
-                key = canonical(path)
-            except PathError as e:
-                raise ValueError(f"parameter {path!r}: {e}") from None
-            if key in out:
-                raise ValueError(f"parameter {path!r} is given twice (as {key!r})")
-            out[key] = prior
-        return out
+        return canonical_keys(v, "parameter")
 
     @field_validator("statistics")
     @classmethod
@@ -355,8 +346,8 @@ def _check_statistics(spec: CalibrationSpec, base: Scenario, source: str) -> Non
         raise CalibrationError(f"{source}: the base scenario must record 'position' (simulation.record)")
 
 
-def _bootstrap_sigma(plan: SummaryPlan, ts: TrackSet, values: dict, n_boot: int, rng) -> np.ndarray:
-    vec = plan.vector(values)
+def _bootstrap_sigma(plan: SummaryPlan, ts: TrackSet, n_boot: int, rng) -> np.ndarray:
+    """Standard deviation of every statistic over ``n_boot`` resamples of whole tracks."""
     boots = np.array([plan.vector(plan.evaluate(ts, np.bincount(rng.integers(0, ts.n, ts.n), minlength=ts.n)))
                       for _ in range(n_boot)])
     with np.errstate(invalid="ignore"):
@@ -452,7 +443,7 @@ def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: 
     if bad:
         raise CalibrationError(f"{source}: statistic(s) {bad} cannot be computed from the target tracks "
                                f"({n_tracks} tracks, longest {longest:g} s): too short or too few for them")
-    sigma = _bootstrap_sigma(plan, ts, values, tt.bootstrap, np.random.default_rng(spec.inference.seed))
+    sigma = _bootstrap_sigma(plan, ts, tt.bootstrap, np.random.default_rng(spec.inference.seed))
     return Calibration(spec, base, plan, vec, sigma, values, ts, source)
 
 
@@ -468,11 +459,3 @@ def load_calibration(path: str | Path, *, budget: int | None = None, method: str
     except tomllib.TOMLDecodeError as e:
         raise CalibrationError(f"invalid TOML in {path}: {e}") from None
     return calibration_from_dict(data, source=str(path), folder=path.parent, budget=budget, method=method)
-
-
-def units_of(cal: Calibration) -> dict[str, str]:
-    """Unit of each entry of the statistics vector."""
-    out = {}
-    for s in cal.plan.statistics:
-        out[s] = statistic_unit(s)
-    return out

@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
-__all__ = ["PathError", "parse_path", "canonical", "set_path", "scenario_location", "field_unit"]
+__all__ = ["PathError", "parse_path", "canonical", "canonical_keys", "set_path", "scenario_location", "field_unit"]
 
 _PART = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|\d+")
 
@@ -32,6 +32,21 @@ def parse_path(path: str) -> tuple[str | int, ...]:
 def canonical(path: str) -> str:
     """The canonical spelling of a path, dots only: ``microswimmers.0.radius``."""
     return ".".join(str(p) for p in parse_path(path))
+
+
+def canonical_keys(mapping: dict[str, Any], what: str) -> dict[str, Any]:
+    """``mapping`` with its keys (dotted paths) in canonical spelling; ``ValueError`` naming the
+    ``what`` ("axis", "parameter") for a malformed path or one given twice."""
+    out: dict[str, Any] = {}
+    for path, value in mapping.items():
+        try:
+            key = canonical(path)
+        except PathError as e:
+            raise ValueError(f"{what} {path!r}: {e}") from None
+        if key in out:
+            raise ValueError(f"{what} {path!r} is given twice (as {key!r})")
+        out[key] = value
+    return out
 
 
 def scenario_location(path: str) -> str:

@@ -50,7 +50,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from ..config import Scenario, ScenarioError, load_scenario, scenario_from_dict
 from .observables import check_observables
-from .paths import PathError, canonical, scenario_location, set_path
+from .paths import PathError, canonical_keys, scenario_location, set_path
 
 __all__ = ["SweepError", "Axis", "SweepSpec", "Point", "Sweep", "load_sweep", "sweep_from_dict",
            "spawn_seeds", "with_overrides", "error_text", "resolve_base", "read_toml",
@@ -137,16 +137,7 @@ class SweepSpec(_Model):
     @field_validator("axes")
     @classmethod
     def _paths(cls, v):
-        out = {}
-        for path, axis in v.items():
-            try:
-                key = canonical(path)
-            except PathError as e:
-                raise ValueError(f"axis {path!r}: {e}") from None
-            if key in out:
-                raise ValueError(f"axis {path!r} is given twice (as {key!r})")
-            out[key] = axis
-        return out
+        return canonical_keys(v, "axis")
 
     @field_validator("observables")
     @classmethod
