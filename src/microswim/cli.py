@@ -56,7 +56,9 @@ def main():
 @click.option("--flush-seconds", type=click.FloatRange(min=0), default=5.0, show_default=True,
               help="wall time between commits to the result file (at least 9x a commit's own cost; "
                    "0: at every recording point); a hard kill loses only the frames since the last commit")
-def run(scenario, output, resume, overwrite, threads, backend, no_progress, flush_seconds):
+@click.option("--no-check", is_flag=True,
+              help="skip the check that the run fits in memory and its result on the disk")
+def run(scenario, output, resume, overwrite, threads, backend, no_progress, flush_seconds, no_check):
     """Run SCENARIO.toml into a result file, or --resume an interrupted one."""
     from .io import ResultError
     from .runner import RunInterrupted, resume_run, run_scenario
@@ -66,13 +68,17 @@ def run(scenario, output, resume, overwrite, threads, backend, no_progress, flus
             if scenario is not None or output is not None:
                 _fail("--resume RESULT takes no SCENARIO and no -o (the scenario is in the result file)")
             path = resume_run(resume, backend=backend, threads=threads, progress=not no_progress,
-                              flush_seconds=flush_seconds)
+                              flush_seconds=flush_seconds, check=not no_check)
         else:
             if scenario is None or output is None:
                 _fail("give SCENARIO.toml and -o RESULT.nc (or --resume RESULT.nc)")
             sc = load_scenario(scenario)
+            if not no_progress:
+                from .runner import estimate_resources
+
+                click.echo(f"{sc.name}: needs {estimate_resources(sc).describe()}", err=True)
             path = run_scenario(sc, output, backend=backend, threads=threads, progress=not no_progress,
-                                overwrite=overwrite, flush_seconds=flush_seconds)
+                                overwrite=overwrite, flush_seconds=flush_seconds, check=not no_check)
     except (ScenarioError, ResultError) as e:
         _fail(str(e))
     except RunInterrupted as e:

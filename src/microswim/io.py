@@ -274,9 +274,15 @@ class ResultWriter:
             tmp.unlink(missing_ok=True)  # a stale one from a killed commit
             if layout is None:
                 _copy_file(self.path, tmp)
+                # claim the space first: a full disk or a file size limit then stops the commit
+                # here, not inside HDF5 (whose failing writes leave its library in a bad state)
+                _reserve(tmp, tmp.stat().st_size + _growth_bound(frames, ev))
                 _append_h5py(tmp, self.record, self.frames_committed, frames, self.events_committed, ev, state,
                              {"frames_committed": n1, "events_committed": e1, **({"status": status} if status else {})})
             else:
+                # a new file: claim its space (to fail here, not in HDF5), give it back, write it
+                _reserve(tmp, _growth_bound(frames, ev) + 3 * _state_bytes(state) + 4 * 4096 * 8 + (64 << 10))
+                tmp.unlink()
                 with h5netcdf.File(tmp, "w") as f:
                     layout(f)
                     _append(f, self.record, self.frames_committed, frames, self.events_committed, ev)
@@ -311,6 +317,30 @@ class ResultWriter:
 
     def close(self) -> None:
         """Nothing is held open between commits; kept for the callers' symmetry."""
+
+
+def _state_bytes(state: State) -> int:
+    return sum(getattr(o, f).nbytes for o in (state.swimmers, state.free) for f in o.__dataclass_fields__
+               if hasattr(getattr(o, f), "nbytes"))
+
+
+def _growth_bound(frames, ev: np.ndarray) -> int:
+    """An upper bound of what appending ``frames`` and ``ev`` adds to a file: the data, one
+    more chunk per variable (chunks are whole), index nodes and attributes (a margin)."""
+    data = sum(a.nbytes for _, fr in frames for a in fr.values()) + 8 * len(frames)
+    chunk = sum(max(a.nbytes, 1) for a in frames[0][1].values()) * 64 if frames else 0
+    return int(1.05 * (data + min(chunk, 64 * (1 << 17)) + 24 * len(ev)) + (64 << 10))
+
+
+def _reserve(path: Path, size: int) -> None:
+    """Make ``path`` (created if missing) occupy ``size`` bytes on the disk; HDF5 cuts the file
+    back to its own end when it closes it."""
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        if hasattr(os, "posix_fallocate"):
+            os.posix_fallocate(fd, 0, size)
+    finally:
+        os.close(fd)
 
 
 def _reason(e: BaseException) -> str:

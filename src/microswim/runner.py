@@ -10,15 +10,167 @@ number is a function of (seed, bacterium, step), the result equals an uninterrup
 
 from __future__ import annotations
 
+import math
+import os
+import shutil
 import signal
 import tempfile
 from contextlib import contextmanager
+from dataclasses import dataclass, fields
 from pathlib import Path
 
-
 from .config import Scenario
-from .engine import advance, init
-from .io import ResultError, ResultWriter, open_result
+from .engine import EVENT_DTYPE, advance, init
+from .io import ResultError, ResultWriter, _chunks, open_result
+
+
+class ResourceError(ResultError):
+    """A run that cannot fit in the memory or on the disk it has (checked before it starts)."""
+
+
+def _size(n: float) -> str:
+    for unit, k in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if n >= k:
+            return f"{n / k:.3g} {unit}"
+    return f"{n:.0f} B"
+
+
+_UNIT_BYTES: dict[str, float] = {}
+
+
+def _unit_bytes() -> dict[str, float]:
+    """Bytes of state per bead, attached bacterium and free cell, measured on a tiny population
+    (2 beads of 3 bacteria, 5 free cells) so that new state arrays are counted without a list."""
+    if not _UNIT_BYTES:
+        from .config import scenario_from_dict
+
+        probe = scenario_from_dict({"name": "probe", "simulation": {"duration": 0.01, "dt": 0.01},
+                                    "microswimmers": [{"count": 2, "radius": 1.0, "bacteria": 3}],
+                                    "free_bacteria": [{"count": 5}]})
+        _, st = init(probe)
+        out = {"body": 0.0, "bacterium": 0.0, "free": 0.0}
+        for obj, rows in ((st.swimmers, {2: "body", 3: "body", 6: "bacterium"}), (st.free, {5: "free"})):
+            for f in fields(obj):
+                a = getattr(obj, f.name)
+                if getattr(a, "ndim", 0) and a.shape[0] in rows:
+                    out[rows[a.shape[0]]] += a.nbytes / (a.shape[0] - (1 if a.shape[0] == 3 else 0))
+        _UNIT_BYTES.update(out)
+    return _UNIT_BYTES
+
+
+#: peak memory of the state, its set-up temporaries and the kernels' work arrays, in states
+#: (measured: 2.2 for 1e6 free cells, 1.7 for 1e5 beads of 6-12 bacteria)
+STATE_PEAK = 2.5
+#: the interpreter, NumPy, numba and the loaded kernels
+BASE_MEMORY = 0.3e9
+
+
+@dataclass
+class Resources:
+    """What a run will need (estimates, before it starts)."""
+
+    bodies: int
+    bacteria: int  # attached (at most, for a drawn number per bead) and free
+    frames: int
+    frame_bytes: int
+    state_bytes: float
+    memory_bytes: float  # peak: state, temporaries, buffered frames and the copy a commit stacks
+    output_bytes: float  # the finished result file
+    disk_bytes: float  # free space needed: the file and the copy a commit writes beside it
+
+    def describe(self) -> str:
+        return (f"about {_size(self.memory_bytes)} of memory ({self.bodies} bodies, {self.bacteria} bacteria) "
+                f"and a result of about {_size(self.output_bytes)} ({self.frames} frames of {_size(self.frame_bytes)})")
+
+
+def estimate_resources(scenario: Scenario) -> Resources:
+    """The memory and output size of ``scenario``, from its population and recording (no set-up)."""
+    sim = scenario.simulation
+    S = sum(g.count for g in scenario.microswimmers)
+    B = sum(g.count * (len(g.points) if getattr(g, "points", None) else
+                       (g.bacteria if isinstance(g.bacteria, int) else max(g.bacteria)))
+            for g in scenario.microswimmers)
+    F = sum(g.count for g in scenario.free_bacteria)
+    u = _unit_bytes()
+    state = S * u["body"] + B * u["bacterium"] + F * u["free"]
+    per_body = {"position": 24, "orientation": 32}
+    per_bact = {"motor_state": 1, "activity": 4, "methylation": 4}
+    fb = 8 + sum(per_body.get(r, 0) * (S + F) + per_bact.get(r, 0) * (B + F) for r in sim.record)
+    total = int(round(sim.duration / sim.dt))
+    frames = total // sim.steps_per_record + (1 if total % sim.steps_per_record else 0) + 1
+    buffered = min(frames * fb, ResultWriter.BUFFER_BYTES + fb)
+    events = 2 * (S + F) * EVENT_DTYPE.itemsize  # an event buffer of one recording interval (more with sticky walls)
+    memory = BASE_MEMORY + STATE_PEAK * state + 2 * buffered + events
+    static = 9 * (S + F) + 56 * (B + F)
+    # frames as stored: chunks are whole (io._chunks: up to 64 frames of a variable per chunk)
+    stored = 8.0 * 1024 * math.ceil(frames / 1024)
+    for r in sim.record:
+        n, k = (S + F, {"position": 3, "orientation": 4}[r]) if r in per_body else (B + F, None)
+        ct = _chunks(n, k)[0]
+        stored += math.ceil(frames / ct) * ct * (per_body.get(r, 0) * (S + F) + per_bact.get(r, 0) * (B + F))
+    output = static + stored + 2 * state + 64e3  # the checkpoint (with its dimensions), metadata
+    return Resources(S + F, B + F, frames, fb, state, memory, output, 2 * output)
+
+
+def available_memory() -> float | None:
+    """Bytes this process may still use: MemAvailable, or less under a cgroup limit."""
+    avail = None
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemAvailable:"):
+                avail = float(line.split()[1]) * 1024
+    except OSError:
+        try:
+            avail = float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+        except (ValueError, OSError, AttributeError):
+            pass
+    for limit, used in (("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory.current"),
+                        ("/sys/fs/cgroup/memory/memory.limit_in_bytes", "/sys/fs/cgroup/memory/memory.usage_in_bytes")):
+        try:
+            lim = Path(limit).read_text().strip()
+            if lim != "max" and float(lim) < 1e18:
+                left = float(lim) - float(Path(used).read_text().strip())
+                avail = left if avail is None else min(avail, left)
+            break
+        except (OSError, ValueError):
+            continue
+    return avail
+
+
+def check_resources(scenario: Scenario, path: Path, *, existing_bytes: float = 0.0) -> Resources:
+    """Raise :class:`ResourceError`, giving what is needed and what there is, if ``scenario``
+    cannot fit in memory or its result on the disk of ``path``; else return the estimate."""
+    res = estimate_resources(scenario)
+    problems = []
+    mem = available_memory()
+    if mem is not None and res.memory_bytes > mem:
+        problems.append(f"it needs about {_size(res.memory_bytes)} of memory for the state of {res.bodies} bodies "
+                        f"and {res.bacteria} bacteria and its frame buffers, but {_size(mem)} is available")
+    where = Path(path).resolve().parent
+    while not where.exists() and where != where.parent:
+        where = where.parent
+    try:
+        free = float(shutil.disk_usage(where).free)
+    except OSError:
+        free = math.inf
+    need = res.disk_bytes - existing_bytes
+    if need > free:
+        problems.append(f"its result would be about {_size(res.output_bytes)} ({res.frames} frames of "
+                        f"{_size(res.frame_bytes)}) and needs about {_size(need)} free while a commit copies it, "
+                        f"but {_size(free)} is free on {where}")
+    try:
+        import resource
+
+        fsize = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    except (ImportError, ValueError, OSError):
+        fsize = -1
+    if fsize not in (-1, getattr(resource, "RLIM_INFINITY", -1)) and res.output_bytes > fsize:
+        problems.append(f"its result would be about {_size(res.output_bytes)} ({res.frames} frames of "
+                        f"{_size(res.frame_bytes)}), over this process's file size limit of {_size(fsize)} (ulimit -f)")
+    if problems:
+        raise ResourceError(f"{scenario.name}: cannot run: " + "; ".join(problems) +
+                            " (shorten simulation.duration, record less or less often, or use fewer bodies)")
+    return res
 
 
 class RunInterrupted(Exception):
@@ -63,14 +215,24 @@ def set_threads(threads: int | None) -> None:
         numba.set_num_threads(int(threads))
 
 
-def _loop(writer: ResultWriter, scenario: Scenario, params, state, path: Path, backend: str, progress: bool) -> None:
+def _bar(scenario: Scenario, progress: bool):
+    """The progress bar, shown before the set-up (which takes long for a large population)."""
+    from tqdm.auto import tqdm
+
+    sim = scenario.simulation
+    total = int(round(sim.duration / sim.dt))
+    return tqdm(total=total, initial=0, unit="s", unit_scale=sim.dt, disable=not progress,
+                desc=f"{scenario.name} (setting up)",
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}<{remaining}]")
+
+
+def _loop(writer: ResultWriter, scenario: Scenario, params, state, path: Path, backend: str, bar) -> None:
     sim = scenario.simulation
     total = int(round(sim.duration / sim.dt))
     spr = sim.steps_per_record
-    from tqdm.auto import tqdm
-
-    bar = tqdm(total=total, initial=state.step, unit="s", unit_scale=sim.dt, disable=not progress,
-               desc=scenario.name, bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s simulated [{elapsed}<{remaining}]")
+    bar.set_description_str(scenario.name, refresh=False)
+    bar.n = state.step
+    bar.refresh()
     with _stop_on_signals() as flag:
         try:
             while state.step < total:
@@ -89,29 +251,47 @@ def _loop(writer: ResultWriter, scenario: Scenario, params, state, path: Path, b
 
 
 def run_scenario(scenario: Scenario, path: str | Path, *, backend: str = "numba", threads: int | None = None,
-                 progress: bool = True, overwrite: bool = False, flush_seconds: float = 5.0) -> Path:
-    """Simulate ``scenario`` and write the result file ``path``; return the path."""
+                 progress: bool = True, overwrite: bool = False, flush_seconds: float = 5.0,
+                 check: bool = True) -> Path:
+    """Simulate ``scenario`` and write the result file ``path``; return the path.
+
+    With ``check`` (the default) a run whose memory or result cannot fit (:func:`check_resources`)
+    stops before it starts with :class:`ResourceError`."""
     path = Path(path)
     if path.exists() and not overwrite:
         raise ResultError(f"{path} exists; pass overwrite (CLI: --overwrite) to replace it, or --resume to continue it")
+    if check:
+        check_resources(scenario, path, existing_bytes=path.stat().st_size if path.exists() else 0.0)
     path.parent.mkdir(parents=True, exist_ok=True)
     set_threads(threads)
-    params, state = init(scenario)
-    writer = ResultWriter.create(path, scenario, state, flush_seconds)
-    _loop(writer, scenario, params, state, path, backend, progress)
+    bar = _bar(scenario, progress)
+    try:
+        params, state = init(scenario)
+        writer = ResultWriter.create(path, scenario, state, flush_seconds)
+    except BaseException:
+        bar.close()
+        raise
+    _loop(writer, scenario, params, state, path, backend, bar)
     return path
 
 
 def resume_run(path: str | Path, *, backend: str = "numba", threads: int | None = None, progress: bool = True,
-               flush_seconds: float = 5.0) -> Path:
+               flush_seconds: float = 5.0, check: bool = True) -> Path:
     """Continue an interrupted result file to the end of its scenario."""
     path = Path(path)
     writer = ResultWriter.reopen(path, flush_seconds)
     scenario = writer.scenario
+    if check:
+        check_resources(scenario, path, existing_bytes=path.stat().st_size)
     set_threads(threads)
-    params, state = init(scenario)
-    writer.restore(state)
-    _loop(writer, scenario, params, state, path, backend, progress)
+    bar = _bar(scenario, progress)
+    try:
+        params, state = init(scenario)
+        writer.restore(state)
+    except BaseException:
+        bar.close()
+        raise
+    _loop(writer, scenario, params, state, path, backend, bar)
     return path
 
 
@@ -123,4 +303,5 @@ def simulate(scenario: Scenario, *, backend: str = "numba", threads: int | None 
             return ds.load()
 
 
-__all__ = ["run_scenario", "resume_run", "simulate", "RunInterrupted"]
+__all__ = ["run_scenario", "resume_run", "simulate", "RunInterrupted", "ResourceError", "Resources",
+           "estimate_resources", "check_resources", "available_memory"]
