@@ -44,9 +44,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import pandas as pd
+from scipy import fft as sp_fft
 from scipy import optimize, signal
 
-from .tracks import AnalysisInputError, iter_tracks
+from .tracks import AnalysisInputError, as_tracks, iter_tracks
 
 __all__ = [
     "HelixFit",
@@ -358,6 +359,27 @@ def estimate_period(t, pos):
     return 2.0 * mins[0] * float(np.median(np.diff(t)))
 
 
+def _estimate_period_fast(t, pos):
+    """:func:`estimate_period` with the three autocorrelations from one batched real FFT
+    (the same transform sizes as ``scipy.signal.correlate(method="fft")``) and the first
+    local minimum found directly; equal to rounding."""
+    c = _chord_velocities(t, pos, 1)
+    c = c - c.mean(axis=0)
+    n = len(c)
+    if n < 12:
+        return np.nan
+    m = n // 4 + 1
+    nfft = sp_fft.next_fast_len(2 * n - 1, True)
+    spec = sp_fft.rfft(c, nfft, axis=0) * sp_fft.rfft(c[::-1], nfft, axis=0)
+    corr = sp_fft.irfft(spec, nfft, axis=0)[n - 1: n - 1 + m]
+    acf = (corr[:, 0] + corr[:, 1] + corr[:, 2]) / np.arange(n, n - m, -1)
+    mins = np.flatnonzero((acf[1:-1] < acf[:-2]) & (acf[1:-1] < acf[2:])) + 1
+    mins = mins[mins >= 2]
+    if not len(mins) or n // 4 <= 2:
+        return np.nan
+    return 2.0 * mins[0] * float(np.median(np.diff(t)))
+
+
 def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fraction=0.2,
                      trim=1):
     """Split one track into helical segments at abrupt changes of the helix axis.
@@ -393,11 +415,35 @@ def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fractio
     """
     t = np.asarray(t, dtype=np.float64)
     pos = np.asarray(pos, dtype=np.float64)
-    empty = pd.DataFrame({"t_s": [], "t_end_s": [], "score_deg": []})
+    segments, rows = _split_piece(t, pos, period_s, min_angle_deg, pause_fraction, trim, False)
+    events = pd.DataFrame(rows, columns=["t_s", "t_end_s", "score_deg"]) if rows else \
+        pd.DataFrame({"t_s": [], "t_end_s": [], "score_deg": []})
+    return segments, events
+
+
+def _window_scores(ca, W, L):
+    """Change score (degrees) and gain at every boundary (see :func:`helical_segments`)."""
+    (left, _l), (right, rss_r), (_, rss_j) = _window_axes(ca, np.ones(len(ca), bool), W, L)
+    score = np.nan_to_num(_angle(left, right), nan=0.0)
+    gain = np.nan_to_num(rss_j - _l - rss_r, nan=0.0)
+    return score, gain
+
+
+def _split_piece(t, pos, period_s, min_angle_deg, pause_fraction, trim, fast):
+    """:func:`helical_segments`, events as a list of (t_s, t_end_s, score_deg); ``fast``:
+    the period from :func:`_estimate_period_fast` and the window scores compiled
+    (:func:`microswim.analysis.helix_fast.window_scores`), else the reference's."""
+    if fast:
+        from .helix_fast import window_scores
+    else:
+        window_scores = _window_scores
     if len(t) < 12:
-        return ([(0, len(t))] if len(t) >= 4 else []), empty
+        return ([(0, len(t))] if len(t) >= 4 else []), []
     dt = float(np.median(np.diff(t)))
-    period = estimate_period(t, pos) if period_s is None else period_s
+    if period_s is None:
+        period = _estimate_period_fast(t, pos) if fast else estimate_period(t, pos)
+    else:
+        period = period_s
     P = int(round(period / dt)) if np.isfinite(period) else len(t) // 4
     L = max(1, int(round(P / 4)))
     W = P + L
@@ -408,13 +454,11 @@ def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fractio
     active = np.flatnonzero(~paused)  # pauses cut out: the track becomes a kinked helix
     n_active = len(active)
     if n_active < 2 * L + 8:
-        return [(0, len(t))], empty
+        return [(0, len(t))], []
     ta = t[0] + dt * np.arange(n_active)
     ca = _chord_velocities(ta, pos[active], L)
     W = int(np.clip(W, L + 4, max(L + 4, n_active // 2)))
-    (left, _l), (right, rss_r), (_, rss_j) = _window_axes(ca, np.ones(len(ca), bool), W, L)
-    score = np.nan_to_num(_angle(left, right), nan=0.0)
-    gain = np.nan_to_num(rss_j - _l - rss_r, nan=0.0)
+    score, gain = window_scores(ca, W, L)
     peaks, _ = signal.find_peaks(gain, distance=W)
     peaks = peaks[(score[peaks] >= min_angle_deg) & (peaks > 0) & (peaks < n_active)]
     cuts = np.flatnonzero(np.diff(active) > 1) + 1  # where pauses were cut out
@@ -434,8 +478,7 @@ def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fractio
     for a, b in zip(edges[::2], edges[1::2]):
         a2, b2 = (a + trim if a > 0 else a), (b - trim if b < len(t) - 1 else b)
         segments.append((a2, b2 + 1))
-    events = pd.DataFrame(rows, columns=["t_s", "t_end_s", "score_deg"]) if rows else empty
-    return segments, events
+    return segments, rows
 
 
 def _pieces(trk):
@@ -444,12 +487,19 @@ def _pieces(trk):
     return zip(np.split(trk.t, cut), np.split(trk.pos, cut))
 
 
-def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, **units):
+def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, fast=True,
+                   **units):
     """Find and fit the helical segments of every track, and the interruptions.
 
     Each track is cut at gaps into contiguous pieces, each piece is split by
     :func:`helical_segments`, and every segment of at least ``min_points``
     frames is fitted with :func:`fit_helix`.
+
+    ``fast`` (default True) runs the compiled twin of the same method
+    (:mod:`microswim.analysis.helix_fast`: the window scores and all the fits of the
+    track set in numba, one fit call for all segments); ``fast=False`` runs this module's
+    NumPy/SciPy reference. Both give the same segments and events; fitted fields agree to
+    rounding of the least-squares minimum (tests/analysis/test_analysis_helix_fast.py).
 
     Returns
     -------
@@ -461,6 +511,12 @@ def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, *
         t_end_s, score_deg`` (see :func:`helical_segments`), ``before, after``
         (the segment indices on either side).
     """
+    seg_cols = ["particle", "piece", "segment", *HelixFit.__dataclass_fields__]
+    seg_cols[-1:] = []
+    ev_cols = ["particle", "piece", "t_s", "t_end_s", "score_deg", "before", "after"]
+    if fast:
+        return _segment_tracks_fast(tracks, period_s, min_angle_deg, min_points, units,
+                                    seg_cols, ev_cols)
     seg_rows, ev_rows = [], []
     for trk in iter_tracks(tracks, min_points=1, **units):
         if trk.pos.shape[1] != 3:
@@ -474,15 +530,78 @@ def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, *
             for k, row in enumerate(ev.itertuples(index=False)):
                 ev_rows.append({"particle": trk.particle, "piece": piece, **row._asdict(),
                                 "before": k, "after": k + 1})
-    seg_cols = ["particle", "piece", "segment", *HelixFit.__dataclass_fields__]
-    seg_cols[-1:] = []
     segments = pd.DataFrame(seg_rows) if seg_rows else pd.DataFrame(columns=seg_cols)
-    ev_cols = ["particle", "piece", "t_s", "t_end_s", "score_deg", "before", "after"]
     events = pd.DataFrame(ev_rows) if ev_rows else pd.DataFrame(columns=ev_cols)
+    return segments, events
+
+
+#: Column order of the fast path's segments table (that of the reference's rows).
+_FIT_COLUMNS = [f for f in HelixFit.__dataclass_fields__ if f != "axis"] + ["axis_x", "axis_y",
+                                                                             "axis_z"]
+
+
+def _segment_tracks_fast(tracks, period_s, min_angle_deg, min_points, units, seg_cols, ev_cols):
+    """:func:`segment_tracks` with the compiled window scores and fits: pieces found on the
+    canonical table's rows (no per-track pandas), all segments fitted in one call."""
+    from . import helix_fast
+
+    tr = as_tracks(tracks, **units)
+    dims = list(tr.attrs["dims"])
+    if len(dims) != 3:  # the reference's message, for its first track
+        trk = next(iter_tracks(tr))
+        raise AnalysisInputError(f"particle {trk.particle!r}: helix fits need 3D tracks")
+    part = tr["particle"].to_numpy()
+    T = np.ascontiguousarray(tr["t"].to_numpy(np.float64))
+    POS = np.ascontiguousarray(tr[dims].to_numpy(np.float64))
+    frame = tr["frame"].to_numpy()
+    n = len(T)
+    new_track = np.flatnonzero(part[1:] != part[:-1]) + 1
+    gap = np.flatnonzero(np.diff(frame) > 1) + 1
+    track_starts = np.concatenate([[0], new_track])
+    bounds = np.union1d(new_track, gap)
+    piece_lo = np.concatenate([[0], bounds]).astype(np.int64)
+    piece_hi = np.concatenate([bounds, [n]]).astype(np.int64)
+    # piece index within its track: pieces since the one starting at the track's first row
+    own_start = track_starts[np.searchsorted(track_starts, piece_lo, side="right") - 1]
+    piece_no = np.arange(len(piece_lo)) - np.searchsorted(piece_lo, own_start)
+    starts, stops, seg_piece, seg_k = [], [], [], []
+    ev_piece, ev_data = [], []
+    for j, (lo, hi) in enumerate(zip(piece_lo.tolist(), piece_hi.tolist())):
+        segs, rows = _split_piece(T[lo:hi], POS[lo:hi], period_s, min_angle_deg, 0.2, 1, True)
+        for k, (a, b) in enumerate(segs):
+            if b - a >= min_points:
+                starts.append(lo + a)
+                stops.append(lo + b)
+                seg_piece.append(j)
+                seg_k.append(k)
+        for k, row in enumerate(rows):
+            ev_piece.append(j)
+            ev_data.append((*row, k))
+    if starts:
+        fits, _ = helix_fast.fit_segments(T, POS, np.array(starts, np.int64),
+                                          np.array(stops, np.int64))
+        sp = np.array(seg_piece)
+        cols = dict(zip(helix_fast.FIT_FIELDS, fits.T))
+        cols["handedness"] = cols["handedness"].astype(np.int64)
+        cols["n_points"] = cols["n_points"].astype(np.int64)
+        segments = pd.DataFrame({"particle": part[piece_lo[sp]], "piece": piece_no[sp],
+                                 "segment": np.array(seg_k, np.int64),
+                                 **{c: cols[c] for c in _FIT_COLUMNS}})
+    else:
+        segments = pd.DataFrame(columns=seg_cols)
+    if ev_data:
+        ep = np.array(ev_piece)
+        t_s, t_end_s, score, k = (np.array(x) for x in zip(*ev_data))
+        events = pd.DataFrame({"particle": part[piece_lo[ep]], "piece": piece_no[ep],
+                               "t_s": t_s.astype(np.float64), "t_end_s": t_end_s.astype(np.float64),
+                               "score_deg": score.astype(np.float64),
+                               "before": k.astype(np.int64), "after": k.astype(np.int64) + 1})
+    else:
+        events = pd.DataFrame(columns=ev_cols)
     return segments, events
 
 
 def helices(tracks, **kwargs):
     """Fitted helical segments of every track: the ``segments`` table of
-    :func:`segment_tracks` (same parameters)."""
+    :func:`segment_tracks` (same parameters, ``fast`` included)."""
     return segment_tracks(tracks, **kwargs)[0]

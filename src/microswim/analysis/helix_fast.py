@@ -1,0 +1,881 @@
+"""Compiled twin of the helix segmentation and helix fits of :mod:`.helix` (numba).
+
+The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled loops, for
+``segment_tracks(..., fast=True)`` (the default):
+
+* :func:`window_scores`: the change score (angle between the least-variance axes of the
+  chords before and after every frame boundary, degrees) and the gain (residual sums of
+  squares, joint window less the two halves) of :func:`.helix._window_axes`, with the same
+  prefix sums and the least eigenvector of each 3x3 covariance from a cyclic Jacobi
+  eigen-solver (:func:`eig3_min`) instead of ``np.linalg.eigh``: the two agree to rounding.
+  A left window is the right window of the boundary W frames earlier (same sums), so it is
+  solved once.
+* :func:`fit_segments`: :func:`.helix.fit_helix` on many segments in one call: the straight
+  and at-rest branches, the axis start (chord covariances, the quarter-turn lag), the
+  algebraic start (Kasa circle fit, unwrapped phase, line fits; closed forms instead of
+  ``lstsq``/``polyfit``) and the least-squares refinement of the same model
+
+      r(t) = c + v t a + P(t) u + Q(t) w,   P = A cos(omega t) - B sin(omega t),
+                                          Q = A sin(omega t) + B cos(omega t)
+
+  (A = R cos phi, B = R sin phi: the reference's c + v t a + R (cos(omega t + phi) u +
+  sin(omega t + phi) w), written without the phase), by Levenberg-Marquardt with the
+  analytic Jacobian: parameters c (3), a small rotation d1 u + d2 w of the right-handed
+  frame (u, w, a) (retracted after each accepted step: the frame is rotated by it and
+  re-orthonormalised), v, A, B, omega. In the frame's coordinates the Jacobian rows of one
+  point are
+
+      c:  the identity;   d1: (0, -v t, Q);   d2: (v t, 0, -P);   v: (0, 0, t);
+      A: (cos, sin, 0);   B: (-sin, cos, 0);  omega: (-t Q, t P, 0),
+
+  so J^T J (9 x 9) and J^T r are sums of a few per-point moments (no 3N x 9 matrix). The
+  in-plane direction u of the start frame is any unit vector normal to the axis (the
+  reference's comes from an SVD); the fit does not depend on it.
+
+Output rows of :func:`fit_segments` are the :class:`.helix.HelixFit` fields in
+:data:`FIT_FIELDS` order.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+__all__ = ["FIT_FIELDS", "eig3_min", "fit_segments", "window_scores"]
+
+#: Columns of the array returned by :func:`fit_segments`.
+FIT_FIELDS = ("axis_x", "axis_y", "axis_z", "radius_um", "pitch_um", "omega_rad_s",
+              "frequency_hz", "handedness", "axial_speed_um_s", "speed_um_s", "turns",
+              "rms_um", "t_start_s", "t_end_s", "n_points")
+
+STRAIGHT_RTOL = 1e-9  # the reference's helix.STRAIGHT_RTOL (checked equal in the tests)
+_DEG = 180.0 / np.pi
+#: Levenberg-Marquardt: stop when a step moves the model by less than this times
+#: sqrt(N) times the start radius (root-mean-square displacement of the points), or after
+#: MAX_ITER iterations / MAX_REJECT rejected steps in a row (no further reduction possible).
+XTOL = 1e-13
+MAX_ITER = 400
+MAX_REJECT = 40
+#: ... or when the predicted decrease of the cost is below this times the cost (rounding).
+PRED_RTOL = 1e-14
+#: Newton steps once an accepted step lowers the cost by less than this fraction.
+POLISH_RTOL = 1e-10
+
+
+@numba.njit(cache=True)
+def eig3_min(a00, a01, a02, a11, a12, a22, work, warm=False):
+    """Least eigenvalue and its unit eigenvector of the symmetric 3x3 matrix
+    [[a00, a01, a02], [a01, a11, a12], [a02, a12, a22]]: cyclic Jacobi rotations.
+
+    ``work`` is a (2, 3, 3) scratch array: the matrix and the accumulated rotations V.
+    ``warm``: start from the V left in work[1] by the previous call (the eigenvectors of
+    a nearby matrix: Jacobi then needs one sweep or two); else from the identity.
+    Returns (lambda, v0, v1, v2).
+    """
+    A = work[0]
+    V = work[1]
+    if not warm:
+        for i in range(3):
+            for j in range(3):
+                V[i, j] = 1.0 if i == j else 0.0
+    else:  # re-orthonormalise the start (Gram-Schmidt; the third column is the cross product)
+        nrm = np.sqrt(V[0, 0] ** 2 + V[1, 0] ** 2 + V[2, 0] ** 2)
+        for i in range(3):
+            V[i, 0] /= nrm
+        d = V[0, 0] * V[0, 1] + V[1, 0] * V[1, 1] + V[2, 0] * V[2, 1]
+        for i in range(3):
+            V[i, 1] -= d * V[i, 0]
+        nrm = np.sqrt(V[0, 1] ** 2 + V[1, 1] ** 2 + V[2, 1] ** 2)
+        for i in range(3):
+            V[i, 1] /= nrm
+        V[0, 2] = V[1, 0] * V[2, 1] - V[2, 0] * V[1, 1]
+        V[1, 2] = V[2, 0] * V[0, 1] - V[0, 0] * V[2, 1]
+        V[2, 2] = V[0, 0] * V[1, 1] - V[1, 0] * V[0, 1]
+    # A = V^T M V
+    M00, M01, M02, M11, M12, M22 = a00, a01, a02, a11, a12, a22
+    for i in range(3):
+        x0 = M00 * V[0, i] + M01 * V[1, i] + M02 * V[2, i]
+        x1 = M01 * V[0, i] + M11 * V[1, i] + M12 * V[2, i]
+        x2 = M02 * V[0, i] + M12 * V[1, i] + M22 * V[2, i]
+        for j in range(i, 3):
+            A[i, j] = V[0, j] * x0 + V[1, j] * x1 + V[2, j] * x2
+            A[j, i] = A[i, j]
+    for _sweep in range(60):
+        if A[0, 1] == 0.0 and A[0, 2] == 0.0 and A[1, 2] == 0.0:
+            break
+        for k in range(3):
+            p = 0 if k < 2 else 1
+            q = 1 if k == 0 else 2
+            apq = A[p, q]
+            if apq == 0.0:
+                continue
+            app = A[p, p]
+            aqq = A[q, q]
+            g = 100.0 * abs(apq)
+            if abs(app) + g == abs(app) and abs(aqq) + g == abs(aqq):
+                A[p, q] = 0.0  # below the rounding of both diagonal elements
+                A[q, p] = 0.0
+                continue
+            h = aqq - app
+            if abs(h) + g == abs(h):
+                t = apq / h
+            else:
+                theta = 0.5 * h / apq
+                t = 1.0 / (abs(theta) + np.sqrt(theta * theta + 1.0))
+                if theta < 0.0:
+                    t = -t
+            c = 1.0 / np.sqrt(t * t + 1.0)
+            s = t * c
+            A[p, p] = app - t * apq
+            A[q, q] = aqq + t * apq
+            A[p, q] = 0.0
+            A[q, p] = 0.0
+            r = 3 - p - q
+            arp = A[r, p]
+            arq = A[r, q]
+            A[r, p] = c * arp - s * arq
+            A[p, r] = A[r, p]
+            A[r, q] = s * arp + c * arq
+            A[q, r] = A[r, q]
+            for i in range(3):
+                vip = V[i, p]
+                viq = V[i, q]
+                V[i, p] = c * vip - s * viq
+                V[i, q] = s * vip + c * viq
+    k = 0
+    if A[1, 1] < A[k, k]:
+        k = 1
+    if A[2, 2] < A[k, k]:
+        k = 2
+    return A[k, k], V[0, k], V[1, k], V[2, k]
+
+
+@numba.njit(cache=True)
+def _rqi_min(c00, c01, c02, c11, c12, c22, v):
+    """Least eigenpair of the symmetric 3x3 matrix by Rayleigh-quotient iteration from the
+    unit vector v (the eigenvector of a nearby matrix), the inverse iteration written with
+    the adjugate of (M - sigma I) (no division by a near-zero determinant). Returns
+    (lambda, v0, v1, v2, ok); ok False if it did not converge or the eigenvalue found is
+    not the least one (then the caller falls back to Jacobi)."""
+    x0, x1, x2 = v[0], v[1], v[2]
+    ok = False
+    for _it in range(8):
+        y0 = c00 * x0 + c01 * x1 + c02 * x2
+        y1 = c01 * x0 + c11 * x1 + c12 * x2
+        y2 = c02 * x0 + c12 * x1 + c22 * x2
+        sg = x0 * y0 + x1 * y1 + x2 * y2
+        b00 = c00 - sg
+        b11 = c11 - sg
+        b22 = c22 - sg
+        j00 = b11 * b22 - c12 * c12  # adjugate of B = M - sigma I (symmetric)
+        j11 = b00 * b22 - c02 * c02
+        j22 = b00 * b11 - c01 * c01
+        j01 = c02 * c12 - c01 * b22
+        j02 = c01 * c12 - c02 * b11
+        j12 = c01 * c02 - b00 * c12
+        z0 = j00 * x0 + j01 * x1 + j02 * x2
+        z1 = j01 * x0 + j11 * x1 + j12 * x2
+        z2 = j02 * x0 + j12 * x1 + j22 * x2
+        nz = np.sqrt(z0 * z0 + z1 * z1 + z2 * z2)
+        if not (nz > 0.0 and nz < np.inf):
+            break
+        z0 /= nz
+        z1 /= nz
+        z2 /= nz
+        d = z0 * x0 + z1 * x1 + z2 * x2
+        if d < 0.0:
+            z0, z1, z2, d = -z0, -z1, -z2, -d
+        x0, x1, x2 = z0, z1, z2
+        if 1.0 - d <= 1e-12:  # converged to ~1e-6 rad: cubic convergence, one more step
+            if ok:
+                break
+            ok = True
+        else:
+            ok = False
+    if not ok:
+        return 0.0, x0, x1, x2, False
+    y0 = c00 * x0 + c01 * x1 + c02 * x2
+    y1 = c01 * x0 + c11 * x1 + c12 * x2
+    y2 = c02 * x0 + c12 * x1 + c22 * x2
+    lam = x0 * y0 + x1 * y1 + x2 * y2
+    # the least one? the other two eigenvalues have sum s and product p
+    tr = c00 + c11 + c22
+    m2 = c00 * c11 - c01 * c01 + c00 * c22 - c02 * c02 + c11 * c22 - c12 * c12
+    s = tr - lam
+    p = m2 - lam * s
+    least = 2.0 * lam <= s and lam * lam - s * lam + p >= -1e-13 * tr * tr
+    return lam, x0, x1, x2, least
+
+
+@numba.njit(cache=True)
+def _window(S1, S2, lo, hi, need, work, out, row):
+    """Oriented least-variance axis (out[row, :3]) and residual sum of squares
+    (out[row, 3]) of the chords lo..hi-1 from the prefix sums; NaN if too few.
+    The eigenpair: Rayleigh-quotient iteration from the previous window's eigenvector of
+    the sequence (work[2, 1], flag work[2, 0, 0]), Jacobi where that fails or at a start."""
+    cnt = float(hi - lo)
+    if not cnt >= need:
+        for k in range(4):
+            out[row, k] = np.nan
+        work[2, 0, 0] = 0.0  # the next one starts cold
+        return
+    m0 = (S1[hi, 0] - S1[lo, 0]) / cnt
+    m1 = (S1[hi, 1] - S1[lo, 1]) / cnt
+    m2 = (S1[hi, 2] - S1[lo, 2]) / cnt
+    c00 = (S2[hi, 0] - S2[lo, 0]) / cnt - m0 * m0
+    c01 = (S2[hi, 1] - S2[lo, 1]) / cnt - m0 * m1
+    c02 = (S2[hi, 2] - S2[lo, 2]) / cnt - m0 * m2
+    c11 = (S2[hi, 3] - S2[lo, 3]) / cnt - m1 * m1
+    c12 = (S2[hi, 4] - S2[lo, 4]) / cnt - m1 * m2
+    c22 = (S2[hi, 5] - S2[lo, 5]) / cnt - m2 * m2
+    ok = False
+    if work[2, 0, 0] != 0.0:
+        lam, v0, v1, v2, ok = _rqi_min(c00, c01, c02, c11, c12, c22, work[2, 1])
+    if not ok:
+        lam, v0, v1, v2 = eig3_min(c00, c01, c02, c11, c12, c22, work)
+    work[2, 0, 0] = 1.0
+    work[2, 1, 0] = v0
+    work[2, 1, 1] = v1
+    work[2, 1, 2] = v2
+    if v0 * m0 + v1 * m1 + v2 * m2 < 0.0:
+        v0, v1, v2 = -v0, -v1, -v2
+    out[row, 0] = v0
+    out[row, 1] = v1
+    out[row, 2] = v2
+    out[row, 3] = lam * cnt
+
+
+@numba.njit(cache=True)
+def window_scores(c, W, L):
+    """Change score (degrees) and gain at every frame boundary: the compiled
+    :func:`.helix._window_axes` (all chords usable) followed by the angle between the
+    left and right axes and rss_joint - rss_left - rss_right, NaN -> 0.
+
+    c : (n, 3) lag-L chord velocities.  Returns score, gain, each (n + L + 1,).
+    """
+    n = c.shape[0]
+    S1 = np.zeros((n + 1, 3))
+    S2 = np.zeros((n + 1, 6))
+    for j in range(n):
+        x, y, z = c[j, 0], c[j, 1], c[j, 2]
+        S1[j + 1, 0] = S1[j, 0] + x
+        S1[j + 1, 1] = S1[j, 1] + y
+        S1[j + 1, 2] = S1[j, 2] + z
+        S2[j + 1, 0] = S2[j, 0] + x * x
+        S2[j + 1, 1] = S2[j, 1] + x * y
+        S2[j + 1, 2] = S2[j, 2] + x * z
+        S2[j + 1, 3] = S2[j, 3] + y * y
+        S2[j + 1, 4] = S2[j, 4] + y * z
+        S2[j + 1, 5] = S2[j, 5] + z * z
+    m = n + L + 1
+    need = float(max(3, (W - L + 1) // 2))
+    wr = np.zeros((3, 3, 3))  # Jacobi scratch and warm-start flag (work[2, 0, 0]) per sequence
+    wj = np.zeros((3, 3, 3))
+    wl = np.zeros((3, 3, 3))
+    right = np.empty((m, 4))
+    joint = np.empty((m, 4))
+    left0 = np.empty((max(W, 0), 4))  # left windows that start before chord 0
+    for i in range(m):
+        _window(S1, S2, min(i, n), min(i + W - L + 1, n), need, wr, right, i)
+        _window(S1, S2, min(max(i - W, 0), n), min(i + W - L + 1, n), need, wj, joint, i)
+    for i in range(min(W, m)):
+        _window(S1, S2, 0, min(max(i - L + 1, 0), n), need, wl, left0, i)
+    score = np.zeros(m)
+    gain = np.zeros(m)
+    for i in range(m):
+        lf = left0[i] if i < W else right[i - W]  # the same window, the same sums
+        rt = right[i]
+        d = lf[0] * rt[0] + lf[1] * rt[1] + lf[2] * rt[2]
+        if d == d:
+            score[i] = np.arccos(min(max(d, -1.0), 1.0)) * _DEG
+        gv = joint[i, 3] - lf[3] - rt[3]
+        if gv == gv:
+            gain[i] = gv
+    return score, gain
+
+
+# ---------------------------------------------------------------- helix fits
+
+
+@numba.njit(cache=True)
+def _chord_moments(t, pos, lag):
+    """Mean and biased covariance (np.cov(c.T, bias=True)) of the lag chords."""
+    n = t.shape[0] - lag
+    mean = np.zeros(3)
+    cs = np.empty((n, 3))
+    for j in range(n):
+        dtj = t[j + lag] - t[j]
+        for k in range(3):
+            cs[j, k] = (pos[j + lag, k] - pos[j, k]) / dtj
+            mean[k] += cs[j, k]
+    for k in range(3):
+        mean[k] /= n
+    cov = np.zeros((3, 3))
+    for j in range(n):
+        x0 = cs[j, 0] - mean[0]
+        x1 = cs[j, 1] - mean[1]
+        x2 = cs[j, 2] - mean[2]
+        cov[0, 0] += x0 * x0
+        cov[0, 1] += x0 * x1
+        cov[0, 2] += x0 * x2
+        cov[1, 1] += x1 * x1
+        cov[1, 2] += x1 * x2
+        cov[2, 2] += x2 * x2
+    f = 1.0 / n
+    for i in range(3):
+        for j in range(i, 3):
+            cov[i, j] *= f
+            cov[j, i] = cov[i, j]
+    return mean, cov
+
+
+@numba.njit(cache=True)
+def _oriented_axis(mean, cov, work):
+    lam, a0, a1, a2 = eig3_min(cov[0, 0], cov[0, 1], cov[0, 2], cov[1, 1], cov[1, 2],
+                               cov[2, 2], work)
+    if a0 * mean[0] + a1 * mean[1] + a2 * mean[2] < 0.0:
+        a0, a1, a2 = -a0, -a1, -a2
+    return np.array([a0, a1, a2])
+
+
+@numba.njit(cache=True)
+def _frame(a):
+    """A unit u normal to the unit axis a, and w = a x u (right-handed u, w, a)."""
+    k = 0
+    if abs(a[1]) < abs(a[k]):
+        k = 1
+    if abs(a[2]) < abs(a[k]):
+        k = 2
+    e = np.zeros(3)
+    e[k] = 1.0
+    d = a[k]
+    u = e - d * a
+    u /= np.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    w = np.array([a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2],
+                  a[0] * u[1] - a[1] * u[0]])
+    return u, w
+
+
+@numba.njit(cache=True)
+def _line_fit(t, y):
+    """Slope and intercept of the least-squares line y = s t + b (np.polyfit(t, y, 1))."""
+    n = t.shape[0]
+    tm = 0.0
+    ym = 0.0
+    for j in range(n):
+        tm += t[j]
+        ym += y[j]
+    tm /= n
+    ym /= n
+    stt = 0.0
+    sty = 0.0
+    for j in range(n):
+        stt += (t[j] - tm) * (t[j] - tm)
+        sty += (t[j] - tm) * (y[j] - ym)
+    s = sty / stt
+    return s, ym - s * tm
+
+
+@numba.njit(cache=True)
+def _algebraic(t, pos, a, u, w):
+    """The reference's _algebraic in the frame (u, w, a): Kasa circle fit in the plane
+    normal to a, unwrapped phase and axial line fits. Returns radius, centre (3,),
+    phi0, omega, v_par."""
+    n = t.shape[0]
+    mean = np.zeros(3)
+    for j in range(n):
+        for k in range(3):
+            mean[k] += pos[j, k]
+    for k in range(3):
+        mean[k] /= n
+    p = np.empty(n)
+    q = np.empty(n)
+    z = np.empty(n)
+    for j in range(n):
+        r0 = pos[j, 0] - mean[0]
+        r1 = pos[j, 1] - mean[1]
+        r2 = pos[j, 2] - mean[2]
+        p[j] = r0 * u[0] + r1 * u[1] + r2 * u[2]
+        q[j] = r0 * w[0] + r1 * w[1] + r2 * w[2]
+        z[j] = r0 * a[0] + r1 * a[1] + r2 * a[2]
+    # Kasa: least squares of 2 p cp + 2 q cq + k = p^2 + q^2 (k eliminated with the means)
+    pm = 0.0
+    qm = 0.0
+    sm = 0.0
+    for j in range(n):
+        pm += p[j]
+        qm += q[j]
+        sm += p[j] * p[j] + q[j] * q[j]
+    pm /= n
+    qm /= n
+    sm /= n
+    spp = 0.0
+    spq = 0.0
+    sqq = 0.0
+    sps = 0.0
+    sqs = 0.0
+    for j in range(n):
+        dp = p[j] - pm
+        dq = q[j] - qm
+        ds = p[j] * p[j] + q[j] * q[j] - sm
+        spp += dp * dp
+        spq += dp * dq
+        sqq += dq * dq
+        sps += dp * ds
+        sqs += dq * ds
+    det = spp * sqq - spq * spq
+    cp = 0.5 * (sqq * sps - spq * sqs) / det
+    cq = 0.5 * (spp * sqs - spq * sps) / det
+    kk = sm - 2.0 * cp * pm - 2.0 * cq * qm
+    radius = np.sqrt(max(kk + cp * cp + cq * cq, 0.0))
+    # unwrapped polar angle about the centre (np.unwrap, discont = pi)
+    phi = np.empty(n)
+    prev = np.arctan2(q[0] - cq, p[0] - cp)
+    phi[0] = prev
+    corr = 0.0
+    for j in range(1, n):
+        cur = np.arctan2(q[j] - cq, p[j] - cp)
+        dd = cur - prev
+        ddmod = np.mod(dd + np.pi, 2.0 * np.pi) - np.pi
+        if ddmod == -np.pi and dd > 0.0:
+            ddmod = np.pi
+        if abs(dd) >= np.pi:
+            corr += ddmod - dd
+        phi[j] = cur + corr
+        prev = cur
+    omega, phi0 = _line_fit(t, phi)
+    v_par, z0 = _line_fit(t, z)
+    centre = mean + cp * u + cq * w + z0 * a
+    return radius, centre, phi0, omega, v_par
+
+
+@numba.njit(cache=True)
+def _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, want, dt_reg):
+    """Sum of squared residuals of the helix model at (tc, X) (X relative positions);
+    if ``want`` >= 1: J^T J into H (9, 9) and J^T r into g (9,); if ``want`` == 2 also
+    the second-order term sum_i r_i d2 r_i into S2 (9, 9; the Hessian of half the cost
+    is H + S2). Parameter order (c_u, c_w, c_a, d1, d2, v, A, B, omega), c's step in the
+    frame's coordinates, the rotation d1 u + d2 w by the exponential map.
+
+    ``dt_reg`` > 0: the times are a regular grid of that step (to 1e-11 of it), and
+    cos, sin(omega t) are advanced by the rotation of one step between exact values
+    every 32 points (rounding error below 1e-14); 0: exact cos, sin at every point."""
+    n = tc.shape[0]
+    cd = np.cos(om * dt_reg)
+    sd = np.sin(om * dt_reg)
+    C = 1.0
+    S = 0.0
+    cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2]
+    cw = c[0] * w[0] + c[1] * w[1] + c[2] * w[2]
+    ca = c[0] * a[0] + c[1] * a[1] + c[2] * a[2]
+    cost = 0.0
+    sC = sS = stC = stS = 0.0
+    sP = sQ = stP = stQ = stt_P = stt_Q = sPP = sQQ = sPQ = 0.0
+    g0 = g1 = g2 = g3 = g4 = g5 = g6 = g7 = g8 = 0.0
+    # second-order moments
+    tea = tvea = Qew = Peu = Pew = Qeu = teu = tew = 0.0
+    Sea = Cea = tPea = tQea = tSeu = tCew = tCeu = tSew = ttPeu = ttQew = 0.0
+    for j in range(n):
+        t = tc[j]
+        if dt_reg == 0.0 or (j & 31) == 0:
+            C = np.cos(om * t)
+            S = np.sin(om * t)
+        else:
+            C, S = C * cd - S * sd, S * cd + C * sd
+        P = A * C - B * S
+        Q = A * S + B * C
+        x0, x1, x2 = X[j, 0], X[j, 1], X[j, 2]
+        eu = cu + P - (x0 * u[0] + x1 * u[1] + x2 * u[2])
+        ew = cw + Q - (x0 * w[0] + x1 * w[1] + x2 * w[2])
+        ea = ca + v * t - (x0 * a[0] + x1 * a[1] + x2 * a[2])
+        cost += eu * eu + ew * ew + ea * ea
+        if want >= 1:
+            vt = v * t
+            sC += C
+            sS += S
+            stC += t * C
+            stS += t * S
+            sP += P
+            sQ += Q
+            stP += t * P
+            stQ += t * Q
+            stt_P += t * t * P
+            stt_Q += t * t * Q
+            sPP += P * P
+            sQQ += Q * Q
+            sPQ += P * Q
+            g0 += eu
+            g1 += ew
+            g2 += ea
+            g3 += -vt * ew + Q * ea
+            g4 += vt * eu - P * ea
+            g5 += t * ea
+            g6 += C * eu + S * ew
+            g7 += -S * eu + C * ew
+            g8 += t * (-Q * eu + P * ew)
+        if want == 2:
+            Qew += Q * ew
+            Peu += P * eu
+            Pew += P * ew
+            Qeu += Q * eu
+            teu += t * eu
+            tew += t * ew
+            Sea += S * ea
+            Cea += C * ea
+            tPea += t * P * ea
+            tQea += t * Q * ea
+            tSeu += t * S * eu
+            tCew += t * C * ew
+            tCeu += t * C * eu
+            tSew += t * S * ew
+            ttPeu += t * t * P * eu
+            ttQew += t * t * Q * ew
+    if want >= 1:
+        st = 0.0
+        stt = 0.0
+        for j in range(n):
+            st += tc[j]
+            stt += tc[j] * tc[j]
+        tvea = v * g5
+        H[:, :] = 0.0
+        H[0, 0] = H[1, 1] = H[2, 2] = float(n)
+        H[0, 4] = v * st
+        H[0, 6] = sC
+        H[0, 7] = -sS
+        H[0, 8] = -stQ
+        H[1, 3] = -v * st
+        H[1, 6] = sS
+        H[1, 7] = sC
+        H[1, 8] = stP
+        H[2, 3] = sQ
+        H[2, 4] = -sP
+        H[2, 5] = st
+        H[3, 3] = v * v * stt + sQQ
+        H[3, 4] = -sPQ
+        H[3, 5] = stQ
+        H[3, 6] = -v * stS
+        H[3, 7] = -v * stC
+        H[3, 8] = -v * stt_P
+        H[4, 4] = v * v * stt + sPP
+        H[4, 5] = -stP
+        H[4, 6] = v * stC
+        H[4, 7] = -v * stS
+        H[4, 8] = -v * stt_Q
+        H[5, 5] = stt
+        H[6, 6] = H[7, 7] = float(n)
+        H[6, 8] = -B * st
+        H[7, 8] = A * st
+        H[8, 8] = (A * A + B * B) * stt
+        if want == 2:
+            S2[:, :] = 0.0
+            S2[3, 3] = -tvea - Qew
+            S2[4, 4] = -tvea - Peu
+            S2[3, 4] = 0.5 * (Pew + Qeu)
+            S2[3, 5] = -tew
+            S2[4, 5] = teu
+            S2[3, 6] = Sea
+            S2[4, 6] = -Cea
+            S2[3, 7] = Cea
+            S2[4, 7] = Sea
+            S2[3, 8] = tPea
+            S2[4, 8] = tQea
+            S2[6, 8] = -tSeu + tCew
+            S2[7, 8] = -tCeu - tSew
+            S2[8, 8] = -ttPeu - ttQew
+        for i in range(9):
+            for k in range(i):
+                H[i, k] = H[k, i]
+                if want == 2:
+                    S2[i, k] = S2[k, i]
+        g[0], g[1], g[2], g[3], g[4] = g0, g1, g2, g3, g4
+        g[5], g[6], g[7], g[8] = g5, g6, g7, g8
+    return cost
+
+
+@numba.njit(cache=True)
+def _solve_damped(H, D, mu, g, h, L):
+    """h = -(H + mu diag(D))^-1 g by Cholesky; False if not positive definite."""
+    for i in range(9):
+        for k in range(9):
+            L[i, k] = H[i, k]
+        L[i, i] += mu * D[i]
+    for k in range(9):
+        s = L[k, k]
+        for m in range(k):
+            s -= L[k, m] * L[k, m]
+        if not s > 0.0:
+            return False
+        L[k, k] = np.sqrt(s)
+        for i in range(k + 1, 9):
+            s = L[i, k]
+            for m in range(k):
+                s -= L[i, m] * L[k, m]
+            L[i, k] = s / L[k, k]
+    for i in range(9):  # forward: L y = -g
+        s = -g[i]
+        for m in range(i):
+            s -= L[i, m] * h[m]
+        h[i] = s / L[i, i]
+    for i in range(8, -1, -1):  # back: L^T h = y
+        s = h[i]
+        for m in range(i + 1, 9):
+            s -= L[m, i] * h[m]
+        h[i] = s / L[i, i]
+    return True
+
+
+@numba.njit(cache=True)
+def _rotate_frame(u, w, a, d1, d2, un, wn, an):
+    """(un, wn, an): the frame rotated by the rotation vector d1 u + d2 w (Rodrigues),
+    re-orthonormalised (a normalised, u made normal to it, w = a x u)."""
+    k0 = d1 * u[0] + d2 * w[0]
+    k1 = d1 * u[1] + d2 * w[1]
+    k2 = d1 * u[2] + d2 * w[2]
+    th = np.sqrt(k0 * k0 + k1 * k1 + k2 * k2)
+    if th == 0.0:
+        un[:] = u
+        wn[:] = w
+        an[:] = a
+        return
+    k0 /= th
+    k1 /= th
+    k2 /= th
+    cth = np.cos(th)
+    sth = np.sin(th)
+    for x, y in ((u, un), (a, an)):
+        kd = (k0 * x[0] + k1 * x[1] + k2 * x[2]) * (1.0 - cth)
+        y[0] = x[0] * cth + (k1 * x[2] - k2 * x[1]) * sth + k0 * kd
+        y[1] = x[1] * cth + (k2 * x[0] - k0 * x[2]) * sth + k1 * kd
+        y[2] = x[2] * cth + (k0 * x[1] - k1 * x[0]) * sth + k2 * kd
+    nrm = np.sqrt(an[0] * an[0] + an[1] * an[1] + an[2] * an[2])
+    an[0] /= nrm
+    an[1] /= nrm
+    an[2] /= nrm
+    d = un[0] * an[0] + un[1] * an[1] + un[2] * an[2]
+    un[0] -= d * an[0]
+    un[1] -= d * an[1]
+    un[2] -= d * an[2]
+    nrm = np.sqrt(un[0] * un[0] + un[1] * un[1] + un[2] * un[2])
+    un[0] /= nrm
+    un[1] /= nrm
+    un[2] /= nrm
+    wn[0] = an[1] * un[2] - an[2] * un[1]
+    wn[1] = an[2] * un[0] - an[0] * un[2]
+    wn[2] = an[0] * un[1] - an[1] * un[0]
+
+
+@numba.njit(cache=True)
+def _refine(t, pos, axis, out):
+    """The reference's _refine: Levenberg-Marquardt from the algebraic start, the
+    HelixFit fields into out (15,). Returns the number of iterations."""
+    n = t.shape[0]
+    tm = 0.0
+    for j in range(n):
+        tm += t[j]
+    tm /= n
+    tc = t - tm
+    u, w = _frame(axis)
+    a = axis.copy()
+    radius, centre, phi0, om, v = _algebraic(tc, pos, a, u, w)
+    scale = max(radius, 1e-12)
+    # positions relative to their mean (the model's c too): no cancellation of large numbers
+    pm = np.zeros(3)
+    for j in range(n):
+        for k in range(3):
+            pm[k] += pos[j, k]
+    pm /= n
+    X = pos - pm
+    c = centre - pm
+    A = radius * np.cos(phi0)
+    B = radius * np.sin(phi0)
+    cn = np.empty(3)
+    un = np.empty(3)
+    wn = np.empty(3)
+    an = np.empty(3)
+    H = np.empty((9, 9))
+    S2 = np.empty((9, 9))
+    g = np.empty(9)
+    Hn = np.empty((9, 9))
+    S2n = np.empty((9, 9))
+    gn = np.empty(9)
+    Hf = np.empty((9, 9))
+    Lw = np.empty((9, 9))
+    h = np.empty(9)
+    D = np.zeros(9)
+    dts = np.empty(n - 1)
+    for j in range(n - 1):
+        dts[j] = t[j + 1] - t[j]
+    dt_reg = np.median(dts)
+    for j in range(n - 1):
+        if not abs(dts[j] - dt_reg) <= 1e-11 * dt_reg:
+            dt_reg = 0.0
+            break
+    cost = _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 1, dt_reg)
+    for i in range(9):
+        D[i] = max(H[i, i], 1e-300)
+    mu = 1e-3
+    nu = 2.0
+    xtol = XTOL * scale * np.sqrt(n)
+    it = 0
+    rejected = 0
+    polish = False
+    while it < MAX_ITER and rejected < MAX_REJECT:
+        it += 1
+        # Gauss-Newton (J^T J) until the cost has settled, then Newton (J^T J plus the
+        # second-order term: quadratic convergence for noisy data too) where that is
+        # positive definite
+        newton = False
+        if polish:
+            for i in range(9):
+                for k in range(9):
+                    Hf[i, k] = H[i, k] + S2[i, k]
+            newton = _solve_damped(Hf, D, mu, g, h, Lw)
+        if not newton:
+            Hf[:, :] = H
+            if not _solve_damped(Hf, D, mu, g, h, Lw):
+                mu *= nu
+                nu *= 2.0
+                rejected += 1
+                continue
+        step = 0.0
+        pred = 0.0  # predicted decrease of the cost (sum of squares)
+        for i in range(9):
+            step += D[i] * h[i] * h[i]
+            hHh = 0.0
+            for k in range(9):
+                hHh += Hf[i, k] * h[k]
+            pred += h[i] * hHh + 2.0 * mu * D[i] * h[i] * h[i]
+        if np.sqrt(step) <= xtol:
+            break
+        for k in range(3):
+            cn[k] = c[k] + h[0] * u[k] + h[1] * w[k] + h[2] * a[k]
+        _rotate_frame(u, w, a, h[3], h[4], un, wn, an)
+        vn = v + h[5]
+        An = A + h[6]
+        Bn = B + h[7]
+        omn = om + h[8]
+        cost_n = _moments(tc, X, cn, un, wn, an, vn, An, Bn, omn, Hn, S2n, gn,
+                          2 if polish else 1, dt_reg)
+        # a step whose predicted gain is below the rounding of the cost is taken as long
+        # as the cost does not visibly rise, and ends the iteration
+        tiny = pred <= PRED_RTOL * cost
+        rho = (cost - cost_n) / pred if pred > 0.0 else -1.0
+        if rho > 0.0 or (tiny and cost_n <= cost * (1.0 + PRED_RTOL)):
+            settled = cost_n >= cost * (1.0 - POLISH_RTOL)
+            c[:] = cn
+            u[:] = un
+            w[:] = wn
+            a[:] = an
+            v, A, B, om = vn, An, Bn, omn
+            cost = cost_n
+            H[:, :] = Hn
+            S2[:, :] = S2n
+            g[:] = gn
+            for i in range(9):
+                D[i] = max(D[i], H[i, i])
+            if tiny:
+                break
+            if settled and not polish:  # the second-order term at this point
+                polish = True
+                cost = _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 2, dt_reg)
+            mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
+            nu = 2.0
+            rejected = 0
+        else:
+            mu *= nu
+            nu *= 2.0
+            rejected += 1
+    R = np.sqrt(A * A + B * B)
+    if v < 0.0:  # travel opposite to the chord-oriented axis: only for near-circles
+        a = -a
+        v = -v
+        om = -om
+    W = abs(om)
+    rms = np.sqrt(cost / n)
+    out[0], out[1], out[2] = a[0], a[1], a[2]
+    out[3] = R
+    out[4] = 2.0 * np.pi * v / W if W else np.inf
+    out[5] = W
+    out[6] = W / (2.0 * np.pi)
+    is_circle = v <= 1e-9 * R * W
+    out[7] = 0.0 if is_circle else np.sign(om)
+    out[8] = v
+    out[9] = np.hypot(v, R * W)
+    out[10] = W * (t[n - 1] - t[0]) / (2.0 * np.pi)
+    out[11] = rms
+    out[12] = t[0]
+    out[13] = t[n - 1]
+    out[14] = n
+    return it
+
+
+@numba.njit(cache=True)
+def fit_one(t, pos, out, work):
+    """:func:`.helix.fit_helix` of one segment (N >= 4), fields into out (15,).
+    Returns the number of Levenberg-Marquardt iterations (0: straight or at rest)."""
+    n = t.shape[0]
+    mean, cov = _chord_moments(t, pos, 1)
+    tr = cov[0, 0] + cov[1, 1] + cov[2, 2]
+    m2 = mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2]
+    scale = max(m2, tr, 1e-300)
+    if tr <= STRAIGHT_RTOL * scale:  # a straight segment
+        mn = np.sqrt(m2)
+        out[3] = 0.0
+        out[4] = np.inf
+        out[5] = 0.0
+        out[6] = 0.0
+        out[7] = 0.0
+        out[10] = 0.0
+        out[12] = t[0]
+        out[13] = t[n - 1]
+        out[14] = n
+        if not mn > 0.0:  # at rest: no axis
+            out[0] = out[1] = out[2] = np.nan
+            out[8] = out[9] = out[11] = 0.0
+            return 0
+        ax = mean / mn
+        z = np.empty(n)
+        ss = 0.0
+        for j in range(n):
+            r0 = pos[j, 0] - pos[0, 0]
+            r1 = pos[j, 1] - pos[0, 1]
+            r2 = pos[j, 2] - pos[0, 2]
+            z[j] = r0 * ax[0] + r1 * ax[1] + r2 * ax[2]
+            e0 = r0 - z[j] * ax[0]
+            e1 = r1 - z[j] * ax[1]
+            e2 = r2 - z[j] * ax[2]
+            ss += e0 * e0 + e1 * e1 + e2 * e2
+        v_par = _line_fit(t, z)[0]
+        out[0], out[1], out[2] = ax[0], ax[1], ax[2]
+        out[8] = v_par
+        out[9] = abs(v_par)
+        out[11] = np.sqrt(ss / n)
+        return 0
+    axis = _oriented_axis(mean, cov, work)
+    u, w = _frame(axis)
+    omega0 = _algebraic(t, pos, axis, u, w)[3]
+    dts = np.empty(n - 1)
+    for j in range(n - 1):
+        dts[j] = t[j + 1] - t[j]
+    dt = np.median(dts)
+    lag = np.rint(np.pi / 2.0 / max(abs(omega0) * dt, 1e-12))
+    lag = int(min(max(lag, 1.0), float((n - 1) // 3)))
+    if lag > 1:  # quarter-turn chords: the same axial component, less noise
+        mean, cov = _chord_moments(t, pos, lag)
+        axis = _oriented_axis(mean, cov, work)
+    return _refine(t, pos, axis, out)
+
+
+@numba.njit(cache=True)
+def fit_segments(t, pos, starts, stops):
+    """:func:`.helix.fit_helix` of the segments t[starts[k]:stops[k]] (each >= 4 points).
+
+    Returns (K, 15) float64 rows of :data:`FIT_FIELDS` and (K,) iteration counts."""
+    K = starts.shape[0]
+    out = np.empty((K, 15))
+    iters = np.zeros(K, dtype=np.int64)
+    work = np.empty((2, 3, 3))
+    for k in range(K):
+        a, b = starts[k], stops[k]
+        iters[k] = fit_one(t[a:b], pos[a:b], out[k], work)
+    return out, iters
