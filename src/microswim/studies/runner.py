@@ -1,6 +1,12 @@
 """Run figure reproductions: one folder per figure with ``figure.png`` and ``summary.json``,
 then ``REPORT.md`` (see :mod:`microswim.studies.report`).
 
+Crash safety: a figure is made in ``DIR/.FIGURE.partial`` and renamed into place when it is
+complete, and ``run.json`` and ``REPORT.md`` are written to temporary files and renamed over
+the old ones, so a run killed at any moment (SIGKILL, the machine stopping) leaves every
+figure folder and report either complete or as before; running the command again redoes the
+figures (the seed fixes the numbers).
+
 Independent simulations of a figure (replicates, gradient points, bead sizes) go to one
 process pool shared by all figures (``workers`` processes, numba on one thread each); with
 ``workers = 1`` they run here in turn, numba using every core.
@@ -11,7 +17,9 @@ from __future__ import annotations
 import importlib
 import json
 import math
+import os
 import platform
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -44,10 +52,45 @@ def _jsonable(v):
     return v
 
 
+def _fsync_tree(path: Path) -> None:
+    for p in [*sorted(path.rglob("*")), path]:
+        if p.is_file() or p.is_dir():
+            fd = os.open(p, os.O_RDONLY)
+            try:
+                os.fsync(fd)
+            except OSError:
+                pass
+            finally:
+                os.close(fd)
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.partial")
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _swap_in(staging: Path, target: Path) -> None:
+    """Put the finished folder ``staging`` at ``target``, replacing what was there: the old one
+    is renamed aside first (a folder cannot be renamed over a full one) and removed after."""
+    old = target.with_name(f".{target.name}.old")
+    shutil.rmtree(old, ignore_errors=True)
+    if target.exists():
+        os.replace(target, old)
+    os.replace(staging, target)
+    shutil.rmtree(old, ignore_errors=True)
+
+
 def run_figure(name: str, out: Path, *, quick: bool, seed: int, workers: int, executor) -> dict:
     """Run one figure into ``out/name``; return its summary (as written)."""
     mod = module(name)
-    ctx = common.Context(out=Path(out) / name, quick=quick, seed=seed,
+    final = Path(out) / name
+    staging = Path(out) / f".{name}.partial"
+    shutil.rmtree(staging, ignore_errors=True)  # left by a killed run
+    ctx = common.Context(out=staging, quick=quick, seed=seed,
                          offset=100 * (FIGURES.index(name) + 1), executor=executor)
     ctx.out.mkdir(parents=True, exist_ok=True)
     timer = common.Timer()
@@ -57,7 +100,26 @@ def run_figure(name: str, out: Path, *, quick: bool, seed: int, workers: int, ex
                "machine": f"{platform.machine()}, {common.default_workers()} cores"}
     summary = _jsonable(summary)
     (ctx.out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False))
+    _fsync_tree(staging)
+    _swap_in(staging, final)
     return summary
+
+
+def _write_report(out: Path, command: str) -> None:
+    """REPORT.md made beside the figures (in a folder of links to them), then renamed over."""
+    staging = out / ".report.partial"
+    shutil.rmtree(staging, ignore_errors=True)
+    staging.mkdir()
+    for n in [*FIGURES, "run.json"]:
+        if (out / n).exists():
+            os.symlink(os.path.join("..", n), staging / n)
+    try:
+        report.write_report(staging, FIGURES, module, command=command)
+        with open(staging / "REPORT.md", "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(staging / "REPORT.md", out / "REPORT.md")
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
 
 
 def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None,
@@ -93,6 +155,6 @@ def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None,
     run = {"command": command, "figures": names, "workers": workers, "quick": quick,
            "wall_time_s": timer(), "machine": f"{platform.machine()}, "
            f"{common.default_workers()} cores"}
-    (out / "run.json").write_text(json.dumps(_jsonable(run), indent=2))
-    report.write_report(out, FIGURES, module, command=command)
+    _write_atomic(out / "run.json", json.dumps(_jsonable(run), indent=2))
+    _write_report(out, command)
     return done

@@ -8,8 +8,9 @@ Layout of the output directory::
                              ("ok" | "failed"), observables, error, the scenario itself
     DIR/results.parquet      one row per point and replicate (also results.csv)
 
-A point file is written (atomically) the moment its run finishes, so Ctrl-C or a crash loses
-only the runs in flight, and running the same sweep again computes only what is missing: a
+A point file is written (atomically: a temporary file, fsync, a rename) the moment its run
+finishes, so Ctrl-C, a crash or SIGKILL loses only the runs in flight and never leaves half a
+point file (nor half a results table: those are renamed into place too), and running the same sweep again computes only what is missing: a
 point counts as done when its file exists with status "ok" and every requested observable,
 or with status "failed" (unless ``retry_failed``). A run that raises is recorded as failed
 with its error and the sweep goes on.
@@ -35,7 +36,7 @@ from .pool import open_pool, stream
 from .spec import Point, Sweep, SweepError, load_sweep
 
 __all__ = ["PointInterrupted", "SweepResult", "run_point", "run_sweep", "results_table", "default_simulator",
-           "write_json", "read_point", "run_points"]
+           "write_json", "read_point", "run_points", "remove_stale_tmp"]
 
 
 class PointInterrupted(Exception):
@@ -90,13 +91,65 @@ def _jsonable(v):
     return v
 
 
-def write_json(path: Path, doc: dict[str, Any]) -> None:
-    """Write ``doc`` as JSON (NaN as null) atomically: a temporary file, then a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        json.dump(_jsonable(doc), f, indent=1, allow_nan=False)
+def _tmp_for(path: Path) -> Path:
+    """A temporary file beside ``path`` named after this process (``.NAME.PID.XXXX.tmp``), so
+    that one left by a killed process can be told from one being written."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp")
+    os.close(fd)
+    return Path(tmp)
+
+
+def _commit(tmp: Path, path: Path) -> None:
+    """fsync ``tmp`` and rename it over ``path`` (atomic), then fsync the folder."""
+    fd = os.open(tmp, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
     os.replace(tmp, path)
+    try:
+        fd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    except OSError:
+        pass
+
+
+def write_json(path: Path, doc: dict[str, Any]) -> None:
+    """Write ``doc`` as JSON (NaN as null) atomically: a temporary file, fsync, then a rename,
+    so that a kill at any moment leaves the old file or the new one, never half of one."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = _tmp_for(path)
+    try:
+        with open(tmp, "w") as f:
+            json.dump(_jsonable(doc), f, indent=1, allow_nan=False)
+        _commit(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def remove_stale_tmp(folder: Path) -> int:
+    """Remove the temporary files (``.NAME.PID.XXXX.tmp``) that processes no longer running
+    left in ``folder`` (a sweep killed while it wrote a file); return how many."""
+    n = 0
+    for p in Path(folder).glob(".*.tmp"):
+        try:
+            pid = int(p.name.rsplit(".", 3)[-3])
+        except (ValueError, IndexError):
+            continue
+        try:
+            os.kill(pid, 0)
+            continue  # that process still runs: perhaps it is writing this file
+        except ProcessLookupError:
+            pass
+        except PermissionError:
+            continue
+        p.unlink(missing_ok=True)
+        n += 1
+    return n
 
 
 def read_point(path: Path) -> dict[str, Any] | None:
@@ -195,8 +248,16 @@ def results_table(sweep: Sweep, out_dir: str | Path) -> pd.DataFrame:
 
 
 def _write_tables(df: pd.DataFrame, out: Path) -> None:
-    df.to_parquet(out / "results.parquet", index=False)
-    df.to_csv(out / "results.csv", index=False)
+    """results.parquet and results.csv, each written whole and renamed into place."""
+    for name, write in (("results.parquet", lambda p: df.to_parquet(p, index=False)),
+                        ("results.csv", lambda p: df.to_csv(p, index=False))):
+        tmp = _tmp_for(out / name)
+        try:
+            write(tmp)
+            _commit(tmp, out / name)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
 
 
 def run_sweep(sweep: Sweep | str | Path, out_dir: str | Path, workers: int | None = None,
@@ -222,6 +283,8 @@ def run_sweep(sweep: Sweep | str | Path, out_dir: str | Path, workers: int | Non
     out = Path(out_dir)
     points_dir = out / "points"
     points_dir.mkdir(parents=True, exist_ok=True)
+    remove_stale_tmp(points_dir)
+    remove_stale_tmp(out)
     write_json(out / "sweep.json", sweep.plan())
     obs = sweep.spec.observables
     todo = [p for p in sweep.points
