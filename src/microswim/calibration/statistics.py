@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from scipy import fft as sp_fft
 
 from ..analysis import reorientation
 from ..analysis.helix import segment_tracks
@@ -330,9 +331,9 @@ def msd_sums_batched(pos: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndar
     if T < 2:
         return S, N
     r = pos - pos.mean(axis=0)
-    n = 1 << int(np.ceil(np.log2(2 * T)))
-    f = np.fft.rfft(r, n=n, axis=0)
-    C = np.fft.irfft((f * f.conj()).real, n=n, axis=0)[: K + 1].sum(axis=2)  # (K + 1, B)
+    n = sp_fft.next_fast_len(2 * T - 1, real=True)
+    f = sp_fft.rfft(np.ascontiguousarray(r.transpose(1, 2, 0)), n=n, axis=-1)  # (B, d, n // 2 + 1)
+    C = sp_fft.irfft(f.real ** 2 + f.imag ** 2, n=n, axis=-1)[:, :, : K + 1].sum(axis=1).T  # (K + 1, B)
     sq = np.sum(r * r, axis=2)  # (T, B)
     c = np.concatenate([np.zeros((1, B)), np.cumsum(sq, axis=0)])  # c[i] = sum_{j < i} sq[j]
     k = np.arange(K + 1)
