@@ -1,4 +1,4 @@
-"""Result files: one self-describing netCDF-4 (HDF5) file per run, written as the run goes.
+"""Result files: one self-describing netCDF-4 (HDF5) file per run, committed as the run goes.
 
 xarray (``open_result``), h5py, netCDF tools and MATLAB (``ncread``/``h5read``) read it.
 
@@ -30,6 +30,14 @@ with a box ``box_low``/``box_high``; for a linear field ``ligand_direction``.
 
 The group ``checkpoint`` holds the full dynamic state at the last committed frame, so that
 ``microswim run --resume`` continues exactly (the random numbers are counter-based).
+``result_format`` (2; absent in older files, which read as format 1) versions the layout.
+
+Crash safety (:class:`ResultWriter`): the file at its path is never written in place. Each
+commit (every few seconds) builds the next version beside it, ``.NAME.partial`` (a copy of the
+last one plus the new frames, events and checkpoint, closed by HDF5, fsynced) and renames it over
+the file. Whenever a run dies (SIGKILL, out of memory, power), the file is a complete result of
+its last commit; ``status`` is still "running" then. :func:`check_result_file` tells damaged or
+foreign files from results in one line.
 """
 
 from __future__ import annotations
@@ -333,12 +341,18 @@ def _growth_bound(frames, ev: np.ndarray) -> int:
 
 
 def _reserve(path: Path, size: int) -> None:
-    """Make ``path`` (created if missing) occupy ``size`` bytes on the disk; HDF5 cuts the file
-    back to its own end when it closes it."""
+    """Make ``path`` (created if missing) occupy ``size`` bytes on the disk (allocating only
+    what lies past its end); HDF5 cuts the file back to its own end when it closes it. Where
+    the filesystem cannot allocate ahead, nothing is reserved."""
     fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
     try:
-        if hasattr(os, "posix_fallocate"):
-            os.posix_fallocate(fd, 0, size)
+        start = os.fstat(fd).st_size
+        if hasattr(os, "posix_fallocate") and size > start:
+            try:
+                os.posix_fallocate(fd, start, size - start)
+            except OSError as e:
+                if e.errno not in (errno.EOPNOTSUPP, errno.EINVAL, errno.ENOSYS, getattr(errno, "ENOTSUP", -1)):
+                    raise
     finally:
         os.close(fd)
 

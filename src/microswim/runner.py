@@ -1,11 +1,15 @@
 """Running a scenario to a result file: progress, interruption, resumption.
 
-``run_scenario`` records frame 0, then advances one recording interval at a time (one kernel
-call each), appending frames and flushing frames + events + a checkpoint every few seconds of
-wall time. Ctrl-C (SIGINT) or SIGTERM asks the loop to stop at the next recording point: it
-flushes everything recorded so far, marks the file ``interrupted`` and raises
-:class:`RunInterrupted`. ``resume_run`` continues such a file to its end; because every random
-number is a function of (seed, bacterium, step), the result equals an uninterrupted run.
+``run_scenario`` first checks that the run fits (:func:`check_resources`: memory for the state
+and buffers, disk and file size limit for the result), shows the progress bar, sets up, records
+frame 0, then advances one recording interval at a time (one kernel call each), appending frames
+and committing frames + events + a checkpoint every few seconds of wall time (atomically, see
+:class:`~microswim.io.ResultWriter`: a hard kill keeps the last commit). Ctrl-C (SIGINT) or
+SIGTERM asks the loop to stop at the next recording point: it commits everything recorded so
+far, marks the file ``interrupted`` and raises :class:`RunInterrupted`. A full disk stops it
+with :class:`~microswim.io.ResultWriteError`, the file as of its last commit. ``resume_run``
+continues such a file to its end; because every random number is a function of (seed,
+bacterium, step), the result equals an uninterrupted run.
 """
 
 from __future__ import annotations
