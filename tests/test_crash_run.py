@@ -182,5 +182,27 @@ def test_kills_during_commits(tmp_path):
     assert stats["during_commit"] >= 3  # the kills caught commits half-written
 
 
-if __name__ == "__main__":  # pragma: no cover
-    pytest.main([__file__, "-q"])
+def test_commits_are_spaced_by_their_cost(tmp_path):
+    """A commit costs a copy of the file: the next waits at least OVERHEAD x its cost (so commits
+    take at most ~10% of the wall time), at least flush_seconds, and buffered frames beyond
+    BUFFER_BYTES are committed at once; flush_seconds = 0 commits every frame."""
+    from microswim.engine import init
+    from microswim.io import ResultWriter
+
+    sc = scenario_from_dict(SCENARIO)
+    _, st = init(sc)
+    w = ResultWriter.create(tmp_path / "r.nc", sc, st, flush_seconds=1.0)
+    now = time.monotonic()
+    w._last_cost, w._last_flush = 0.5, now
+    assert not w.due()
+    w._last_flush = now - 1.5  # past flush_seconds, not past 9 x 0.5 s
+    assert not w.due()
+    w._last_flush = now - 4.6
+    assert w.due()
+    w._last_cost, w._last_flush = 0.0, now
+    assert not w.due()
+    w._buffered = ResultWriter.BUFFER_BYTES
+    assert w.due()
+    w.flush_seconds, w._buffered = 0.0, 0
+    assert w.due()
+    assert w.commits == 1 and w.frames_committed == 1
