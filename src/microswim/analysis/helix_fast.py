@@ -5,32 +5,41 @@ The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled 
 
 * :func:`window_scores`: the change score (angle between the least-variance axes of the
   chords before and after every frame boundary, degrees) and the gain (residual sums of
-  squares, joint window less the two halves) of :func:`.helix._window_axes`, with the same
-  prefix sums and the least eigenvector of each 3x3 covariance from a cyclic Jacobi
-  eigen-solver (:func:`eig3_min`) instead of ``np.linalg.eigh``: the two agree to rounding.
-  A left window is the right window of the boundary W frames earlier (same sums), so it is
-  solved once.
+  squares, joint window less the two halves) of :func:`.helix._window_axes`, from the same
+  prefix sums. The least eigenpair of each 3x3 covariance: Rayleigh-quotient iteration
+  from the previous window's eigenvector (cubic convergence; checked to be the least
+  eigenvalue), else a cyclic Jacobi eigen-solver (:func:`eig3_min`), instead of
+  ``np.linalg.eigh``: they agree to rounding, and the thresholded results (peaks of the
+  gain, score >= min_angle_deg) are the same. A left window is the right window of the
+  boundary W frames earlier (the same sums), so it is solved once.
 * :func:`fit_segments`: :func:`.helix.fit_helix` on many segments in one call: the straight
   and at-rest branches, the axis start (chord covariances, the quarter-turn lag), the
   algebraic start (Kasa circle fit, unwrapped phase, line fits; closed forms instead of
-  ``lstsq``/``polyfit``) and the least-squares refinement of the same model
+  ``lstsq``/``polyfit``) in the reference's frame (the SVD of I - a a^T, LAPACK's, as
+  NumPy's), and the least-squares refinement of the same model
+  r(t) = c + v t a + R (cos(omega t + phi) u + sin(omega t + phi) w) on the same
+  parameters (d1, d2, c, v, R, omega, phi; the frame rotated by d1 u0 + d2 w0):
 
-      r(t) = c + v t a + P(t) u + Q(t) w,   P = A cos(omega t) - B sin(omega t),
-                                          Q = A sin(omega t) + B cos(omega t)
+  1. MINPACK's Levenberg-Marquardt (lmder and lmpar, what
+     ``scipy.optimize.least_squares(method="lm")`` runs; here with the normal equations
+     J^T J instead of the QR factors, the same steps in exact arithmetic) with the analytic
+     Jacobian instead of finite differences. In the frame's coordinates a point's Jacobian
+     columns are linear in t, sin and cos of the phase (rotation: b_k x (R cos, R sin, v t)
+     with b_k the left Jacobian of the rotation times u0 or w0; c: the identity; v:
+     (0, 0, t); R: (cos, sin, 0); omega and phi: t R (-sin, cos, 0), R (-sin, cos, 0)), so
+     J^T J (9 x 9) and J^T r are formed from per-point moments, with no 3N x 9 matrix. The
+     same algorithm on the same start follows the reference's path, so both land in the
+     same minimum also where the cost has several (less than a turn, radius below the
+     noise);
+  2. from MINPACK's stop (relative tolerances LM_TOL), Newton steps (J^T J plus the
+     second-order term sum r_i d2 r_i, analytic; Gauss-Newton where that is not positive
+     definite), on a retracted parametrisation (c, a rotation d1 u + d2 w of the current
+     frame, v, A = R cos phi, B = R sin phi, omega), until the predicted decrease is below
+     the rounding of the cost: the minimum to rounding, where the reference's
+     finite-difference Jacobian leaves it ~1e-8 (relative, well-posed segments) away.
 
-  (A = R cos phi, B = R sin phi: the reference's c + v t a + R (cos(omega t + phi) u +
-  sin(omega t + phi) w), written without the phase), by Levenberg-Marquardt with the
-  analytic Jacobian: parameters c (3), a small rotation d1 u + d2 w of the right-handed
-  frame (u, w, a) (retracted after each accepted step: the frame is rotated by it and
-  re-orthonormalised), v, A, B, omega. In the frame's coordinates the Jacobian rows of one
-  point are
-
-      c:  the identity;   d1: (0, -v t, Q);   d2: (v t, 0, -P);   v: (0, 0, t);
-      A: (cos, sin, 0);   B: (-sin, cos, 0);  omega: (-t Q, t P, 0),
-
-  so J^T J (9 x 9) and J^T r are sums of a few per-point moments (no 3N x 9 matrix). The
-  in-plane direction u of the start frame is any unit vector normal to the axis (the
-  reference's comes from an SVD); the fit does not depend on it.
+  cos and sin of the phase on a regular time grid: advanced by the rotation of one frame,
+  exact values every 32 points (rounding below 1e-14).
 
 Output rows of :func:`fit_segments` are the :class:`.helix.HelixFit` fields in
 :data:`FIT_FIELDS` order.
@@ -50,15 +59,19 @@ FIT_FIELDS = ("axis_x", "axis_y", "axis_z", "radius_um", "pitch_um", "omega_rad_
 
 STRAIGHT_RTOL = 1e-9  # the reference's helix.STRAIGHT_RTOL (checked equal in the tests)
 _DEG = 180.0 / np.pi
-#: Levenberg-Marquardt: stop when a step moves the model by less than this times
-#: sqrt(N) times the start radius (root-mean-square displacement of the points), or after
-#: MAX_ITER iterations / MAX_REJECT rejected steps in a row (no further reduction possible).
-XTOL = 1e-13
-MAX_ITER = 400
+#: MINPACK phase: its ftol and xtol (the reference: 1e-15; from 1e-8 on the Newton polish
+#: finishes) and its limit on function evaluations (scipy's default for 9 parameters).
+LM_TOL = 1e-8
+LM_MAXFEV = 900
+#: Newton polish: at most POLISH_ITER iterations (or MAX_REJECT rejected steps in a row);
+#: stop when a step moves the model by less than XTOL times sqrt(N) times the start radius,
+#: or when the predicted decrease of the cost is below PRED_RTOL times the cost (rounding).
+POLISH_ITER = 50
 MAX_REJECT = 40
-#: ... or when the predicted decrease of the cost is below this times the cost (rounding).
+XTOL = 1e-13
 PRED_RTOL = 1e-14
-#: Newton steps once an accepted step lowers the cost by less than this fraction.
+#: (Gauss-Newton phase of :func:`_newton` when not polishing: Newton once a step lowers the
+#: cost by less than this fraction.)
 POLISH_RTOL = 1e-10
 
 
@@ -665,29 +678,12 @@ def _rotate_frame(u, w, a, d1, d2, un, wn, an):
 
 
 @numba.njit(cache=True)
-def _refine(t, pos, axis, out):
-    """The reference's _refine: Levenberg-Marquardt from the algebraic start, the
-    HelixFit fields into out (15,). Returns the number of iterations."""
-    n = t.shape[0]
-    tm = 0.0
-    for j in range(n):
-        tm += t[j]
-    tm /= n
-    tc = t - tm
-    u, w = _frame(axis)
-    a = axis.copy()
-    radius, centre, phi0, om, v = _algebraic(tc, pos, a, u, w)
-    scale = max(radius, 1e-12)
-    # positions relative to their mean (the model's c too): no cancellation of large numbers
-    pm = np.zeros(3)
-    for j in range(n):
-        for k in range(3):
-            pm[k] += pos[j, k]
-    pm /= n
-    X = pos - pm
-    c = centre - pm
-    A = radius * np.cos(phi0)
-    B = radius * np.sin(phi0)
+def _newton(tc, X, c, u, w, a, v, A, B, om, dt_reg, scale, polish0, max_iter):
+    """Levenberg-Marquardt on the parameters (c, frame rotation, v, A, B, omega) with the
+    frame retracted after each step: Gauss-Newton steps until the cost settles, then
+    Newton steps (``polish0``: from the start). c, u, w, a are updated in place.
+    Returns (cost, v, A, B, omega, iterations)."""
+    n = tc.shape[0]
     cn = np.empty(3)
     un = np.empty(3)
     wn = np.empty(3)
@@ -702,15 +698,7 @@ def _refine(t, pos, axis, out):
     Lw = np.empty((9, 9))
     h = np.empty(9)
     D = np.zeros(9)
-    dts = np.empty(n - 1)
-    for j in range(n - 1):
-        dts[j] = t[j + 1] - t[j]
-    dt_reg = np.median(dts)
-    for j in range(n - 1):
-        if not abs(dts[j] - dt_reg) <= 1e-11 * dt_reg:
-            dt_reg = 0.0
-            break
-    cost = _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 1, dt_reg)
+    cost = _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 2 if polish0 else 1, dt_reg)
     for i in range(9):
         D[i] = max(H[i, i], 1e-300)
     mu = 1e-3
@@ -718,8 +706,8 @@ def _refine(t, pos, axis, out):
     xtol = XTOL * scale * np.sqrt(n)
     it = 0
     rejected = 0
-    polish = False
-    while it < MAX_ITER and rejected < MAX_REJECT:
+    polish = polish0
+    while it < max_iter and rejected < MAX_REJECT:
         it += 1
         # Gauss-Newton (J^T J) until the cost has settled, then Newton (J^T J plus the
         # second-order term: quadratic convergence for noisy data too) where that is
@@ -785,13 +773,515 @@ def _refine(t, pos, axis, out):
             mu *= nu
             nu *= 2.0
             rejected += 1
+    return cost, v, A, B, om, it
+
+
+# ------------------------------------------- the reference's least squares, compiled
+#
+# scipy.optimize.least_squares(method="lm") runs MINPACK's lmder (scaling from the column
+# norms, initial step bound factor 100, at most 100 n function evaluations) on the
+# reference's parameters x = (d1, d2, c_x, c_y, c_z, v, R, omega, phi), the frame
+# (u, w, a) = Rot(d1 u0 + d2 w0) (u0, w0, a0), with a finite-difference Jacobian. The same
+# algorithm (lmder and lmpar, written with the normal equations J^T J instead of the QR
+# factors: the same steps in exact arithmetic) on the same parameters and start, with the
+# analytic Jacobian, follows the same path and stops at the same minimum.
+
+
+@numba.njit(cache=True)
+def _rodrigues(d1, d2, u0, w0, a0, u, w, a, b1, b2):
+    """The frame rotated by theta = d1 u0 + d2 w0 (the reference's _rotation_matrix) into
+    u, w, a, and b_k = J_l(theta) e_k (e_1 = u0, e_2 = w0; J_l the left Jacobian of the
+    rotation: d Rot / d d_k = [b_k]x Rot)."""
+    t0 = d1 * u0[0] + d2 * w0[0]
+    t1 = d1 * u0[1] + d2 * w0[1]
+    t2 = d1 * u0[2] + d2 * w0[2]
+    th = np.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    if th == 0.0:
+        u[:] = u0
+        w[:] = w0
+        a[:] = a0
+        b1[:] = u0
+        b2[:] = w0
+        return
+    kx, ky, kz = t0 / th, t1 / th, t2 / th
+    c, s = np.cos(th), np.sin(th)
+    C = 1.0 - c
+    R00, R01, R02 = c + kx * kx * C, kx * ky * C - kz * s, kx * kz * C + ky * s
+    R10, R11, R12 = ky * kx * C + kz * s, c + ky * ky * C, ky * kz * C - kx * s
+    R20, R21, R22 = kz * kx * C - ky * s, kz * ky * C + kx * s, c + kz * kz * C
+    for x, y in ((u0, u), (w0, w), (a0, a)):
+        y[0] = R00 * x[0] + R01 * x[1] + R02 * x[2]
+        y[1] = R10 * x[0] + R11 * x[1] + R12 * x[2]
+        y[2] = R20 * x[0] + R21 * x[1] + R22 * x[2]
+    if th < 1e-4:
+        f1 = 0.5 - th * th / 24.0
+        f2 = 1.0 / 6.0 - th * th / 120.0
+    else:
+        f1 = (1.0 - c) / (th * th)
+        f2 = (th - s) / (th * th * th)
+    for e, b in ((u0, b1), (w0, b2)):
+        # J_l e = e + f1 theta x e + f2 theta x (theta x e)
+        x0 = t1 * e[2] - t2 * e[1]
+        x1 = t2 * e[0] - t0 * e[2]
+        x2 = t0 * e[1] - t1 * e[0]
+        y0 = t1 * x2 - t2 * x1
+        y1 = t2 * x0 - t0 * x2
+        y2 = t0 * x1 - t1 * x0
+        b[0] = e[0] + f1 * x0 + f2 * y0
+        b[1] = e[1] + f1 * x1 + f2 * y1
+        b[2] = e[2] + f1 * x2 + f2 * y2
+
+
+@numba.njit(cache=True)
+def _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, want, fr, st, stt, wk):
+    """Sum of squared residuals of the reference's model at parameters x (X = positions
+    less pm, their mean); if ``want``, J^T J into JJ (9, 9) and J^T r into g (9,).
+
+    In the frame's coordinates a point's Jacobian columns are linear in t, S = sin psi,
+    C = cos psi (psi = omega t + phi): d_k: b_k x (R C, R S, v t); c: the identity;
+    v: (0, 0, t); R: (C, S, 0); omega: t R (-S, C, 0); phi: R (-S, C, 0). So J^T J is
+    formed from the moments of t, S, C and J^T r from those of the residuals times t, S,
+    C (one pass, no per-point Jacobian). fr: (5, 3) scratch for u, w, a, b1, b2;
+    st, stt: sum of tc and tc^2; wk: (8, 3, 3) scratch."""
+    n = tc.shape[0]
+    u, w, a, b1, b2 = fr[0], fr[1], fr[2], fr[3], fr[4]
+    _rodrigues(x[0], x[1], u0, w0, a0, u, w, a, b1, b2)
+    c0, c1, c2 = x[2] - pm[0], x[3] - pm[1], x[4] - pm[2]
+    v, R, om, ph = x[5], x[6], x[7], x[8]
+    cu = c0 * u[0] + c1 * u[1] + c2 * u[2]
+    cw = c0 * w[0] + c1 * w[1] + c2 * w[2]
+    ca = c0 * a[0] + c1 * a[1] + c2 * a[2]
+    cd = np.cos(om * dt_reg)
+    sd = np.sin(om * dt_reg)
+    C = 1.0
+    S = 0.0
+    cost = 0.0
+    mS = mC = mtS = mtC = mSS = mSC = mttS = mttC = mtSS = mtSC = 0.0
+    eu_ = ew_ = ea_ = teu = Seu = Ceu = tew = Sew = Cew = tea = Sea = Cea = tSeu = tCew = 0.0
+    for j in range(n):
+        t = tc[j]
+        if dt_reg == 0.0 or (j & 31) == 0:
+            C = np.cos(om * t + ph)
+            S = np.sin(om * t + ph)
+        else:
+            C, S = C * cd - S * sd, S * cd + C * sd
+        x0, x1, x2 = X[j, 0], X[j, 1], X[j, 2]
+        eu = cu + R * C - (x0 * u[0] + x1 * u[1] + x2 * u[2])
+        ew = cw + R * S - (x0 * w[0] + x1 * w[1] + x2 * w[2])
+        ea = ca + v * t - (x0 * a[0] + x1 * a[1] + x2 * a[2])
+        cost += eu * eu + ew * ew + ea * ea
+        if want:
+            tS = t * S
+            tC = t * C
+            mS += S
+            mC += C
+            mtS += tS
+            mtC += tC
+            mSS += S * S
+            mSC += S * C
+            mttS += t * tS
+            mttC += t * tC
+            mtSS += tS * S
+            mtSC += tS * C
+            eu_ += eu
+            ew_ += ew
+            ea_ += ea
+            teu += t * eu
+            Seu += S * eu
+            Ceu += C * eu
+            tew += t * ew
+            Sew += S * ew
+            Cew += C * ew
+            tea += t * ea
+            Sea += S * ea
+            Cea += C * ea
+            tSeu += tS * eu
+            tCew += tC * ew
+    if want:
+        mCC = n - mSS
+        mtCC = st - mtSS
+        M = wk[0]  # moments of the basis (t, S, C)
+        M[0, 0], M[0, 1], M[0, 2] = stt, mtS, mtC
+        M[1, 0], M[1, 1], M[1, 2] = mtS, mSS, mSC
+        M[2, 0], M[2, 1], M[2, 2] = mtC, mSC, mCC
+        Mt = wk[1]  # sum t S (t, S, C), sum t C (t, S, C)
+        Mt[0, 0], Mt[0, 1], Mt[0, 2] = mttS, mtSS, mtSC
+        Mt[1, 0], Mt[1, 1], Mt[1, 2] = mttC, mtSC, mtCC
+        m1 = wk[1, 2]
+        m1[0], m1[1], m1[2] = st, mS, mC
+        E = wk[2]  # residual moments: sum e_comp (t, S, C)
+        E[0, 0], E[0, 1], E[0, 2] = teu, Seu, Ceu
+        E[1, 0], E[1, 1], E[1, 2] = tew, Sew, Cew
+        E[2, 0], E[2, 1], E[2, 2] = tea, Sea, Cea
+        K = wk[3:5]  # K[k, comp] = coefficients of J_k's component on (t, S, C)
+        for k in range(2):
+            bk = b1 if k == 0 else b2
+            pu = bk[0] * u[0] + bk[1] * u[1] + bk[2] * u[2]
+            pw = bk[0] * w[0] + bk[1] * w[1] + bk[2] * w[2]
+            pa = bk[0] * a[0] + bk[1] * a[1] + bk[2] * a[2]
+            K[k, 0, 0], K[k, 0, 1], K[k, 0, 2] = pw * v, -pa * R, 0.0
+            K[k, 1, 0], K[k, 1, 1], K[k, 1, 2] = -pu * v, 0.0, pa * R
+            K[k, 2, 0], K[k, 2, 1], K[k, 2, 2] = 0.0, pu * R, -pw * R
+        MK = wk[5:7]  # M K[k, comp]
+        for k in range(2):
+            for q in range(3):
+                for i in range(3):
+                    s = 0.0
+                    for m in range(3):
+                        s += M[i, m] * K[k, q, m]
+                    MK[k, q, i] = s
+        JJ[:, :] = 0.0
+        for k in range(2):
+            for l in range(k, 2):
+                s = 0.0
+                for q in range(3):
+                    for i in range(3):
+                        s += K[k, q, i] * MK[l, q, i]
+                JJ[k, l] = s
+            sk = wk[7, 0]  # frame sums of J_k's components
+            for q in range(3):
+                sk[q] = K[k, q, 0] * m1[0] + K[k, q, 1] * m1[1] + K[k, q, 2] * m1[2]
+            for i in range(3):
+                JJ[k, 2 + i] = sk[0] * u[i] + sk[1] * w[i] + sk[2] * a[i]
+            JJ[k, 5] = MK[k, 2, 0]
+            JJ[k, 6] = MK[k, 0, 2] + MK[k, 1, 1]
+            tf = 0.0
+            for i in range(3):
+                tf += -K[k, 0, i] * Mt[0, i] + K[k, 1, i] * Mt[1, i]
+            JJ[k, 7] = R * tf
+            JJ[k, 8] = R * (-MK[k, 0, 1] + MK[k, 1, 2])
+            gk = 0.0
+            for q in range(3):
+                for i in range(3):
+                    gk += K[k, q, i] * E[q, i]
+            g[k] = gk
+        for i in range(3):
+            JJ[2 + i, 2 + i] = float(n)
+            JJ[2 + i, 5] = a[i] * st
+            JJ[2 + i, 6] = mC * u[i] + mS * w[i]
+            JJ[2 + i, 7] = R * (-mtS * u[i] + mtC * w[i])
+            JJ[2 + i, 8] = R * (-mS * u[i] + mC * w[i])
+        JJ[5, 5] = stt
+        JJ[6, 6] = float(n)
+        JJ[7, 7] = R * R * stt
+        JJ[7, 8] = R * R * st
+        JJ[8, 8] = R * R * n
+        for i in range(9):
+            for k in range(i):
+                JJ[i, k] = JJ[k, i]
+        for i in range(3):
+            g[2 + i] = eu_ * u[i] + ew_ * w[i] + ea_ * a[i]
+        g[5] = tea
+        g[6] = Ceu + Sew
+        g[7] = R * (-tSeu + tCew)
+        g[8] = R * (-Seu + Cew)
+    return cost
+
+
+@numba.njit(cache=True)
+def _chol(M, D, par, L):
+    """Cholesky factor L of M + par diag(D)^2 (lower); False if not positive definite."""
+    for i in range(9):
+        for k in range(9):
+            L[i, k] = M[i, k]
+        L[i, i] += par * D[i] * D[i]
+    for k in range(9):
+        s = L[k, k]
+        for m in range(k):
+            s -= L[k, m] * L[k, m]
+        if not s > 0.0:
+            return False
+        L[k, k] = np.sqrt(s)
+        for i in range(k + 1, 9):
+            s = L[i, k]
+            for m in range(k):
+                s -= L[i, m] * L[k, m]
+            L[i, k] = s / L[k, k]
+        for i in range(k):
+            L[i, k] = 0.0
+    return True
+
+
+@numba.njit(cache=True)
+def _chol_solve(L, b, x):
+    """x = (L L^T)^-1 b."""
+    for i in range(9):
+        s = b[i]
+        for m in range(i):
+            s -= L[i, m] * x[m]
+        x[i] = s / L[i, i]
+    for i in range(8, -1, -1):
+        s = x[i]
+        for m in range(i + 1, 9):
+            s -= L[m, i] * x[m]
+        x[i] = s / L[i, i]
+
+
+@numba.njit(cache=True)
+def _lower_norm(L, b, y):
+    """|L^-1 b| (forward substitution)."""
+    s2 = 0.0
+    for i in range(9):
+        s = b[i]
+        for m in range(i):
+            s -= L[i, m] * y[m]
+        y[i] = s / L[i, i]
+        s2 += y[i] * y[i]
+    return np.sqrt(s2)
+
+
+@numba.njit(cache=True)
+def _lmpar(JJ, D, g, delta, par, x, L, wa, wb, L0, full, xgn):
+    """MINPACK's lmpar: par >= 0 with |D x| within 10 % of delta (or 0 if the Gauss-Newton
+    step is shorter), x = (J^T J + par D^2)^-1 J^T r (the step is -x). Returns par.
+    L0, full, xgn: the Cholesky factor of J^T J (full: positive definite) and the
+    Gauss-Newton solution, computed once per Jacobian."""
+    dwarf = 2.2250738585072014e-308
+    x[:] = xgn
+    dxnorm = 0.0
+    for i in range(9):
+        dxnorm += (D[i] * x[i]) ** 2
+    dxnorm = np.sqrt(dxnorm)
+    fp = dxnorm - delta
+    if fp <= 0.1 * delta:
+        return 0.0
+    parl = 0.0
+    if full:
+        for i in range(9):
+            wa[i] = D[i] * (D[i] * x[i] / dxnorm)
+        temp = _lower_norm(L0, wa, wb)
+        parl = ((fp / delta) / temp) / temp
+    gn = 0.0
+    for i in range(9):
+        gn += (g[i] / D[i]) ** 2
+    gnorm = np.sqrt(gn)
+    paru = gnorm / delta
+    if paru == 0.0:
+        paru = dwarf / min(delta, 0.1)
+    par = max(par, parl)
+    par = min(par, paru)
+    if par == 0.0:
+        par = gnorm / dxnorm
+    it = 0
+    while True:
+        it += 1
+        if par == 0.0:
+            par = max(dwarf, 0.001 * paru)
+        if not _chol(JJ, D, par, L):
+            par = max(par * 10.0, 1e-300)
+            if it >= 10:
+                break
+            continue
+        _chol_solve(L, g, x)
+        dxnorm = 0.0
+        for i in range(9):
+            dxnorm += (D[i] * x[i]) ** 2
+        dxnorm = np.sqrt(dxnorm)
+        temp = fp
+        fp = dxnorm - delta
+        if abs(fp) <= 0.1 * delta or (parl == 0.0 and fp <= temp and temp < 0.0) or it == 10:
+            break
+        for i in range(9):
+            wa[i] = D[i] * (D[i] * x[i] / dxnorm)
+        temp = _lower_norm(L, wa, wb)
+        parc = ((fp / delta) / temp) / temp
+        if fp > 0.0:
+            parl = max(parl, par)
+        if fp < 0.0:
+            paru = min(paru, par)
+        par = max(parl, par + parc)
+    return par
+
+
+@numba.njit(cache=True)
+def _lmder(tc, X, x, pm, u0, w0, a0, dt_reg, ftol, xtol, gtol, maxfev):
+    """MINPACK's lmder (mode 1: scaling by the column norms; factor 100) with the normal
+    equations, on the reference's parameters x (updated in place). Returns (cost, info,
+    number of function evaluations)."""
+    n = tc.shape[0]
+    st = 0.0
+    stt = 0.0
+    for j in range(n):
+        st += tc[j]
+        stt += tc[j] * tc[j]
+    wk = np.empty((8, 3, 3))
+    epsmch = 2.220446049250313e-16
+    fr = np.empty((5, 3))
+    JJ = np.empty((9, 9))
+    g = np.empty(9)
+    L = np.empty((9, 9))
+    L0 = np.empty((9, 9))
+    xgn = np.empty(9)
+    p = np.empty(9)
+    xn = np.empty(9)
+    wa = np.empty(9)
+    wb = np.empty(9)
+    D = np.zeros(9)
+    cost = _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, False, fr, st, stt, wk)
+    nfev = 1
+    fnorm = np.sqrt(cost)
+    par = 0.0
+    it = 1
+    info = 0
+    delta = 0.0
+    xnorm = 0.0
+    while True:  # outer: a new Jacobian
+        _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, True, fr, st, stt, wk)
+        if it == 1:
+            for i in range(9):
+                cn = np.sqrt(max(JJ[i, i], 0.0))
+                D[i] = cn if cn != 0.0 else 1.0
+            xnorm = 0.0
+            for i in range(9):
+                xnorm += (D[i] * x[i]) ** 2
+            xnorm = np.sqrt(xnorm)
+            delta = 100.0 * xnorm
+            if delta == 0.0:
+                delta = 100.0
+        gnorm = 0.0
+        if fnorm != 0.0:
+            for i in range(9):
+                cn = np.sqrt(max(JJ[i, i], 0.0))
+                if cn != 0.0:
+                    gnorm = max(gnorm, abs(g[i] / fnorm) / cn)
+        if gnorm <= gtol:
+            info = 4
+            break
+        for i in range(9):
+            D[i] = max(D[i], np.sqrt(max(JJ[i, i], 0.0)))
+        full = _chol(JJ, D, 0.0, L0)
+        if not full:  # rank-deficient: a tiny damping for the Gauss-Newton direction
+            _chol(JJ, D, 1e-14, L0)
+        _chol_solve(L0, g, xgn)
+        while True:  # inner: until a step is accepted
+            par = _lmpar(JJ, D, g, delta, par, p, L, wa, wb, L0, full, xgn)
+            pnorm = 0.0
+            for i in range(9):
+                xn[i] = x[i] - p[i]
+                pnorm += (D[i] * p[i]) ** 2
+            pnorm = np.sqrt(pnorm)
+            if it == 1:
+                delta = min(delta, pnorm)
+            cost1 = _lm_eval(tc, X, xn, pm, u0, w0, a0, dt_reg, JJ, wa, False, fr, st, stt, wk)
+            # (JJ is not touched when want is False)
+            nfev += 1
+            fnorm1 = np.sqrt(cost1)
+            actred = -1.0
+            if 0.1 * fnorm1 < fnorm:
+                actred = 1.0 - (fnorm1 / fnorm) ** 2
+            Jp2 = 0.0
+            for i in range(9):
+                s = 0.0
+                for k in range(9):
+                    s += JJ[i, k] * p[k]
+                Jp2 += p[i] * s
+            temp1 = np.sqrt(max(Jp2, 0.0)) / fnorm
+            temp2 = np.sqrt(par) * pnorm / fnorm
+            prered = temp1 * temp1 + temp2 * temp2 / 0.5
+            dirder = -(temp1 * temp1 + temp2 * temp2)
+            ratio = actred / prered if prered != 0.0 else 0.0
+            if ratio <= 0.25:
+                if actred >= 0.0:
+                    temp = 0.5
+                else:
+                    temp = 0.5 * dirder / (dirder + 0.5 * actred)
+                if 0.1 * fnorm1 >= fnorm or temp < 0.1:
+                    temp = 0.1
+                delta = temp * min(delta, pnorm / 0.1)
+                par = par / temp
+            elif par == 0.0 or ratio >= 0.75:
+                delta = pnorm / 0.5
+                par = 0.5 * par
+            if ratio >= 1e-4:  # accepted
+                x[:] = xn
+                xnorm = 0.0
+                for i in range(9):
+                    xnorm += (D[i] * x[i]) ** 2
+                xnorm = np.sqrt(xnorm)
+                fnorm = fnorm1
+                cost = cost1
+                it += 1
+            if abs(actred) <= ftol and prered <= ftol and 0.5 * ratio <= 1.0:
+                info = 1
+            if delta <= xtol * xnorm:
+                info = 3 if info == 1 else 2
+            if info != 0:
+                break
+            if nfev >= maxfev:
+                info = 5
+            if abs(actred) <= epsmch and prered <= epsmch and 0.5 * ratio <= 1.0:
+                info = 6
+            if delta <= epsmch * xnorm:
+                info = 7
+            if gnorm <= epsmch:
+                info = 8
+            if info != 0:
+                break
+            if ratio >= 1e-4:
+                break
+        if info != 0:
+            break
+    return cost, info, nfev
+
+
+@numba.njit(cache=True)
+def _svd_frame(a):
+    """The reference's _frame: u the first left singular vector of I - a a^T (LAPACK's SVD,
+    as NumPy's), w = a x u."""
+    M = np.eye(3)
+    for i in range(3):
+        for k in range(3):
+            M[i, k] -= a[i] * a[k]
+    U = np.linalg.svd(M)[0]
+    u = U[:, 0].copy()
+    w = np.array([a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2],
+                  a[0] * u[1] - a[1] * u[0]])
+    return u, w
+
+
+@numba.njit(cache=True)
+def _refine_lm(t, pos, axis, out):
+    """The reference's _refine: MINPACK's Levenberg-Marquardt (:func:`_lmder`) from the
+    algebraic start, analytic Jacobian; the HelixFit fields into out (15,). Returns the
+    number of function evaluations."""
+    n = t.shape[0]
+    tm = 0.0
+    for j in range(n):
+        tm += t[j]
+    tm /= n
+    tc = t - tm
+    u0, w0 = _svd_frame(axis)
+    radius, centre, phi0, om, v = _algebraic(tc, pos, axis, u0, w0)
+    x = np.array([0.0, 0.0, centre[0], centre[1], centre[2], v, radius, om, phi0])
+    pm = np.zeros(3)
+    for j in range(n):
+        for k in range(3):
+            pm[k] += pos[j, k]
+    pm /= n
+    X = pos - pm
+    dts = np.empty(n - 1)
+    for j in range(n - 1):
+        dts[j] = t[j + 1] - t[j]
+    dt_reg = np.median(dts)
+    for j in range(n - 1):
+        if not abs(dts[j] - dt_reg) <= 1e-11 * dt_reg:
+            dt_reg = 0.0
+            break
+    cost, info, nfev = _lmder(tc, X, x, pm, u0, w0, axis, dt_reg, LM_TOL, LM_TOL, 1e-15, LM_MAXFEV)
+    fr = np.empty((5, 3))
+    _rodrigues(x[0], x[1], u0, w0, axis, fr[0], fr[1], fr[2], fr[3], fr[4])
+    u, w, a = fr[0].copy(), fr[1].copy(), fr[2].copy()
+    c = x[2:5] - pm
+    A = x[6] * np.cos(x[8])
+    B = x[6] * np.sin(x[8])
+    cost, v, A, B, om, it = _newton(tc, X, c, u, w, a, x[5], A, B, x[7], dt_reg,
+                                    max(radius, 1e-12), True, POLISH_ITER)
     R = np.sqrt(A * A + B * B)
     if v < 0.0:  # travel opposite to the chord-oriented axis: only for near-circles
         a = -a
         v = -v
         om = -om
     W = abs(om)
-    rms = np.sqrt(cost / n)
     out[0], out[1], out[2] = a[0], a[1], a[2]
     out[3] = R
     out[4] = 2.0 * np.pi * v / W if W else np.inf
@@ -802,11 +1292,11 @@ def _refine(t, pos, axis, out):
     out[8] = v
     out[9] = np.hypot(v, R * W)
     out[10] = W * (t[n - 1] - t[0]) / (2.0 * np.pi)
-    out[11] = rms
+    out[11] = np.sqrt(cost / n)
     out[12] = t[0]
     out[13] = t[n - 1]
     out[14] = n
-    return it
+    return nfev
 
 
 @numba.njit(cache=True)
@@ -863,7 +1353,7 @@ def fit_one(t, pos, out, work):
     if lag > 1:  # quarter-turn chords: the same axial component, less noise
         mean, cov = _chord_moments(t, pos, lag)
         axis = _oriented_axis(mean, cov, work)
-    return _refine(t, pos, axis, out)
+    return _refine_lm(t, pos, axis, out)
 
 
 @numba.njit(cache=True)

@@ -1,0 +1,379 @@
+"""The compiled helix segmentation and fits (helix_fast, ``fast=True``) against the NumPy/SciPy
+reference (``fast=False``): the same segments and events, the same fitted helices.
+
+Tolerances. Segment boundaries, event rows and times are identical; scores (degrees) agree to
+rounding. Fitted fields: to rtol 1e-6 on well-posed segments (a turn or more, radius above the
+rms residual), which is the reference's own precision: it stops where its forward-difference
+Jacobian is orthogonal to the residuals, ~1e-8 to 1e-7 (relative) from the minimum, while the
+fast path polishes to rounding. Ill-posed segments (less than a turn, radius below the noise)
+have flat, multi-modal costs; both run MINPACK's algorithm from the same start, so most land in
+the same minimum, but not all; there the fast path must not end at a higher cost.
+"""
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.spatial.transform import Rotation
+
+from microswim.analysis import (
+    AnalysisInputError,
+    fit_helix,
+    helices,
+    reorientations,
+    segment_tracks,
+    synthetic,
+)
+from microswim.analysis import helix, helix_fast
+from microswim.analysis.reorientation import angles_between_segments
+
+FIELDS = ["radius_um", "pitch_um", "omega_rad_s", "frequency_hz", "axial_speed_um_s",
+          "speed_um_s", "turns", "axis_x", "axis_y", "axis_z"]
+KEYS = ["particle", "piece", "segment", "n_points", "t_start_s", "t_end_s"]
+
+
+def fast_fit(t, pos):
+    t = np.ascontiguousarray(t, dtype=np.float64)
+    pos = np.ascontiguousarray(pos, dtype=np.float64)
+    out, _ = helix_fast.fit_segments(t, pos, np.array([0]), np.array([len(t)]))
+    d = dict(zip(helix_fast.FIT_FIELDS, out[0]))
+    d["axis"] = out[0, :3]
+    return d
+
+
+def assert_same_segmentation(fast, ref):
+    (fs, fe), (rs, re) = fast, ref
+    assert list(fs.columns) == list(rs.columns) and list(fe.columns) == list(re.columns)
+    assert fs.dtypes.equals(rs.dtypes) and fe.dtypes.equals(re.dtypes)
+    pd.testing.assert_frame_equal(fs[KEYS], rs[KEYS], check_exact=True)
+    pd.testing.assert_frame_equal(fe.drop(columns="score_deg"), re.drop(columns="score_deg"),
+                                  check_exact=True)
+    np.testing.assert_allclose(fe["score_deg"], re["score_deg"], rtol=0, atol=1e-9)
+
+
+def well_posed(segs):
+    return ((segs["turns"] >= 1) & (segs["radius_um"] > segs["rms_um"])).to_numpy()
+
+
+def assert_fields_close(fs, rs, rtol, mask=None):
+    mask = np.ones(len(rs), bool) if mask is None else mask
+    for c in FIELDS:
+        a, b = fs[c].to_numpy()[mask], rs[c].to_numpy()[mask]
+        if c.startswith("axis"):
+            np.testing.assert_allclose(a, b, rtol=0, atol=rtol, err_msg=c)
+        else:
+            np.testing.assert_allclose(a, b, rtol=rtol, atol=0, err_msg=c)
+    np.testing.assert_array_equal(fs["handedness"].to_numpy()[mask], rs["handedness"].to_numpy()[mask])
+    # the rms residual: relative, or absolute at rounding level for noise-free helices
+    a, b = fs["rms_um"].to_numpy()[mask], rs["rms_um"].to_numpy()[mask]
+    floor = 1e-12 * np.maximum(rs["radius_um"].to_numpy()[mask], 1.0)
+    assert np.all(np.abs(a - b) <= rtol * b + floor)
+
+
+# ------------------------------------------------------------------ single fits
+
+
+@pytest.mark.parametrize("handedness", [1, -1])
+@pytest.mark.parametrize("radius, pitch, freq, dt", [(1.0, 6.0, 2.0, 0.02), (0.3, 3.5, 3.7, 0.08),
+                                                     (2.0, 0.5, 0.5, 0.3)])
+def test_exact_helix_recovered_by_both(radius, pitch, freq, dt, handedness):
+    rng = np.random.default_rng(0)
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    t = 3.0 + np.arange(80) * dt
+    pos = synthetic.helix_positions(t, radius, pitch, freq, axis=axis, handedness=handedness,
+                                    phase=1.0, origin=(5, -3, 2))
+    ref, fast = fit_helix(t, pos), fast_fit(t, pos)
+    for fit in (ref.as_dict() | {"axis": ref.axis}, fast):
+        assert fit["radius_um"] == pytest.approx(radius, rel=1e-9)
+        assert fit["pitch_um"] == pytest.approx(pitch, rel=1e-9)
+        assert fit["frequency_hz"] == pytest.approx(freq, rel=1e-9)
+        assert fit["handedness"] == handedness
+        assert fit["axis"] @ axis == pytest.approx(1.0, abs=1e-12)
+        assert fit["rms_um"] < 1e-9
+    for c in ("radius_um", "pitch_um", "omega_rad_s", "speed_um_s", "turns"):
+        assert fast[c] == pytest.approx(getattr(ref, c), rel=1e-10)
+    assert fast["n_points"] == 80 and fast["t_start_s"] == t[0] and fast["t_end_s"] == t[-1]
+
+
+def test_propelled_helix_same_fit():
+    R, eta, f = 1.1, 1e-3, 0.3
+    t = np.arange(300) * 0.01
+    pos, kin = synthetic.propelled_helix_track(t, f, 0.7, R, eta, rotation=Rotation.random(
+        random_state=np.random.default_rng(2)))
+    fast = fast_fit(t, pos)
+    assert fast["radius_um"] == pytest.approx(kin["radius_um"], rel=1e-9)
+    assert fast["pitch_um"] == pytest.approx(kin["pitch_um"], rel=1e-9)
+
+
+def test_circle_line_rest_and_noisy_single_fits():
+    t = np.arange(40) * 0.05
+    circle = synthetic.helix_positions(t, 1.5, 0.0, 1.0)
+    ref, fast = fit_helix(t, circle), fast_fit(t, circle)
+    assert fast["radius_um"] == pytest.approx(1.5, rel=1e-9) and fast["handedness"] == 0
+    assert fast["pitch_um"] == pytest.approx(0.0, abs=1e-9)
+    assert abs(fast["axis"] @ ref.axis) == pytest.approx(1.0, abs=1e-12)
+    line = 2.0 + np.outer(t, [3.0, 4.0, 0.0])
+    ref, fast = fit_helix(t, line), fast_fit(t, line)
+    assert fast["radius_um"] == 0 and fast["pitch_um"] == np.inf and fast["handedness"] == 0
+    assert fast["speed_um_s"] == pytest.approx(5.0) == ref.speed_um_s
+    np.testing.assert_allclose(fast["axis"], ref.axis, atol=1e-15)
+    assert fast["rms_um"] == pytest.approx(ref.rms_um, abs=1e-14)
+    rest = np.tile([1.0, 2.0, 3.0], (10, 1))
+    fast = fast_fit(t[:10], rest)
+    assert np.isnan(fast["axis"]).all() and fast["speed_um_s"] == 0 and fast["radius_um"] == 0
+    assert fast["pitch_um"] == np.inf and fast["n_points"] == 10
+    rng = np.random.default_rng(1)  # noisy, well-posed: the reference's precision
+    t = np.arange(400) * 0.02
+    pos = synthetic.helix_positions(t, 1.0, 6.0, 2.0, axis=(1, 1, 0)) + rng.normal(0, 0.05, (400, 3))
+    ref, fast = fit_helix(t, pos), fast_fit(t, pos)
+    for c in ("radius_um", "pitch_um", "omega_rad_s", "rms_um"):
+        assert fast[c] == pytest.approx(getattr(ref, c), rel=1e-7)
+    np.testing.assert_allclose(fast["axis"], ref.axis, atol=1e-7)
+
+
+def test_fast_fit_is_the_exact_minimum():
+    """At the fast fit the gradient of the cost vanishes to rounding (cosines of the residual
+    with the Jacobian's columns < 1e-9; the reference's forward-difference stop leaves
+    ~1e-7)."""
+    rng = np.random.default_rng(4)
+    n = 150
+    t = np.arange(n) * 0.01
+    pos = synthetic.helix_positions(t, 0.8, 5.0, 3.0, axis=(0, 1, 1)) + rng.normal(0, 0.1, (n, 3))
+    fast = fast_fit(t, pos)
+    a, v = fast["axis"], fast["axial_speed_um_s"]
+    om = fast["omega_rad_s"] * fast["handedness"]
+    u, w = helix_fast._frame(a)
+    tc = t - t.mean()
+    X = pos - pos.mean(axis=0)
+    # c, A, B given a, v, omega: linear least squares (their values at the minimum)
+    co, si = np.cos(om * tc)[:, None], np.sin(om * tc)[:, None]
+    lin = np.stack([np.tile(np.eye(3), (n, 1, 1))[:, :, k] for k in range(3)]
+                   + [co * u + si * w, -si * u + co * w], axis=-1).reshape(3 * n, 5)
+    sol = np.linalg.lstsq(lin, (X - v * tc[:, None] * a).ravel(), rcond=None)[0]
+    H, S2, g = np.empty((9, 9)), np.empty((9, 9)), np.empty(9)
+    cost = helix_fast._moments(tc, X, sol[:3], u, w, a, v, sol[3], sol[4], om, H, S2, g, 2, 0.0)
+    assert np.sqrt(cost / n) == pytest.approx(fast["rms_um"], rel=1e-9)
+    assert np.hypot(sol[3], sol[4]) == pytest.approx(fast["radius_um"], rel=1e-9)
+    cosines = np.abs(g) / np.sqrt(np.diag(H) * cost)
+    assert cosines.max() < 1e-9
+    ref = fit_helix(t, pos)  # the reference: close, within its stopping precision
+    assert ref.radius_um == pytest.approx(fast["radius_um"], rel=1e-6)
+    assert ref.rms_um >= fast["rms_um"] * (1 - 1e-12)
+
+
+# ------------------------------------------------------------------ kernels
+
+
+def test_jacobian_of_the_reference_model_is_exact():
+    """The analytic J^T J and J^T r of the reference's parametrisation (rotation vector
+    d1 u0 + d2 w0 away from zero) against central differences of helix._helix_model."""
+    rng = np.random.default_rng(0)
+    n = 50
+    tc = np.linspace(-1, 1, n)
+    pos = rng.normal(size=(n, 3)) + 5
+    pm = pos.mean(axis=0)
+    a0 = rng.normal(size=3)
+    a0 /= np.linalg.norm(a0)
+    u0, w0 = helix_fast._svd_frame(a0)
+    np.testing.assert_array_equal(u0, helix._frame(a0)[0])  # LAPACK's SVD, as NumPy's
+    x = np.array([0.3, -0.2, 5.1, 4.9, 5.2, 1.3, 0.7, 5.0, 0.4])
+    JJ, g, fr, wk = np.empty((9, 9)), np.empty(9), np.empty((5, 3)), np.empty((8, 3, 3))
+    cost = helix_fast._lm_eval(tc, pos - pm, x, pm, u0, w0, a0, 0.0, JJ, g, True, fr,
+                               tc.sum(), (tc * tc).sum(), wk)
+
+    def resid(x):
+        return (helix._helix_model(x, tc, u0, w0, a0)[0] - pos).ravel()
+
+    assert cost == pytest.approx(np.sum(resid(x) ** 2), rel=1e-13)
+    eps = 1e-6
+    J = np.array([(resid(x + e) - resid(x - e)) / (2 * eps) for e in np.eye(9) * eps]).T
+    np.testing.assert_allclose(JJ, J.T @ J, rtol=0, atol=1e-8 * np.abs(JJ).max())
+    np.testing.assert_allclose(g, J.T @ resid(x), rtol=0, atol=1e-8 * np.abs(g).max())
+    # the regular-grid trigonometric recurrence gives the same sums
+    JJ2, g2 = np.empty((9, 9)), np.empty(9)
+    cost2 = helix_fast._lm_eval(tc, pos - pm, x, pm, u0, w0, a0, tc[1] - tc[0], JJ2, g2, True,
+                                fr, tc.sum(), (tc * tc).sum(), wk)
+    assert cost2 == pytest.approx(cost, rel=1e-13)
+    np.testing.assert_allclose(g2, g, rtol=1e-11, atol=1e-12 * np.abs(g).max())
+
+
+def test_newton_hessian_is_exact():
+    """_moments: J^T J + second-order term = half the Hessian of the cost (central
+    differences), on the retracted parametrisation."""
+    rng = np.random.default_rng(0)
+    n = 50
+    tc = np.linspace(-1, 1, n)
+    X = rng.normal(size=(n, 3))
+    a = rng.normal(size=3)
+    a /= np.linalg.norm(a)
+    u, w = helix_fast._frame(a)
+    c, (v, A, B, om) = rng.normal(size=3), (1.3, 0.7, -0.4, 5.0)
+    H, S2, g = np.empty((9, 9)), np.empty((9, 9)), np.empty(9)
+    helix_fast._moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 2, 0.0)
+
+    def cost(h):
+        un, wn, an = np.empty(3), np.empty(3), np.empty(3)
+        helix_fast._rotate_frame(u, w, a, h[3], h[4], un, wn, an)
+        return helix_fast._moments(tc, X, c + h[0] * u + h[1] * w + h[2] * a, un, wn, an,
+                                   v + h[5], A + h[6], B + h[7], om + h[8], H.copy(), S2.copy(),
+                                   g.copy(), 0, 0.0)
+
+    eps = 1e-4
+    E = np.eye(9) * eps
+    num = np.array([[(cost(E[i] + E[k]) - cost(E[i] - E[k]) - cost(E[k] - E[i]) + cost(-E[i] - E[k]))
+                     / (8 * eps * eps) for k in range(9)] for i in range(9)])
+    np.testing.assert_allclose(H + S2, num, rtol=0, atol=1e-6 * np.abs(H).max())
+    grad = np.array([(cost(e) - cost(-e)) / (4 * eps) for e in E])
+    np.testing.assert_allclose(g, grad, rtol=0, atol=1e-7 * np.abs(g).max())
+
+
+def test_eig3_min_agrees_with_eigh():
+    rng = np.random.default_rng(5)
+    work = np.zeros((2, 3, 3))
+    mats = [m @ m.T for m in rng.normal(size=(300, 3, 3))]
+    mats += [np.diag([3.0, 1.0, 2.0]), np.zeros((3, 3)), np.eye(3) * 2.0]
+    for s in rng.normal(size=(50, 3)):  # nearly planar chords: a small least eigenvalue
+        Q = Rotation.from_rotvec(s).as_matrix()
+        mats.append(Q @ np.diag([1.0, 1.0 + 1e-3 * s[0] ** 2, 1e-8]) @ Q.T)
+    for M in mats:
+        vals, vecs = np.linalg.eigh(M)
+        lam, *vec = helix_fast.eig3_min(M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2], work)
+        scale = max(np.abs(vals).max(), 1e-300)
+        assert abs(lam - vals[0]) <= 1e-14 * scale
+        assert np.linalg.norm(vec) == pytest.approx(1.0, abs=1e-14)
+        if vals[1] - vals[0] > 1e-6 * scale:
+            assert abs(np.dot(vec, vecs[:, 0])) == pytest.approx(1.0, abs=1e-13)
+
+
+def test_window_scores_agree_with_reference():
+    rng = np.random.default_rng(6)
+    t = np.arange(600) * 0.02
+    pos = synthetic.helix_positions(t, 1.0, 6.0, 2.0, axis=(1, 0, 0.3))
+    pos[300:] = pos[299] + Rotation.from_rotvec([0, 1.0, 0]).apply(pos[300:] - pos[299])
+    for noise in (0.0, 0.05):
+        p = pos + rng.normal(0, noise, pos.shape) if noise else pos
+        for L, W in ((6, 31), (1, 6), (3, 200)):
+            ca = helix._chord_velocities(t, p, L)
+            s0, g0 = helix._window_scores(ca, W, L)
+            s1, g1 = helix_fast.window_scores(ca, W, L)
+            # (angles near 0: arccos(1 - eps) ~ 1e-6 degrees of rounding)
+            np.testing.assert_allclose(s1, s0, rtol=0, atol=1e-5)
+            np.testing.assert_allclose(g1, g0, rtol=0, atol=1e-11 * np.abs(g0).max())
+            assert (np.abs(s1 - s0) > 1e-9).sum() <= 0.05 * len(s0) if noise else True
+
+
+def test_period_estimate_is_the_reference():
+    rng = np.random.default_rng(7)
+    tracks, _ = synthetic.reorienting_helical_tracks(4, 12.0, 0.02, rng, noise_um=0.05)
+    for _, g in tracks.groupby("particle"):
+        t, pos = g["t"].to_numpy(), g[["x", "y", "z"]].to_numpy()
+        for n in (len(t), 11, 12, 40):
+            a = helix.estimate_period(t[:n], pos[:n])
+            b = helix._estimate_period_fast(t[:n], pos[:n])
+            assert a == b or (np.isnan(a) and np.isnan(b))
+
+
+def test_kernels_are_cached_and_constants_shared():
+    for f in (helix_fast.fit_segments, helix_fast.window_scores):
+        assert type(f._cache).__name__ != "NullCache"
+    assert helix_fast.STRAIGHT_RTOL == helix.STRAIGHT_RTOL
+
+
+# ------------------------------------------------------------------ track sets
+
+
+def test_noisy_synthetic_tumbles_same_as_reference():
+    rng = np.random.default_rng(10)
+    tracks, truth = synthetic.reorienting_helical_tracks(3, 12.0, 0.02, rng, noise_um=0.05,
+                                                         pause_s=0.2)
+    fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
+    assert len(ref[0]) >= 10 and len(ref[1]) >= 7
+    assert_same_segmentation(fast, ref)
+    assert_fields_close(fast[0], ref[0], rtol=1e-7)
+    af, ar = angles_between_segments(*fast), angles_between_segments(*ref)
+    pd.testing.assert_frame_equal(af.drop(columns=["angle_deg", "score_deg"]),
+                                  ar.drop(columns=["angle_deg", "score_deg"]), check_exact=True)
+    np.testing.assert_allclose(af["angle_deg"], ar["angle_deg"], rtol=0, atol=1e-5)
+    fast_ev, ref_ev = reorientations(tracks), reorientations(tracks, fast=False)
+    np.testing.assert_allclose(fast_ev["angle_deg"], ref_ev["angle_deg"], rtol=0, atol=1e-5)
+
+
+def motion_study_tracks(count, duration_s, seed):
+    from microswim.config import load_scenario
+    from microswim.io import tracks_table
+    from microswim.runner import simulate
+
+    sc = load_scenario("examples/motion_study_fig3.toml")
+    sim = sc.simulation.model_copy(update={"duration": duration_s, "seed": seed})
+    ms = sc.microswimmers[0].model_copy(update={"count": count})
+    return tracks_table(simulate(sc.model_copy(update={"simulation": sim, "microswimmers": (ms,)})))
+
+
+def test_motion_study_same_as_reference():
+    """A few beads of the Figure 3 motion study (1-3 bacteria each, force and torque
+    fluctuations): the same segments and events; well-posed segments to the reference's
+    precision; no segment fitted to a higher cost than the reference's."""
+    tracks = motion_study_tracks(6, 5.0, 1)
+    fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
+    (fs, fe), (rs, re) = fast, ref
+    assert len(rs) >= 20 and len(re) >= 15
+    assert_same_segmentation(fast, ref)
+    wp = well_posed(rs)
+    assert wp.sum() >= 10
+    assert_fields_close(fs, rs, rtol=1e-6, mask=wp)
+    assert np.all(fs["rms_um"].to_numpy() <= rs["rms_um"].to_numpy() * (1 + 1e-9) + 1e-12)
+    rel = np.abs(fs["radius_um"].to_numpy() - rs["radius_um"].to_numpy()) / rs["radius_um"].to_numpy()
+    assert np.mean(rel <= 1e-6) >= 0.75  # the ill-posed ones mostly too
+    af, ar = angles_between_segments(*fast), angles_between_segments(*ref)
+    both = np.isin(re["before"], rs["segment"][wp]) & np.isin(re["after"], rs["segment"][wp])
+    np.testing.assert_allclose(af["angle_deg"][both], ar["angle_deg"][both], rtol=0, atol=1e-4)
+
+
+def test_gaps_short_straight_and_resting_tracks():
+    rng = np.random.default_rng(8)
+    dt = 0.02
+    t = np.arange(700) * dt
+    long = synthetic.helix_positions(t, 1.0, 6.0, 2.0, axis=(0, 1, 0)) + rng.normal(0, 0.03, (700, 3))
+    long[350:] = long[349] + Rotation.from_rotvec([1.2, 0, 0]).apply(long[350:] - long[349])
+    parts = []
+
+    def add(p, pos, frames):
+        parts.append(pd.DataFrame({"particle": p, "frame": frames, "t": frames * dt,
+                                   **dict(zip("xyz", np.asarray(pos).T))}))
+
+    keep = np.ones(700, bool)
+    keep[[100, 101, 102, 400, 650]] = False  # gaps
+    keep[200:210] = False
+    add(0, long[keep], np.flatnonzero(keep))
+    for p, n in enumerate([1, 3, 4, 5, 7, 11, 12, 13, 30], start=1):  # very short tracks
+        add(p, long[:n], np.arange(n))
+    add(20, 1.0 + np.outer(t[:200], [2.0, 0.0, 1.0]), np.arange(200))  # straight
+    add(21, np.tile([3.0, 1.0, 2.0], (50, 1)), np.arange(50))  # at rest
+    circle = synthetic.helix_positions(t[:120], 1.5, 0.0, 1.0, axis=(0, 0, 1))
+    add(22, circle + rng.normal(0, 0.02, circle.shape), np.arange(120))
+    tracks = pd.concat(parts, ignore_index=True)
+    fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
+    assert_same_segmentation(fast, ref)
+    (fs, fe), (rs, re) = fast, ref
+    assert set(rs["particle"]) >= {0, 5, 6, 9, 20, 21, 22} and fs["piece"].max() >= 3
+    assert len(re) >= 1
+    mask = ~np.isnan(rs["axis_x"].to_numpy())
+    np.testing.assert_array_equal(np.isnan(fs["axis_x"].to_numpy()), ~mask)  # at rest: no axis
+    ok = mask & well_posed(rs)
+    assert ok.sum() >= 4
+    assert_fields_close(fs, rs, rtol=1e-6, mask=ok)
+    line = (rs["particle"] == 20).to_numpy()
+    np.testing.assert_array_equal(fs["radius_um"][line], 0.0)
+    np.testing.assert_allclose(fs["speed_um_s"][line], rs["speed_um_s"][line], rtol=1e-12)
+
+
+def test_empty_and_invalid_input_as_reference():
+    tiny = synthetic.table([np.zeros((3, 3)), np.ones((2, 3))], 0.01)
+    (fs, fe), (rs, re) = segment_tracks(tiny), segment_tracks(tiny, fast=False)
+    assert fs.empty and fe.empty and list(fs.columns) == list(rs.columns)
+    assert list(fe.columns) == list(re.columns)
+    assert helices(tiny).empty
+    flat = synthetic.table([np.zeros((20, 2))], 0.01)
+    for fast in (True, False):
+        with pytest.raises(AnalysisInputError, match="particle 0: helix fits need 3D tracks"):
+            segment_tracks(flat, fast=fast)
