@@ -40,6 +40,7 @@ def _inline(v) -> str:
 
 
 def _kill_after(args, delay: float) -> str:
+    """Start ``args`` and kill it (its whole session) ``delay`` s later."""
     proc = start(args)
     t0 = time.monotonic()
     while proc.poll() is None and time.monotonic() - t0 < delay:
@@ -70,8 +71,20 @@ def test_sweep_killed_and_rerun_equals_uninterrupted(tmp_path):
     args = cli("sweep", str(spec), "-o", str(out), "--workers", "0", "--no-progress")
     rng = random.Random(5)
     seen = []
-    for _ in range(4):
-        err = _kill_after(args, rng.uniform(0.5, 4.0))
+    for mode in ("startup", "points", "points", "points"):
+        proc = start(args)
+        t0 = time.monotonic()
+        if mode == "startup":  # during imports, the plan or the first point
+            delay = rng.uniform(0.2, 1.5)
+            while proc.poll() is None and time.monotonic() - t0 < delay:
+                time.sleep(0.005)
+        else:  # a few more points done, then a moment later (in the next point or its file)
+            target = min(11, len(list((out / "points").glob("*.json"))) + rng.randint(1, 4))
+            while proc.poll() is None and time.monotonic() - t0 < 120 and \
+                    len(list((out / "points").glob("*.json"))) < target:
+                time.sleep(0.005)
+            time.sleep(rng.uniform(0.0, 0.15))
+        err = kill(proc)
         assert "Traceback" not in err, err
         pts = _points(out) if (out / "points").exists() else {}  # every file parses: none is half-written
         for name, rec in pts.items():
