@@ -1,6 +1,5 @@
 """Damaged and foreign files given to info, export, plot, analyze and run --resume: one line
-saying what the file is and what is wrong, exit status 2 (analyze: 1, as for its other input
-errors), no traceback, the file unchanged and nothing written."""
+saying what the file is and what is wrong, exit status 2, no traceback, the file unchanged and nothing written."""
 
 from __future__ import annotations
 
@@ -118,7 +117,7 @@ def test_damaged_or_foreign_file_is_one_clear_line(kind, good, tmp_path):
     cli = CliRunner()
     for name, args in COMMANDS.items():
         r = cli.invoke(main, args(path, tmp_path))
-        expected = 1 if name == "analyze" else 2
+        expected = 2
         assert r.exit_code == expected, (name, r.output)
         assert isinstance(r.exception, SystemExit), (name, r.exception)  # not an uncaught exception
         lines = r.output.strip().splitlines()

@@ -54,4 +54,4 @@ def test_cli_bad_input_is_a_clean_error(tmp_path):
     bad_nc = tmp_path / "bad.nc"
     bad_nc.write_text("not netcdf")
     res = runner.invoke(analyze, [str(bad_nc)])
-    assert res.exit_code == 1 and "Traceback" not in res.output
+    assert res.exit_code == 2 and "Traceback" not in res.output

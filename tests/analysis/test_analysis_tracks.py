@@ -74,3 +74,10 @@ def test_one_point_tracks_are_kept():
     tr = as_tracks(df)
     assert set(tr["particle"]) == {7, 8}
     assert [len(t.t) for t in iter_tracks(tr, min_points=2)] == [4]
+
+
+def test_error_messages_print_numbers_as_numbers():
+    df = pd.DataFrame({"particle": [0, 0, 0], "t": np.array([0.0, 0.2, 0.2]), "x": [0.0, 1, 2], "y": 0.0, "z": 0.0})
+    with pytest.raises(AnalysisInputError) as e:
+        as_tracks(df)
+    assert "repeated time t = 0.2 s" in str(e.value) and "np.float64" not in str(e.value)

@@ -23,8 +23,10 @@ def _unit(value, table, name):
 
 
 class _BadInputFile(click.ClickException):
-    """An input file that is damaged or not what it claims: one line, no traceback (exit status
-    1, as for analyze's other input errors and tests/analysis/test_analysis_cli.py)."""
+    """An input file that is damaged or not what it claims: one line, no traceback, exit
+    status 2 (as ``info``, ``export``, ``plot`` and ``run --resume`` give)."""
+
+    exit_code = 2
 
 
 def _one_line(err) -> str:

@@ -78,7 +78,7 @@ def _scale(unit, table, kind):
             ) from None
     value = float(unit)
     if not np.isfinite(value) or value <= 0:
-        raise AnalysisInputError(f"{kind} unit must be a positive number, got {unit!r}")
+        raise AnalysisInputError(f"{kind} unit must be a positive number, got {unit}")
     return value
 
 
@@ -190,7 +190,7 @@ def as_tracks(
     if dup.any():
         p, t = out.loc[dup, "particle"].iloc[0], out.loc[dup, "t"].iloc[0]
         raise AnalysisInputError(
-            f"particle {_pid(p)!r} has repeated time t = {t!r} s "
+            f"particle {_pid(p)!r} has repeated time t = {float(t):.10g} s "
             f"({int(dup.sum())} repeated (particle, t) pair(s) in all)"
         )
 
@@ -198,7 +198,7 @@ def as_tracks(
     if frame_interval is not None:
         dt = float(frame_interval) * tscale
         if not np.isfinite(dt) or dt <= 0:
-            raise AnalysisInputError(f"frame_interval must be positive, got {frame_interval!r}")
+            raise AnalysisInputError(f"frame_interval must be positive, got {frame_interval}")
     else:
         dt = infer_frame_interval(g.to_numpy() for _, g in groups)
     t0 = out["t"].min()
@@ -212,8 +212,8 @@ def as_tracks(
         if off.any():
             p, t = out.loc[off, "particle"].iloc[0], out.loc[off, "t"].iloc[0]
             raise AnalysisInputError(
-                f"particle {_pid(p)!r}: time t = {t!r} s is not on the regular "
-                f"grid t0 + k dt (t0 = {t0!r} s, dt = {dt!r} s); resample the tracks or give "
+                f"particle {_pid(p)!r}: time t = {float(t):.10g} s is not on the regular "
+                f"grid t0 + k dt (t0 = {float(t0):.10g} s, dt = {float(dt):.10g} s); resample the tracks or give "
                 f"the right frame_interval"
             )
         out.insert(1, "frame", frame.astype(np.int64))
