@@ -377,3 +377,15 @@ def test_empty_and_invalid_input_as_reference():
     for fast in (True, False):
         with pytest.raises(AnalysisInputError, match="particle 0: helix fits need 3D tracks"):
             segment_tracks(flat, fast=fast)
+
+
+def test_string_particles_and_units_as_reference():
+    rng = np.random.default_rng(3)
+    tracks, _ = synthetic.reorienting_helical_tracks(2, 8.0, 0.02, rng, noise_um=0.05)
+    tracks["particle"] = tracks["particle"].map({0: "b", 1: "a"})
+    tracks[["x", "y", "z"]] *= 1000.0
+    fast = segment_tracks(tracks, length_unit="nm")
+    ref = segment_tracks(tracks, length_unit="nm", fast=False)
+    assert_same_segmentation(fast, ref)
+    assert list(fast[0]["particle"].unique()) == ["a", "b"]
+    assert_fields_close(fast[0], ref[0], rtol=1e-7, mask=well_posed(ref[0]))

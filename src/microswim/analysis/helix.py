@@ -36,6 +36,10 @@ Helix fit of one segment (positions r_j at times t_j, um and s):
 
 All steps are exact for a noise-free helix sampled at any rate above two
 samples per turn.
+
+This module is the plain NumPy/SciPy reference; :mod:`.helix_fast` is its compiled twin
+(the same definitions, numba), used by :func:`segment_tracks` (and :func:`helices`,
+:func:`microswim.analysis.reorientations`) unless ``fast=False``.
 """
 
 from __future__ import annotations
@@ -497,9 +501,15 @@ def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, f
 
     ``fast`` (default True) runs the compiled twin of the same method
     (:mod:`microswim.analysis.helix_fast`: the window scores and all the fits of the
-    track set in numba, one fit call for all segments); ``fast=False`` runs this module's
-    NumPy/SciPy reference. Both give the same segments and events; fitted fields agree to
-    rounding of the least-squares minimum (tests/analysis/test_analysis_helix_fast.py).
+    track set in numba, one fit call for all segments; ~100 times faster); ``fast=False``
+    runs this module's NumPy/SciPy reference. Both give the same segments and events
+    (boundaries, times; scores to rounding). The fits run the same Levenberg-Marquardt
+    (MINPACK's) from the same start, the fast one with the analytic Jacobian and a final
+    Newton polish: well-posed segments (a turn or more, radius above the rms residual)
+    agree to ~1e-7, the reference's own precision (its finite-difference Jacobian stops it
+    short of the minimum); segments with less than a turn or a radius below the noise
+    have flat, multi-modal costs, and a few per cent of them end in a different minimum
+    (tests/analysis/test_analysis_helix_fast.py).
 
     Returns
     -------

@@ -1302,7 +1302,8 @@ def _refine_lm(t, pos, axis, out):
 @numba.njit(cache=True)
 def fit_one(t, pos, out, work):
     """:func:`.helix.fit_helix` of one segment (N >= 4), fields into out (15,).
-    Returns the number of Levenberg-Marquardt iterations (0: straight or at rest)."""
+    Returns the number of function evaluations of the MINPACK phase (0: straight or at
+    rest)."""
     n = t.shape[0]
     mean, cov = _chord_moments(t, pos, 1)
     tr = cov[0, 0] + cov[1, 1] + cov[2, 2]
@@ -1360,7 +1361,8 @@ def fit_one(t, pos, out, work):
 def fit_segments(t, pos, starts, stops):
     """:func:`.helix.fit_helix` of the segments t[starts[k]:stops[k]] (each >= 4 points).
 
-    Returns (K, 15) float64 rows of :data:`FIT_FIELDS` and (K,) iteration counts."""
+    Returns (K, 15) float64 rows of :data:`FIT_FIELDS` and (K,) numbers of function
+    evaluations of the MINPACK phase (0 for straight and resting segments)."""
     K = starts.shape[0]
     out = np.empty((K, 15))
     iters = np.zeros(K, dtype=np.int64)
