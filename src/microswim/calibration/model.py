@@ -6,12 +6,14 @@ For one parameter set it builds the scenario, simulates it on one thread, takes 
 every body and returns the statistics vector (order of ``plan.labels()``). A statistic a run
 cannot give (no reorientation in a run of smooth swimmers, a fit that fails) is replaced by the
 target plus ``FAR`` uncertainties, so that the distance is large but finite (pyabc's adaptive
-distance takes medians over the population and breaks on NaN).
+distance takes medians over the population and breaks on NaN); so is a simulation whose analysis
+raises a numerical error, with a warning that gives its parameters and seed.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,7 +88,15 @@ class Simulator:
         return self.plan.vector(self.plan.evaluate(self.pieces(values, seed)))
 
     def __call__(self, values, seed: int) -> np.ndarray:
-        s = self.statistics(values, seed)
+        try:
+            s = self.statistics(values, seed)
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
+            # a failure of the analysis on one simulation must not end a calibration of thousands;
+            # it counts as far away, and is reported with what reproduces it
+            warnings.warn(f"the statistics of a simulation failed ({type(e).__name__}: {e}); it counts as "
+                          f"{FAR:g} uncertainties away. Reproduce: parameters {dict(zip(self.paths, map(float, values)))}, "
+                          f"seed {seed}", RuntimeWarning, stacklevel=2)
+            s = np.full(len(self.target), np.nan)
         return np.where(np.isfinite(s), s, self.target + FAR * self.sigma)
 
 
