@@ -788,7 +788,7 @@ def _newton(tc, X, c, u, w, a, v, A, B, om, dt_reg, scale, polish0, max_iter):
 
 
 @numba.njit(cache=True)
-def _rodrigues(d1, d2, u0, w0, a0, u, w, a, b1, b2):
+def _rodrigues(d1, d2, u0, w0, a0, u, w, a, b1, b2, want_b=True):
     """The frame rotated by theta = d1 u0 + d2 w0 (the reference's _rotation_matrix) into
     u, w, a, and b_k = J_l(theta) e_k (e_1 = u0, e_2 = w0; J_l the left Jacobian of the
     rotation: d Rot / d d_k = [b_k]x Rot)."""
@@ -813,6 +813,8 @@ def _rodrigues(d1, d2, u0, w0, a0, u, w, a, b1, b2):
         y[0] = R00 * x[0] + R01 * x[1] + R02 * x[2]
         y[1] = R10 * x[0] + R11 * x[1] + R12 * x[2]
         y[2] = R20 * x[0] + R21 * x[1] + R22 * x[2]
+    if not want_b:
+        return
     if th < 1e-4:
         f1 = 0.5 - th * th / 24.0
         f2 = 1.0 / 6.0 - th * th / 120.0
@@ -845,7 +847,7 @@ def _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, want, fr, st, stt, wk):
     st, stt: sum of tc and tc^2; wk: (8, 3, 3) scratch."""
     n = tc.shape[0]
     u, w, a, b1, b2 = fr[0], fr[1], fr[2], fr[3], fr[4]
-    _rodrigues(x[0], x[1], u0, w0, a0, u, w, a, b1, b2)
+    _rodrigues(x[0], x[1], u0, w0, a0, u, w, a, b1, b2, want)
     c0, c1, c2 = x[2] - pm[0], x[3] - pm[1], x[4] - pm[2]
     v, R, om, ph = x[5], x[6], x[7], x[8]
     cu = c0 * u[0] + c1 * u[1] + c2 * u[2]
@@ -991,14 +993,14 @@ def _chol(M, D, par, L):
             s -= L[k, m] * L[k, m]
         if not s > 0.0:
             return False
-        L[k, k] = np.sqrt(s)
+        d = np.sqrt(s)
+        L[k, k] = d
+        inv = 1.0 / d
         for i in range(k + 1, 9):
             s = L[i, k]
             for m in range(k):
                 s -= L[i, m] * L[k, m]
-            L[i, k] = s / L[k, k]
-        for i in range(k):
-            L[i, k] = 0.0
+            L[i, k] = s * inv
     return True
 
 
