@@ -365,8 +365,8 @@ def estimate_period(t, pos):
 
 def _estimate_period_fast(t, pos):
     """:func:`estimate_period` with the three autocorrelations from one batched real FFT
-    (the same transform sizes as ``scipy.signal.correlate(method="fft")``) and the first
-    local minimum found directly; equal to rounding."""
+    (the transforms ``scipy.signal.correlate(method="fft")`` makes, same sizes: the same
+    numbers) and the first local minimum (``argrelmin``) found directly."""
     c = _chord_velocities(t, pos, 1)
     c = c - c.mean(axis=0)
     n = len(c)
