@@ -199,6 +199,9 @@ def _rqi_min(c00, c01, c02, c11, c12, c22, v):
         if d < 0.0:
             z0, z1, z2, d = -z0, -z1, -z2, -d
         x0, x1, x2 = z0, z1, z2
+        if 1.0 - d <= 1e-16:  # moved by < ~1.5e-8 rad: the next (cubic) step is rounding
+            ok = True
+            break
         if 1.0 - d <= 1e-12:  # converged to ~1e-6 rad: cubic convergence, one more step
             if ok:
                 break
@@ -1119,7 +1122,11 @@ def _lmder(tc, X, x, pm, u0, w0, a0, dt_reg, ftol, xtol, gtol, maxfev):
     wa = np.empty(9)
     wb = np.empty(9)
     D = np.zeros(9)
-    cost = _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, False, fr, st, stt, wk)
+    JJn = np.empty((9, 9))
+    gn = np.empty(9)
+    # the Jacobian of each evaluated point is formed in the same pass (nearly every trial
+    # step is taken, and MINPACK then asks for the Jacobian there)
+    cost = _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, True, fr, st, stt, wk)
     nfev = 1
     fnorm = np.sqrt(cost)
     par = 0.0
@@ -1127,8 +1134,7 @@ def _lmder(tc, X, x, pm, u0, w0, a0, dt_reg, ftol, xtol, gtol, maxfev):
     info = 0
     delta = 0.0
     xnorm = 0.0
-    while True:  # outer: a new Jacobian
-        _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, True, fr, st, stt, wk)
+    while True:  # outer: a new Jacobian (JJ, g at x)
         if it == 1:
             for i in range(9):
                 cn = np.sqrt(max(JJ[i, i], 0.0))
@@ -1164,8 +1170,7 @@ def _lmder(tc, X, x, pm, u0, w0, a0, dt_reg, ftol, xtol, gtol, maxfev):
             pnorm = np.sqrt(pnorm)
             if it == 1:
                 delta = min(delta, pnorm)
-            cost1 = _lm_eval(tc, X, xn, pm, u0, w0, a0, dt_reg, JJ, wa, False, fr, st, stt, wk)
-            # (JJ is not touched when want is False)
+            cost1 = _lm_eval(tc, X, xn, pm, u0, w0, a0, dt_reg, JJn, gn, True, fr, st, stt, wk)
             nfev += 1
             fnorm1 = np.sqrt(cost1)
             actred = -1.0
@@ -1196,6 +1201,8 @@ def _lmder(tc, X, x, pm, u0, w0, a0, dt_reg, ftol, xtol, gtol, maxfev):
                 par = 0.5 * par
             if ratio >= 1e-4:  # accepted
                 x[:] = xn
+                JJ[:, :] = JJn
+                g[:] = gn
                 xnorm = 0.0
                 for i in range(9):
                     xnorm += (D[i] * x[i]) ** 2
