@@ -199,9 +199,6 @@ def _rqi_min(c00, c01, c02, c11, c12, c22, v):
         if d < 0.0:
             z0, z1, z2, d = -z0, -z1, -z2, -d
         x0, x1, x2 = z0, z1, z2
-        if 1.0 - d <= 1e-16:  # moved by < ~1.5e-8 rad: the next (cubic) step is rounding
-            ok = True
-            break
         if 1.0 - d <= 1e-12:  # converged to ~1e-6 rad: cubic convergence, one more step
             if ok:
                 break
