@@ -449,10 +449,10 @@ def _algebraic(t, pos, a, u, w):
     for j in range(1, n):
         cur = np.arctan2(q[j] - cq, p[j] - cp)
         dd = cur - prev
-        ddmod = np.mod(dd + np.pi, 2.0 * np.pi) - np.pi
-        if ddmod == -np.pi and dd > 0.0:
-            ddmod = np.pi
-        if abs(dd) >= np.pi:
+        if abs(dd) >= np.pi:  # (np.unwrap corrects only these)
+            ddmod = np.mod(dd + np.pi, 2.0 * np.pi) - np.pi
+            if ddmod == -np.pi and dd > 0.0:
+                ddmod = np.pi
             corr += ddmod - dd
         phi[j] = cur + corr
         prev = cur
@@ -1246,7 +1246,7 @@ def _svd_frame(a):
 
 
 @numba.njit(cache=True)
-def _refine_lm(t, pos, axis, out):
+def _refine_lm(t, pos, axis, dt_med, out):
     """The reference's _refine: MINPACK's Levenberg-Marquardt (:func:`_lmder`) from the
     algebraic start, analytic Jacobian; the HelixFit fields into out (15,). Returns the
     number of function evaluations."""
@@ -1265,12 +1265,9 @@ def _refine_lm(t, pos, axis, out):
             pm[k] += pos[j, k]
     pm /= n
     X = pos - pm
-    dts = np.empty(n - 1)
+    dt_reg = dt_med  # a regular grid (to 1e-11 of the step)?
     for j in range(n - 1):
-        dts[j] = t[j + 1] - t[j]
-    dt_reg = np.median(dts)
-    for j in range(n - 1):
-        if not abs(dts[j] - dt_reg) <= 1e-11 * dt_reg:
+        if not abs((t[j + 1] - t[j]) - dt_reg) <= 1e-11 * dt_reg:
             dt_reg = 0.0
             break
     cost, info, nfev = _lmder(tc, X, x, pm, u0, w0, axis, dt_reg, LM_TOL, LM_TOL, 1e-15, LM_MAXFEV)
@@ -1360,7 +1357,7 @@ def fit_one(t, pos, out, work):
     if lag > 1:  # quarter-turn chords: the same axial component, less noise
         mean, cov = _chord_moments(t, pos, lag)
         axis = _oriented_axis(mean, cov, work)
-    return _refine_lm(t, pos, axis, out)
+    return _refine_lm(t, pos, axis, dt, out)
 
 
 @numba.njit(cache=True)
