@@ -105,6 +105,11 @@ def main() -> None:
     for name, tr, tf in rows:
         print(f"{name:34s} {n / tr:10.1f} {1e3 * tr / n:11.2f}   {n / tf:10.1f} {1e3 * tf / n:11.3f}   "
               f"{tr / tf:7.0f}x")
+    dang = np.abs(fa["angle_deg"].to_numpy() - ra["angle_deg"].to_numpy())
+    dang = dang[np.isfinite(dang)]
+    print(f"# reorientation angles: |fast - reference| median {np.median(dang):.1e} deg, "
+          f"{np.mean(dang <= 1e-3):.3f} within 1e-3 deg, {int(np.sum(dang > 1))} of {len(dang)} "
+          f"differ by more than 1 deg (next to segments of less than a turn)")
     print(f"# same segments and events: {same}; radius within 1e-6 of the reference: "
           f"{np.mean(rel[wp] <= 1e-6):.3f} of {wp.sum()} well-posed segments (a turn or more, "
           f"radius > rms), {np.mean(rel <= 1e-6):.3f} of all; headline numbers: helix radius "

@@ -19,11 +19,12 @@ from microswim.analysis import (
     AnalysisInputError,
     fit_helix,
     helices,
+    helix,
+    helix_fast,
     reorientations,
     segment_tracks,
     synthetic,
 )
-from microswim.analysis import helix, helix_fast
 from microswim.analysis.reorientation import angles_between_segments
 
 FIELDS = ["radius_um", "pitch_um", "omega_rad_s", "frequency_hz", "axial_speed_um_s",
@@ -284,7 +285,7 @@ def test_kernels_are_cached_and_constants_shared():
 
 def test_noisy_synthetic_tumbles_same_as_reference():
     rng = np.random.default_rng(10)
-    tracks, truth = synthetic.reorienting_helical_tracks(3, 12.0, 0.02, rng, noise_um=0.05,
+    tracks, _truth = synthetic.reorienting_helical_tracks(3, 12.0, 0.02, rng, noise_um=0.05,
                                                          pause_s=0.2)
     fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
     assert len(ref[0]) >= 10 and len(ref[1]) >= 7
@@ -315,7 +316,7 @@ def test_motion_study_same_as_reference():
     precision; no segment fitted to a higher cost than the reference's."""
     tracks = motion_study_tracks(6, 5.0, 1)
     fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
-    (fs, fe), (rs, re) = fast, ref
+    (fs, _fe), (rs, re) = fast, ref
     assert len(rs) >= 20 and len(re) >= 15
     assert_same_segmentation(fast, ref)
     wp = well_posed(rs)
@@ -356,7 +357,7 @@ def test_gaps_short_straight_and_resting_tracks():
     tracks = pd.concat(parts, ignore_index=True)
     fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
     assert_same_segmentation(fast, ref)
-    (fs, fe), (rs, re) = fast, ref
+    (fs, _fe), (rs, re) = fast, ref
     assert set(rs["particle"]) >= {0, 5, 6, 9, 20, 21, 22} and fs["piece"].max() >= 3
     assert len(re) >= 1
     mask = ~np.isnan(rs["axis_x"].to_numpy())

@@ -299,10 +299,10 @@ def window_scores(c, W, L):
         lf = left0[i] if i < W else right[i - W]  # the same window, the same sums
         rt = right[i]
         d = lf[0] * rt[0] + lf[1] * rt[1] + lf[2] * rt[2]
-        if d == d:
+        if not np.isnan(d):
             score[i] = np.arccos(min(max(d, -1.0), 1.0)) * _DEG
         gv = joint[i, 3] - lf[3] - rt[3]
-        if gv == gv:
+        if not np.isnan(gv):
             gain[i] = gv
     return score, gain
 
@@ -344,7 +344,7 @@ def _chord_moments(t, pos, lag):
 
 @numba.njit(cache=True)
 def _oriented_axis(mean, cov, work):
-    lam, a0, a1, a2 = eig3_min(cov[0, 0], cov[0, 1], cov[0, 2], cov[1, 1], cov[1, 2],
+    _lam, a0, a1, a2 = eig3_min(cov[0, 0], cov[0, 1], cov[0, 2], cov[1, 1], cov[1, 2],
                                cov[2, 2], work)
     if a0 * mean[0] + a1 * mean[1] + a2 * mean[2] < 0.0:
         a0, a1, a2 = -a0, -a1, -a2
@@ -486,7 +486,7 @@ def _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, want, dt_reg):
     sP = sQ = stP = stQ = stt_P = stt_Q = sPP = sQQ = sPQ = 0.0
     g0 = g1 = g2 = g3 = g4 = g5 = g6 = g7 = g8 = 0.0
     # second-order moments
-    tea = tvea = Qew = Peu = Pew = Qeu = teu = tew = 0.0
+    tvea = Qew = Peu = Pew = Qeu = teu = tew = 0.0
     Sea = Cea = tPea = tQea = tSeu = tCew = tCeu = tSew = ttPeu = ttQew = 0.0
     for j in range(n):
         t = tc[j]
@@ -1081,7 +1081,7 @@ def _lmpar(JJ, D, g, delta, par, x, L, wa, wb, L0, full, xgn):
         dxnorm = np.sqrt(dxnorm)
         temp = fp
         fp = dxnorm - delta
-        if abs(fp) <= 0.1 * delta or (parl == 0.0 and fp <= temp and temp < 0.0) or it == 10:
+        if abs(fp) <= 0.1 * delta or (parl == 0.0 and fp <= temp < 0.0) or it == 10:
             break
         for i in range(9):
             wa[i] = D[i] * (D[i] * x[i] / dxnorm)
@@ -1270,15 +1270,16 @@ def _refine_lm(t, pos, axis, dt_med, out):
         if not abs((t[j + 1] - t[j]) - dt_reg) <= 1e-11 * dt_reg:
             dt_reg = 0.0
             break
-    cost, info, nfev = _lmder(tc, X, x, pm, u0, w0, axis, dt_reg, LM_TOL, LM_TOL, 1e-15, LM_MAXFEV)
+    cost, _info, nfev = _lmder(tc, X, x, pm, u0, w0, axis, dt_reg, LM_TOL, LM_TOL, 1e-15,
+                               LM_MAXFEV)
     fr = np.empty((5, 3))
     _rodrigues(x[0], x[1], u0, w0, axis, fr[0], fr[1], fr[2], fr[3], fr[4])
     u, w, a = fr[0].copy(), fr[1].copy(), fr[2].copy()
     c = x[2:5] - pm
     A = x[6] * np.cos(x[8])
     B = x[6] * np.sin(x[8])
-    cost, v, A, B, om, it = _newton(tc, X, c, u, w, a, x[5], A, B, x[7], dt_reg,
-                                    max(radius, 1e-12), True, POLISH_ITER)
+    cost, v, A, B, om, _it = _newton(tc, X, c, u, w, a, x[5], A, B, x[7], dt_reg,
+                                     max(radius, 1e-12), True, POLISH_ITER)
     R = np.sqrt(A * A + B * B)
     if v < 0.0:  # travel opposite to the chord-oriented axis: only for near-circles
         a = -a
