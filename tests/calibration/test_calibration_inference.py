@@ -170,3 +170,15 @@ best_replicates = 1
     kept = kept[kept["t"] >= 0]
     for g, (_, row) in zip(s["generations"], kept.iterrows()):  # the generations before the kill, unchanged
         assert g["epsilon"] == pytest.approx(float(row["epsilon"]))
+
+
+def test_adaptive_distance(experiment, tmp_path):
+    """distance = "adaptive": pyabc's AdaptivePNormDistance (weights 1/MAD per generation)."""
+    cal = calibration_from_dict(calibration_dict(inference={
+        "population_size": 15, "generations": 2, "budget": 200, "predictive": 0, "best_replicates": 1,
+        "distance": "adaptive"}), source="adaptive", folder=experiment)
+    res = run_calibration(cal, tmp_path / "out", workers=0, progress=False)
+    gens = res.summary["generations"]
+    assert len(gens) == 2 and gens[1]["epsilon"] < gens[0]["epsilon"]
+    e = res.summary["parameters"][FORCE]
+    assert e["q05"] < e["q95"] and res.summary["distance"] == "adaptive"
