@@ -111,7 +111,7 @@ def test_dask_cluster(experiment, tmp_path):
     """--scheduler: pyabc's DaskDistributedSampler on a Dask cluster."""
     from distributed import LocalCluster
 
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster:
         res = run_calibration(_cal(experiment, generations=1, population_size=10, predictive=0), tmp_path / "out",
                               scheduler=cluster.scheduler_address, progress=False)
     assert res.summary["generations"][0]["simulations"] >= 10

@@ -142,7 +142,7 @@ def test_sweep_on_dask_local_cluster(done, tmp_path):
     from distributed import Client, LocalCluster
 
     sw, out, res = done
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster:
         r1 = run_sweep(sw, tmp_path, scheduler=cluster.scheduler_address, progress=False)
         with Client(cluster) as client:
             (tmp_path / "points" / f"{sw.points[0].identity}.json").unlink()
