@@ -4,15 +4,18 @@ For each of three true parameter sets (run force, run torque, tumble torque, for
 and each number of tracks (30 and 90 by default), microswim makes a synthetic experiment (beads
 of 2.2 um with 1-3 bacteria, 15 s at 100 frames/s, open fluid; its own seed), writes its tracks
 as a CSV table, and calibrates the four parameters against them with ABC-SMC from uniform
-priors. Printed and written to OUT/recovery.md: the true value, posterior median and 90%
+priors. Printed: the true value, posterior median and 90%
 interval of every parameter, whether the truth is inside, the interval's width relative to the
-prior's, and the posterior correlations (a ridge: |r| > 0.7). Figures OUT/<case>/*.png (the
-true values marked).
+prior's, and the posterior correlations (a ridge: |r| > 0.7); written to
+OUT/recovery_<sets>_<budget>.md and .json. Figures OUT/<case>/fit/*.png (the true values marked).
+The calibrations are resumable: the same command with a larger --budget (and --generations)
+continues each case from its database.
 
     python docs/scripts/calibration_recovery.py [-o OUT] [--tracks 30,90] [--sets A,B,C]
-        [--budget 2000] [--population 200] [--generations 8] [--workers 2] [--quick]
+        [--budget 1500] [--population 100] [--generations 8] [--workers 2] [--quick]
 
-About 10 minutes per 90-track case on 2 cores (a 2-core AMD EPYC, Zen 1), 3 for 30 tracks.
+About 7 minutes per 30-track case and 9 per 90-track case on 2 cores (this project's 2-core
+Intel Xeon VM, shared with other work), 50 minutes for the default six cases.
 """
 
 from __future__ import annotations
@@ -77,8 +80,8 @@ def main():
     ap.add_argument("-o", "--out", type=Path, default=Path("recovery"))
     ap.add_argument("--tracks", default="30,90")
     ap.add_argument("--sets", default="A,B,C")
-    ap.add_argument("--budget", type=int, default=2000)
-    ap.add_argument("--population", type=int, default=200)
+    ap.add_argument("--budget", type=int, default=1500)
+    ap.add_argument("--population", type=int, default=100)
     ap.add_argument("--generations", type=int, default=8)
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--quick", action="store_true", help="10 tracks, budget 200, population 40 (a smoke run)")
@@ -136,8 +139,9 @@ def main():
         ctab.append(f"| {c['set']} | {c['tracks']} | {c['simulations']} | {c['generations']} | {c['epsilon']:.3g} | "
                     f"{c['wall_s']:.0f} | {', '.join(c['ridges']) or 'none'} |")
     text = head + "\n".join(tab) + "\n\n" + "\n".join(ctab) + "\n"
-    (a.out / "recovery.md").write_text(text)
-    (a.out / "recovery.json").write_text(json.dumps({"rows": rows, "cases": cases, "cpu": cpu_name()}, indent=1))
+    tag = f"{a.sets.replace(',', '')}_{a.budget}"
+    (a.out / f"recovery_{tag}.md").write_text(text)
+    (a.out / f"recovery_{tag}.json").write_text(json.dumps({"rows": rows, "cases": cases, "cpu": cpu_name()}, indent=1))
     print(text)
 
 
