@@ -46,7 +46,6 @@ Statistics are listed in :mod:`microswim.calibration.statistics`.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal, Union
@@ -59,7 +58,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from ..analysis.tracks import AnalysisInputError, as_tracks
 from ..config import Scenario
 from ..sweep.paths import canonical_keys, field_unit, parse_path
-from ..sweep.spec import SweepError, error_text, point_scenario, resolve_base
+from ..sweep.spec import SweepError, error_text, point_scenario, read_toml, resolve_base
 from .statistics import FAST, SLOW, VECTORS, SummaryPlan, TrackSet, known_statistics
 
 __all__ = ["CalibrationError", "Prior", "CalibrationSpec", "Calibration", "load_calibration",
@@ -451,11 +450,7 @@ def load_calibration(path: str | Path, *, budget: int | None = None, method: str
     """Read and validate a calibration file (see the module docstring)."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise CalibrationError(f"calibration file not found: {path}") from None
-    except OSError as e:
-        raise CalibrationError(f"cannot read calibration file {path}: {e.strerror}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise CalibrationError(f"invalid TOML in {path}: {e}") from None
+        data = read_toml(path, "calibration")
+    except SweepError as e:
+        raise CalibrationError(str(e)) from None
     return calibration_from_dict(data, source=str(path), folder=path.parent, budget=budget, method=method)
