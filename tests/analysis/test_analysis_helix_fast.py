@@ -392,3 +392,25 @@ def test_string_particles_and_units_as_reference():
     assert_same_segmentation(fast, ref)
     assert list(fast[0]["particle"].unique()) == ["a", "b"]
     assert_fields_close(fast[0], ref[0], rtol=1e-7, mask=well_posed(ref[0]))
+
+
+def test_algebraic_start_of_points_on_a_line_in_the_plane():
+    """Points whose projections on the plane normal to the axis lie on a line make the Kasa
+    system singular (det = 0): the compiled start takes the minimum-norm solution, as lstsq
+    does, instead of dividing by zero (a ZeroDivisionError from numba stopped a calibration)."""
+    from microswim.analysis import helix_fast
+
+    t = np.linspace(0.0, 0.05, 6)
+    a, u, w = np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    pos = np.column_stack([np.linspace(0.0, 0.5, 6), np.zeros(6), 2.0 * t])  # a line in the (u, a) plane
+    radius, centre, phi0, omega, v_par = helix_fast._algebraic(t, pos, a, u, w)
+    assert np.isfinite(radius) and np.all(np.isfinite(centre))
+    assert v_par == pytest.approx(2.0)
+    # the reduced 2x2 system's minimum-norm centre, by NumPy's pseudo-inverse
+    p, q = pos[:, 0] - pos[:, 0].mean(), pos[:, 1] - pos[:, 1].mean()
+    s = p * p + q * q
+    M = np.array([[np.sum((p - p.mean()) ** 2), np.sum((p - p.mean()) * (q - q.mean()))],
+                  [np.sum((p - p.mean()) * (q - q.mean())), np.sum((q - q.mean()) ** 2)]])
+    y = 0.5 * np.array([np.sum((p - p.mean()) * (s - s.mean())), np.sum((q - q.mean()) * (s - s.mean()))])
+    cp, cq = np.linalg.pinv(M) @ y
+    np.testing.assert_allclose(centre[:2] - pos[:, :2].mean(axis=0), [cp, cq], atol=1e-12)

@@ -390,6 +390,25 @@ def _line_fit(t, y):
 
 
 @numba.njit(cache=True)
+def _min_norm_2x2(a, b, c, y0, y1):
+    """Minimum-norm least-squares solution of the singular symmetric system
+    [[a, b], [b, c]] x = (y0, y1): the pseudo-inverse, 1 / lambda on the one nonzero
+    eigenvalue lambda = a + c (the other is 0), zero for the zero matrix."""
+    lam = a + c
+    if lam <= 0.0:
+        return 0.0, 0.0
+    if a >= c:  # the eigenvector of lambda: (a, b) or (b, c), whichever is longer
+        vx, vy = a, b
+    else:
+        vx, vy = b, c
+    nrm = np.sqrt(vx * vx + vy * vy)
+    vx /= nrm
+    vy /= nrm
+    k = (vx * y0 + vy * y1) / lam
+    return k * vx, k * vy
+
+
+@numba.njit(cache=True)
 def _algebraic(t, pos, a, u, w):
     """The reference's _algebraic in the frame (u, w, a): Kasa circle fit in the plane
     normal to a, unwrapped phase and axial line fits. Returns radius, centre (3,),
@@ -437,8 +456,11 @@ def _algebraic(t, pos, a, u, w):
         sps += dp * ds
         sqs += dq * ds
     det = spp * sqq - spq * spq
-    cp = 0.5 * (sqq * sps - spq * sqs) / det
-    cq = 0.5 * (spp * sqs - spq * sps) / det
+    if det != 0.0:
+        cp = 0.5 * (sqq * sps - spq * sqs) / det
+        cq = 0.5 * (spp * sqs - spq * sps) / det
+    else:  # points on a line (or one point) in the plane: the minimum-norm solution, as lstsq gives one
+        cp, cq = _min_norm_2x2(spp, spq, sqq, 0.5 * sps, 0.5 * sqs)
     kk = sm - 2.0 * cp * pm - 2.0 * cq * qm
     radius = np.sqrt(max(kk + cp * cp + cq * cq, 0.0))
     # unwrapped polar angle about the centre (np.unwrap, discont = pi)
