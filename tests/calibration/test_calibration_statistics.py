@@ -96,25 +96,3 @@ def test_arrays_equal_table(tracks):
     for s in plan.statistics:
         np.testing.assert_allclose(a[s], b[s], rtol=FIT_RTOL.get(s, 1e-9), err_msg=s)
 
-
-def test_a_track_the_compiled_path_cannot_do_falls_back_to_the_reference(tracks, monkeypatch):
-    """Should the compiled segmentation raise on one track, that track is done by the reference
-    and the statistics are those of the reference for it (here: the same as the compiled path's)."""
-    import microswim.calibration.statistics as st
-
-    plan, _ = _plan(tracks, ("helix_radius_um", "angle_mean_deg", "reorientation_rate_hz", "angle_histogram"))
-    want = plan.evaluate(plan.pieces(tracks))
-    real = st.segment_tracks
-    calls = []
-
-    def flaky(tr, fast=True, **kw):
-        calls.append((tuple(np.unique(tr["particle"])), fast))
-        if fast and 3 in set(tr["particle"]):
-            raise ZeroDivisionError("float division by zero")
-        return real(tr, fast=fast, **kw)
-
-    monkeypatch.setattr(st, "segment_tracks", flaky)
-    got = plan.evaluate(plan.pieces(tracks))
-    assert ((3,), False) in calls and ((0,), True) in calls
-    for s in plan.statistics:
-        np.testing.assert_allclose(got[s], want[s], rtol=1e-9, err_msg=s)

@@ -210,7 +210,7 @@ class SummaryPlan:
     def _segments(self, ts: TrackSet, tr: pd.DataFrame) -> None:
         if self.measures & {"helix", "tumbles"}:
             index = {p: i for i, p in enumerate(ts.particles)}
-            segs, events = _segment(tr, self.period_s, self.min_angle_deg)
+            segs, events = segment_tracks(tr, period_s=self.period_s, min_angle_deg=self.min_angle_deg)
             ts.helix = [np.empty((0, 4)) for _ in range(ts.n)]
             if len(segs):
                 cols = segs[["radius_um", "pitch_um", "frequency_hz", "turns"]].to_numpy(np.float64)
@@ -314,30 +314,6 @@ class SummaryPlan:
         res = analyze(table, what=sorted({SLOW[n] for n in names}), plots_on=False,
                       axis=self.axis, up=self.up, **kw)
         return {n: float(res.get(n, math.nan)) if res.get(n) is not None else math.nan for n in names}
-
-
-def _segment(tr: pd.DataFrame, period_s, min_angle_deg):
-    """:func:`segment_tracks` of all tracks with the compiled path; should it raise a numerical
-    error on some track (a degenerate segment), track by track, with the NumPy/SciPy reference for
-    the tracks the compiled path cannot do (the same definitions, the reference's numbers)."""
-    kw = {"period_s": period_s, "min_angle_deg": min_angle_deg}
-    try:
-        return segment_tracks(tr, **kw)
-    except (ArithmeticError, ValueError, np.linalg.LinAlgError):
-        pass
-    segs, events = [], []
-    for _, one in tr.groupby("particle", sort=False):
-        one = one.reset_index(drop=True)
-        one.attrs = dict(tr.attrs)
-        try:
-            s, e = segment_tracks(one, **kw)
-        except (ArithmeticError, ValueError, np.linalg.LinAlgError):
-            s, e = segment_tracks(one, fast=False, **kw)
-        segs.append(s)
-        events.append(e)
-    nonempty = [x for x in segs if len(x)] or segs[:1]
-    return (pd.concat(nonempty, ignore_index=True),
-            pd.concat([x for x in events if len(x)] or events[:1], ignore_index=True))
 
 
 def msd_sums_batched(pos: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndarray]:
