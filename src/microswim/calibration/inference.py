@@ -43,6 +43,7 @@ from ..sweep.pool import open_pool, stream
 from ..sweep.runner import write_json
 from .model import PyabcDistance, PyabcModel, Simulator, distance, z_scores
 from .spec import Calibration, CalibrationError
+from .statistics import statistic_unit
 
 __all__ = ["CalibrationResult", "abc_posterior", "run_calibration", "simulator_of", "weighted_quantile", "cpu_name"]
 
@@ -120,10 +121,7 @@ def _simulate_task(task):
     stats = sim.plan.vector(sim.plan.evaluate(ts))
     out = {"values": list(values), "seed": seed, "stats": stats}
     if full and ts.S is not None:
-        num, den = ts.S.sum(axis=0), ts.N.sum(axis=0)
-        ok = den > 0
-        ok[0] = False
-        out["msd"] = (np.flatnonzero(ok) * ts.dt, num[ok] / den[ok])
+        out["msd"] = sim.plan.ensemble_msd(ts, np.ones(ts.n))[:2]
     if full and ts.angles:
         out["angles"] = np.concatenate(ts.angles)
     return out
@@ -205,7 +203,6 @@ def _run_abc(cal: Calibration, out: Path, pool, progress: bool) -> None:
             t += 1
     finally:
         bar.close()
-        abc.history.done() if hasattr(abc.history, "done") else None
 
 
 def abc_posterior(cal: Calibration, out: Path) -> tuple[pd.DataFrame, list[dict], list[dict]]:
@@ -329,8 +326,6 @@ def _summarise(cal: Calibration, out: Path, pool, post: pd.DataFrame | None, bes
             entry.update(mean=mean, median=float(q50), sd=float(np.sqrt(np.sum(w * (x - mean) ** 2))),
                          q05=float(q05), q95=float(q95))
         params[p] = entry
-    from .statistics import statistic_unit
-
     stat_unit = []
     for s in cal.plan.statistics:
         n = len(np.atleast_1d(cal.target_values[s]))

@@ -105,10 +105,7 @@ def plot_overlay(cal, best_runs, pred_runs, path):
     ax1, ax2 = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
     ts = cal.data
     if ts is not None and ts.S is not None:
-        num, den = ts.S.sum(axis=0), ts.N.sum(axis=0)
-        ok = den > 0
-        ok[0] = False
-        ax1.loglog(np.flatnonzero(ok) * ts.dt, num[ok] / den[ok], "k", lw=2, label="data")
+        ax1.loglog(*cal.plan.ensemble_msd(ts, np.ones(ts.n))[:2], "k", lw=2, label="data")
     for k, r in enumerate(pred_runs):
         if "msd" in r:
             ax1.loglog(*r["msd"], color="C0", lw=0.6, alpha=0.4, label="posterior predictive" if k == 0 else None)

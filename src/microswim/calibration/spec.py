@@ -363,6 +363,23 @@ def _bootstrap_sigma(plan: SummaryPlan, ts: TrackSet, n_boot: int, rng) -> np.nd
     return sigma
 
 
+def _plan(spec: CalibrationSpec, base: Scenario, default_max_lag_s: float) -> SummaryPlan:
+    """The statistics plan: the options of the file, the largest MSD lag (``msd_max_lag_s`` or the
+    default, s) in frames of the base's record interval, and, when the base has a box, its walls
+    along the gradient axis (the ligand's direction); the axis is x otherwise."""
+    opts = spec.statistics_options
+    dt = base.simulation.record_interval
+    axis, box = "x", None
+    if base.environment.box is not None:
+        d = getattr(base.environment.ligand, "direction", "x")
+        axis = d if isinstance(d, str) else "xyz"[int(np.argmax(np.abs(d)))]
+        k = "xyz".index(axis)
+        box = (base.environment.box.low[k], base.environment.box.high[k])
+    max_lag = opts.msd_max_lag_s if opts.msd_max_lag_s is not None else default_max_lag_s
+    return SummaryPlan(tuple(spec.statistics), int(math.floor(max_lag / dt + 1e-9)), opts.msd_lags, opts.angle_bins,
+                       opts.min_angle_deg, opts.period_s, box, axis, dt=dt)
+
+
 def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path | None = None,
                           *, budget: int | None = None, method: str | None = None) -> Calibration:
     """Validate a calibration given as a dict (the parsed TOML); compute the targets and their
@@ -382,15 +399,6 @@ def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: 
     for path, prior in spec.parameters.items():
         _check_parameter(base, path, prior, source)
     _check_statistics(spec, base, source)
-    opts = spec.statistics_options
-    box = None
-    if base.environment.box is not None:
-        d = base.environment.ligand.direction if hasattr(base.environment.ligand, "direction") else "x"
-        axis = d if isinstance(d, str) else "xyz"[int(np.argmax(np.abs(d)))]
-        k = "xyz".index(axis)
-        box = (base.environment.box.low[k], base.environment.box.high[k])
-    else:
-        axis = "x"
     dt = base.simulation.record_interval
     if spec.targets.table is not None:
         vec = [s for s in spec.statistics if s in VECTORS]
@@ -404,9 +412,7 @@ def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: 
         if extra:
             raise CalibrationError(f"{source}: [targets.table] gives {extra}, which are not in 'statistics' "
                                    f"({spec.statistics}); add them there or remove them")
-        max_lag = opts.msd_max_lag_s if opts.msd_max_lag_s is not None else base.simulation.duration / 2
-        plan = SummaryPlan(tuple(spec.statistics), int(math.floor(max_lag / dt + 1e-9)), opts.msd_lags,
-                           opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis, dt=dt)
+        plan = _plan(spec, base, base.simulation.duration / 2)
         values = {s: spec.targets.table[s].value for s in spec.statistics}
         sigma = np.array([spec.targets.table[s].error for s in spec.statistics])
         return Calibration(spec, base, plan, plan.vector(values), sigma, values, None, source)
@@ -432,9 +438,7 @@ def calibration_from_dict(data: dict[str, Any], source: str = "(dict)", folder: 
                                f"need at least 21")
     if {FAST.get(s) for s in spec.statistics} & {"helix", "tumbles"} and len(tracks.attrs["dims"]) != 3:
         raise CalibrationError(f"{source}: helix and reorientation statistics need 3D tracks (x, y, z)")
-    max_lag = opts.msd_max_lag_s if opts.msd_max_lag_s is not None else longest / 2
-    plan = SummaryPlan(tuple(spec.statistics), int(math.floor(max_lag / dt + 1e-9)), opts.msd_lags,
-                       opts.angle_bins, opts.min_angle_deg, opts.period_s, box, axis, dt=dt)
+    plan = _plan(spec, base, longest / 2)
     ts = plan.pieces(tracks)
     values = plan.evaluate(ts)
     vec = plan.vector(values)

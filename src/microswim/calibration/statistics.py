@@ -41,7 +41,7 @@ from scipy import fft as sp_fft
 from ..analysis import reorientation
 from ..analysis.helix import segment_tracks
 from ..analysis.msd import fit_ballistic, fit_diffusive, fit_persistent_random_walk, msd_fft
-from ..analysis.summary import UNITS
+from ..analysis.summary import UNITS, analyze
 from ..analysis.tracks import AnalysisInputError, as_tracks, iter_tracks
 
 __all__ = ["VECTORS", "FAST", "SummaryPlan", "TrackSet", "statistic_unit", "known_statistics"]
@@ -276,8 +276,6 @@ class SummaryPlan:
 
     def _msd(self, ts: TrackSet, w) -> dict:
         lag_s, m, sig = self.ensemble_msd(ts, w)
-        num, den = w @ ts.S, w @ ts.N
-        keep = (np.arange(len(num)) > 0) & (den > 0)
         res = {}
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
@@ -292,18 +290,16 @@ class SummaryPlan:
                 res.update(dict.fromkeys(("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s",
                                           "speed_ballistic_um_s", "diffusion_um2_s"), math.nan))
         k = self.lag_indices()
-        full = np.full(len(num), np.nan)
-        full[keep] = num[keep] / den[keep]
+        full = np.full(ts.S.shape[1], np.nan)  # the ensemble MSD by lag in frames, NaN without a pair
+        full[np.rint(lag_s / ts.dt).astype(np.int64)] = m
         with np.errstate(divide="ignore", invalid="ignore"):
             res["msd"] = np.log10(full[np.clip(k, 0, len(full) - 1)]) if len(full) > k.max() else \
                 np.full(len(k), np.nan)
         return {key: float(v) if np.ndim(v) == 0 else v for key, v in res.items()}
 
     def _slow(self, ts: TrackSet, w, names) -> dict:
-        from ..analysis import analyze
-
         tr = ts.table
-        if weights_are_ones(w):
+        if np.all(w == 1):
             table = tr
         else:  # each copy of a resampled track becomes its own particle
             rows = tr.groupby("particle", sort=False).indices
@@ -342,7 +338,3 @@ def msd_sums_batched(pos: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndar
     S[:, : K + 1] = np.maximum((total - c[k]) + c[T - k] - 2.0 * C, 0.0).T
     N[:, : K + 1] = (T - k)[None, :]
     return S, N
-
-
-def weights_are_ones(w) -> bool:
-    return bool(np.all(np.asarray(w) == 1))
