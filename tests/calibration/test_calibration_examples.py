@@ -38,3 +38,13 @@ def test_table_example_runs(tmp_path):
     res = run_calibration(cal, tmp_path / "out", workers=0, progress=False)
     assert res.summary["n_simulations"] == 3
     assert (tmp_path / "out" / "best.toml").exists()
+
+
+def test_every_calibration_file_validates():
+    """Each shipped calibration file (all but the stand-in experiment, a scenario) loads: its
+    paths, priors (inside each field's allowed range) and targets are valid."""
+    files = [p for p in sorted(EXAMPLES.glob("*.toml")) if p.stem != "lab_experiment" and p.stem != "fit_tracks"]
+    assert {"paper_fig3_table", "paper_fig3_fig4", "paper_speed_mode"} <= {p.stem for p in files}
+    for p in files:
+        cal = load_calibration(p)
+        assert len(cal.names) >= 2 and (cal.sigma > 0).all(), p.name

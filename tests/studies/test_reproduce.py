@@ -95,3 +95,37 @@ def test_verdicts():
     assert report.trend([0.3, 0.2, 0.21, 0.1], rising=False, tol=0.02)
     assert not report.trend([0.1, 0.2, 0.3], rising=False)
     assert report.fmt(None) == "n/a" and report.fmt(3.14159, 2) == "3.14"
+
+
+def test_a_preset_reaches_every_bead_group_and_is_reported(quick_all, tmp_path):
+    """--preset: the bead groups take the preset's drag. Doubling the translational drag halves
+    every translation of the same draws exactly (rotations and pathways are untouched in open
+    fluid), so fig3's ballistic speed halves, D quarters and tau_R stays, against the as-printed
+    run of the same seed; the summary and REPORT.md name the preset."""
+    out, _ = quick_all
+    preset = tmp_path / "double_drag.toml"
+    preset.write_text(
+        'name = "double_drag"\n[simulation]\nduration = 1.0\ndt = 0.001\n'
+        "[[microswimmers]]\ncount = 1\ndrag_factor_translation = 2.0\n"
+    )
+    res = CliRunner().invoke(
+        reproduce, ["fig3", "--quick", "-o", str(tmp_path / "p"), "--seed", "3", "--workers", "2", "--preset", str(preset)]
+    )
+    assert res.exit_code == 0, res.output + repr(res.exception)
+    a = json.loads((out / "fig3" / "summary.json").read_text())
+    b = json.loads((tmp_path / "p" / "fig3" / "summary.json").read_text())
+    assert a["preset"] is None and b["preset"] == str(preset)
+    assert b["speed_ballistic_um_s"] == pytest.approx(a["speed_ballistic_um_s"] / 2, rel=1e-9)
+    assert b["diffusion_um2_s"] == pytest.approx(a["diffusion_um2_s"] / 4, rel=1e-6)
+    assert b["tau_R_s"] == pytest.approx(a["tau_R_s"], rel=1e-4)
+    text = (tmp_path / "p" / "REPORT.md").read_text()
+    assert f"**Preset `{preset}`**" in text and f"preset `{preset}`" in text
+    assert "Nothing was tuned" not in text
+    assert "Nothing was tuned" in (out / "REPORT.md").read_text()
+
+
+def test_an_unknown_preset_is_one_clear_error_before_anything_runs(tmp_path):
+    res = CliRunner().invoke(reproduce, ["fig3", "--quick", "-o", str(tmp_path / "o"), "--preset", "no_such"])
+    assert res.exit_code == 1 and "Traceback" not in res.output
+    assert "preset 'no_such': no such file" in res.output and "paper_calibrated" in res.output
+    assert not (tmp_path / "o").exists()

@@ -1,4 +1,4 @@
-"""``microswim reproduce FIGURE... [--quick] [-o DIR] [--seed S] [--workers N]``.
+"""``microswim reproduce FIGURE... [--quick] [-o DIR] [--seed S] [--workers N] [--preset NAME|FILE]``.
 
 The click command object is :data:`reproduce`; the main CLI registers it with
 ``main.add_command(reproduce)``.
@@ -33,7 +33,14 @@ from .runner import FIGURES
     default=None,
     help="processes for independent simulations (default: all cores)",
 )
-def reproduce(figures, quick, out, seed, workers):
+@click.option(
+    "--preset",
+    metavar="NAME|FILE",
+    default=None,
+    help="parameters for every bead group: a preset of examples/presets (paper_calibrated) or a scenario "
+    "file, whose first group's propulsion and drag factors are taken (default: the as-printed model)",
+)
+def reproduce(figures, quick, out, seed, workers, preset):
     """Reproduce the paper's FIGUREs (fig2 ... figS4, or all): DIR/FIGURE/figure.png,
     DIR/FIGURE/summary.json and DIR/REPORT.md with each result beside the paper's."""
     from .runner import reproduce as run  # lazy: 0.36 s at import (measured); `microswim --help` lists this command
@@ -46,7 +53,13 @@ def reproduce(figures, quick, out, seed, workers):
             *(["--quick"] if quick else []),
             f"--seed {seed}",
             *([f"--workers {workers}"] if workers else []),
+            *([f"--preset {preset}"] if preset else []),
         ]
     )
-    run(figures, out, quick=quick, seed=seed, workers=workers, echo=click.echo, command=cmd)
+    from ..config import ScenarioError
+
+    try:
+        run(figures, out, quick=quick, seed=seed, workers=workers, echo=click.echo, command=cmd, preset=preset)
+    except ScenarioError as e:
+        raise click.ClickException(str(e)) from None
     click.echo(f"wrote {out / 'REPORT.md'} ({time.perf_counter() - t0:.0f} s)")

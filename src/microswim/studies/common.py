@@ -56,19 +56,33 @@ DEFAULT_GRADIENT = 0.1
 AREA_PER_BACTERIUM_UM2 = 7.0
 
 _THREADS: int | None = None  # numba threads per simulation; 1 inside pool workers
+#: the parameter preset every bead group takes (:mod:`.presets`); None: the as-printed model.
+#: Set for a whole reproduction by :func:`use_preset`, here and in every pool worker.
+_PRESET: dict | None = None
 
 
-def _init_worker() -> None:
+def use_preset(preset: dict | None) -> None:
+    """Make ``preset`` (:func:`microswim.studies.presets.load_preset`, or None) the parameters
+    of every bead group :func:`beads` makes from now on, in this process."""
+    global _PRESET
+    _PRESET = preset
+
+
+def _init_worker(preset: dict | None = None) -> None:
     global _THREADS
     _THREADS = 1
+    use_preset(preset)
 
 
-def make_pool(workers: int) -> Executor | None:
-    """A process pool of ``workers`` (spawned, so numba's threads are never forked), or None
-    for ``workers <= 1`` (then simulations run here, numba using every core)."""
+def make_pool(workers: int, preset: dict | None = None) -> Executor | None:
+    """A process pool of ``workers`` (spawned, so numba's threads are never forked; each worker
+    takes ``preset``), or None for ``workers <= 1`` (then simulations run here, numba using
+    every core)."""
     if workers <= 1:
         return None
-    return ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_init_worker)
+    return ProcessPoolExecutor(
+        max_workers=workers, mp_context=get_context("spawn"), initializer=_init_worker, initargs=(preset,)
+    )
 
 
 @dataclass
@@ -152,8 +166,12 @@ def channel(gradient_mM_mm: float) -> dict:
 
 
 def beads(count: int, radius_um: float, bacteria) -> dict:
-    """A group of randomly designed microswimmers (paper Table 1 propulsion, default)."""
-    return {"count": int(count), "radius": float(radius_um), "bacteria": bacteria}
+    """A group of randomly designed microswimmers: paper Table 1 propulsion (the defaults), or
+    the active preset's propulsion and drag (:func:`use_preset`)."""
+    d = {"count": int(count), "radius": float(radius_um), "bacteria": bacteria}
+    if _PRESET is not None:
+        d.update({k: v for k, v in _PRESET.items() if not k.startswith("_")})
+    return d
 
 
 def bacteria_for_diameter(d_um: float) -> int:

@@ -101,6 +101,7 @@ def write_report(out: Path, figures, module, *, command: str = "") -> Path:
         (f, json.loads((out / f / "summary.json").read_text())) for f in figures if (out / f / "summary.json").exists()
     ]
     total = sum(s.get("wall_time_s", 0.0) for _, s in found)
+    presets = sorted({s["preset"] for _, s in found if s.get("preset")})
     quick = any(s.get("quick") for _, s in found)
     run = json.loads((out / "run.json").read_text()) if (out / "run.json").exists() else {}
     whole = (
@@ -120,9 +121,21 @@ def write_report(out: Path, figures, module, *, command: str = "") -> Path:
         "unit in its name, the seed, the sizes simulated and the wall time). The paper's "
         "values are from `REFERENCE.md`; CMC is on the paper's scale, -0.5..0.5. A number "
         f"'agrees' when within {100 * AGREE_RTOL:.0f}% of the paper's; shapes are judged "
-        "in words. Nothing was tuned to the paper's numbers: every parameter is the paper's "
-        "or the documented default (beta = 5.18 uM, L_low = 0 mM, 3 s wall residence of "
-        "free cells).",
+        "in words. "
+        + (
+            f"**Preset {', '.join(f'`{p}`' for p in presets)}** (each figure's line says which): every bead "
+            "group of a figure run with a preset takes that file's propulsion and drag "
+            "factors (`microswim.studies.presets`), so these are not the as-printed model's results; "
+            "the notes under each table were written for the as-printed model and may not hold here, "
+            "the numbers and verdicts are computed. Everything else is the paper's or the documented "
+            "default."
+            if presets
+            else "Nothing was tuned to the paper's numbers: every parameter is the paper's "
+            "or the documented default (beta = 5.18 uM, L_low = 0 mM, 3 s wall residence of "
+            "free cells). The model calibrated against the paper's experiments, and Figures 3, 4 "
+            "and 7 with it beside these, is a separate study: `docs/calibration/REPORT.md`, "
+            "\"Calibrated study\" (`--preset paper_calibrated`)."
+        ),
         "",
     ]
     for name, s in found:
@@ -132,7 +145,9 @@ def write_report(out: Path, figures, module, *, command: str = "") -> Path:
             "",
             f"![{name}]({name}/figure.png)",
             "",
-            f"Seed {s.get('seed')}; {_sizes(s.get('sizes', {}))}; wall time {s.get('wall_time_s', 0.0):.0f} s.",
+            f"Seed {s.get('seed')}; "
+            + (f"preset `{s['preset']}`; " if s.get("preset") else "as-printed model; " if presets else "")
+            + f"{_sizes(s.get('sizes', {}))}; wall time {s.get('wall_time_s', 0.0):.0f} s.",
             "",
             _table(rows),
             "",

@@ -83,8 +83,9 @@ def _swap_in(staging: Path, target: Path) -> None:
     shutil.rmtree(old, ignore_errors=True)
 
 
-def run_figure(name: str, out: Path, *, quick: bool, seed: int, workers: int, executor) -> dict:
-    """Run one figure into ``out/name``; return its summary (as written)."""
+def run_figure(name: str, out: Path, *, quick: bool, seed: int, workers: int, executor, preset=None) -> dict:
+    """Run one figure into ``out/name`` (bead groups with ``preset``'s parameters, see
+    :mod:`.presets`; None: the as-printed model); return its summary (as written)."""
     mod = module(name)
     final = Path(out) / name
     staging = Path(out) / f".{name}.partial"
@@ -92,11 +93,16 @@ def run_figure(name: str, out: Path, *, quick: bool, seed: int, workers: int, ex
     ctx = common.Context(out=staging, quick=quick, seed=seed, offset=100 * (FIGURES.index(name) + 1), executor=executor)
     ctx.out.mkdir(parents=True, exist_ok=True)
     timer = common.Timer()
-    numbers = mod.run(ctx)
+    common.use_preset(preset)
+    try:
+        numbers = mod.run(ctx)
+    finally:
+        common.use_preset(None)
     summary = {
         "figure": name,
         "title": mod.TITLE,
         **numbers,
+        "preset": None if preset is None else preset["_source"],
         "seed": seed,
         "quick": quick,
         "workers": workers,
@@ -128,12 +134,17 @@ def _write_report(out: Path, command: str) -> None:
         shutil.rmtree(staging, ignore_errors=True)
 
 
-def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None, command="") -> dict:
+def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None, command="", preset=None) -> dict:
     """Run ``figures`` (names of :data:`FIGURES`, or "all") into ``out``; write
     ``out/run.json`` (command, measured wall time of the whole call, s) and REPORT.md.
+    ``preset``: a preset's name or path (:mod:`.presets`), whose propulsion and drag every bead
+    group of every figure takes; None: the as-printed model.
 
     Returns {figure: summary}.
     """
+    from .presets import load_preset
+
+    preset = None if preset is None else load_preset(preset)  # a bad preset fails before anything runs
     names = list(FIGURES) if "all" in figures else list(dict.fromkeys(figures))
     for n in names:
         module(n)
@@ -148,10 +159,10 @@ def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None, com
     out.mkdir(parents=True, exist_ok=True)
     done = {}
     timer = common.Timer()
-    pool = common.make_pool(workers)
+    pool = common.make_pool(workers, preset)
     try:
         for n in names:
-            done[n] = run_figure(n, out, quick=quick, seed=seed, workers=workers, executor=pool)
+            done[n] = run_figure(n, out, quick=quick, seed=seed, workers=workers, executor=pool, preset=preset)
             if echo:
                 echo(f"{n}: {done[n]['wall_time_s']:.1f} s -> {out / n}")
     finally:
@@ -162,6 +173,7 @@ def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None, com
         "figures": names,
         "workers": workers,
         "quick": quick,
+        "preset": None if preset is None else preset["_source"],
         "wall_time_s": timer(),
         "machine": f"{platform.machine()}, {common.default_workers()} cores",
     }

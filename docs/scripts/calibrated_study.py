@@ -1,0 +1,222 @@
+"""The calibrated study of the paper's experiments (docs/calibration/REPORT.md, "Calibrated study").
+
+Reads a finished `microswim calibrate examples/calibration/paper_fig3_fig4.toml -o FIT` and two
+reproductions of the same figures, one as printed and one with `--preset paper_calibrated`, and
+prints the report's tables as markdown:
+
+1. the posterior (median, 90% interval, width relative to the prior) and the best point's
+   statistics re-simulated with fresh seeds, each with its z;
+2. the reachable region: every particle ABC accepted in any generation (each a simulation of
+   90 beads at its own parameters and seed), and which of the three targets, alone, in pairs
+   and all together, they reach within 1 and 2 errors; the persistent-random-walk relation
+   D = v^2 tau_R / 3 checked on them;
+3. figure by figure (3, 4, 7a, 7b, 7c), the as-printed and the calibrated numbers side by side,
+   with the speed's exponent against the number of bacteria (speed ~ n^k: k = 1/2 for randomly
+   oriented forces, 1 for aligned ones).
+
+Writes FIT/reachable.png (the accepted particles' speed against D, coloured by the mode).
+
+    python docs/scripts/calibrated_study.py --fit paper_fit --printed docs/reproduction \
+        --calibrated reproduction_calibrated
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+NAMES = ("speed_ballistic_um_s", "diffusion_um2_s", "angle_mode_deg")
+SHORT = {"speed_ballistic_um_s": "v", "diffusion_um2_s": "D", "angle_mode_deg": "mode"}
+
+
+def g(x, d=3):
+    return "n/a" if x is None or not np.isfinite(x) else f"{x:.{d}g}"
+
+
+def posterior_tables(fit: Path) -> list[str]:
+    s = json.loads((fit / "summary.json").read_text())
+    cal = s["parameters"]
+    priors = json.loads((fit / "calibration.json").read_text())["spec"]["parameters"]
+    out = [
+        f"{s['n_simulations']} simulations in {s['wall_s'] / 60:.1f} min on {s['cores']} cores ({s['cpu']}); "
+        f"last epsilon {s['generations'][-1]['epsilon']:.3g} after {len(s['generations'])} generations.",
+        "",
+        "| parameter | unit | prior | median | 90% interval | width / prior | best |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for p, e in cal.items():
+        lo, hi = priors[p]["low"], priors[p]["high"]
+        out.append(
+            f"| {p.split('.')[-1]} | {e['unit']} | {e['prior']} | {g(e['median'])} | [{g(e['q05'])}, {g(e['q95'])}] "
+            f"| {(e['q95'] - e['q05']) / (hi - lo):.2f} | {g(e['best'])} |"
+        )
+    out += [
+        "",
+        f"Best point, re-simulated with {len(s['best']['seeds'])} fresh seeds (mean +- s.d. over them):",
+        "",
+        "| statistic | target | error (assumed) | fit | z |",
+        "|---|---|---|---|---|",
+    ]
+    for r in s["best"]["statistics"]:
+        out.append(
+            f"| {r['statistic']} | {g(r['target'])} | {g(r['error'])} | {g(r['fit'])} +- {g(r['fit_sd'], 2)} "
+            f"| {r['z']:+.1f} |"
+        )
+    return out
+
+
+def accepted_particles(fit: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(P, 6) parameters and (P, 3) statistics of every particle accepted in any generation."""
+    import logging
+
+    import pyabc
+
+    logging.getLogger("ABC").setLevel(logging.WARNING)
+    h = pyabc.History("sqlite:///" + str((fit / "abc.db").resolve()))
+    X, S = [], []
+    for t in range(h.max_t + 1):
+        df, _ = h.get_distribution(m=0, t=t)
+        _, stats = h.get_weighted_sum_stats(t=t)
+        X.append(df[sorted(df.columns, key=lambda c: int(c[1:]))].to_numpy())
+        S.append(np.array([st["s"] for st in stats]))
+    return np.concatenate(X), np.concatenate(S)
+
+
+def reachable_tables(fit: Path) -> list[str]:
+    table = json.loads((fit / "calibration.json").read_text())["spec"]["targets"]["table"]
+    target = np.array([table[n]["value"] for n in NAMES])
+    err = np.array([table[n]["error"] for n in NAMES])
+    X, S = accepted_particles(fit)
+    z = (S - target) / err
+    ok = np.isfinite(z).all(axis=1)
+    z, X, S = z[ok], X[ok], S[ok]
+    out = [
+        f"{len(z)} accepted particles of all generations (each 90 beads, its own parameters and seed). "
+        "Fraction within 1 (2) errors of the targets:",
+        "",
+        "| targets | within 1 error | within 2 errors |",
+        "|---|---|---|",
+    ]
+    for k in (1, 2, 3):
+        for c in itertools.combinations(range(3), k):
+            m1 = (np.abs(z[:, c]) <= 1).all(axis=1).mean()
+            m2 = (np.abs(z[:, c]) <= 2).all(axis=1).mean()
+            out.append(f"| {' + '.join(SHORT[NAMES[i]] for i in c)} | {m1:.3f} | {m2:.3f} |")
+    fast = np.abs(z[:, 0]) <= 1
+    out += [
+        "",
+        f"Among the {fast.sum()} particles with v within 1 error: D from {g(S[fast, 1].min())} to "
+        f"{g(np.quantile(S[fast, 1], 0.5))} (median) um^2/s, mode median {g(np.median(S[fast, 2]))} deg; "
+        f"among those with D within 1 error ({(np.abs(z[:, 1]) <= 1).sum()}): v median "
+        f"{g(np.median(S[np.abs(z[:, 1]) <= 1, 0]))} um/s, at most {g(S[np.abs(z[:, 1]) <= 1, 0].max())} um/s.",
+    ]
+    _plot(fit, S, target, err)
+    return out
+
+
+def _plot(fit, S, target, err):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.2, 4.0))
+    sc = ax.scatter(S[:, 0], S[:, 1], c=S[:, 2], s=8, cmap="viridis", vmin=0, vmax=120)
+    ax.errorbar([target[0]], [target[1]], xerr=[err[0]], yerr=[err[1]], fmt="r*", ms=12, label="paper (Fig. 3)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("ballistic speed v (um/s)")
+    ax.set_ylabel("diffusion coefficient D (um^2/s)")
+    fig.colorbar(sc, ax=ax, label="mode of reorientation angle (deg)")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("every accepted simulation of the calibration", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(fit / "reachable.png", dpi=130)
+
+
+def _load(folder: Path, fig: str) -> dict | None:
+    p = folder / fig / "summary.json"
+    return json.loads(p.read_text()) if p.exists() else None
+
+
+def _exponent(n, v):
+    n, v = np.asarray(n, float), np.asarray(v, float)
+    return float(np.polyfit(np.log(n), np.log(v), 1)[0])
+
+
+def figure_tables(printed: Path, calibrated: Path) -> list[str]:
+    out = []
+    a3, c3 = _load(printed, "fig3"), _load(calibrated, "fig3")
+    a4, c4 = _load(printed, "fig4"), _load(calibrated, "fig4")
+    if a3 and c3 and a4 and c4:
+        out += [
+            "| Figure 3-4 | as printed | calibrated | paper (experiment) |",
+            "|---|---|---|---|",
+            f"| ballistic speed, um/s | {g(a3['speed_ballistic_um_s'])} | {g(c3['speed_ballistic_um_s'])} | 10.9 |",
+            f"| D (diffusive regime), um^2/s | {g(a3['diffusion_um2_s'])} | {g(c3['diffusion_um2_s'])} | 3.7 |",
+            f"| tau_R (PRW fit), s | {g(a3['tau_R_s'])} | {g(c3['tau_R_s'])} | (1.26, paper's simulation) |",
+            f"| v^2 tau_R / 3, um^2/s | {g(a3['speed_prw_um_s'] ** 2 * a3['tau_R_s'] / 3)} "
+            f"| {g(c3['speed_prw_um_s'] ** 2 * c3['tau_R_s'] / 3)} | 41 (with the paper's v, tau_R) |",
+            f"| reorientation mode, deg | {g(a4['angle_mode_deg'])} | {g(c4['angle_mode_deg'])} | ~80 |",
+            f"| reorientation mean, deg | {g(a4['angle_mean_deg'])} | {g(c4['angle_mean_deg'])} | |",
+            f"| reorientations, /s | {g(a4['reorientation_rate_hz'])} | {g(c4['reorientation_rate_hz'])} | |",
+            "",
+        ]
+    for fig, key, label in (
+        ("fig7a", "gradient_mM_mm", "gradient, mM/mm"),
+        ("fig7b", "diameter_um", "diameter, um"),
+        ("fig7c", "bacteria", "bacteria per bead"),
+    ):
+        a, c = _load(printed, fig), _load(calibrated, fig)
+        if not (a and c):
+            continue
+        out += [
+            f"**{fig}**",
+            "",
+            f"| {label} | CMC as printed | CMC calibrated | speed as printed, um/s | speed calibrated, um/s "
+            "| travel speed as printed | travel speed calibrated |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for i, x in enumerate(a[key]):
+            out.append(
+                f"| {g(x)} | {a['cmc'][i]:.3f} +- {a['cmc_err'][i]:.3f} | {c['cmc'][i]:.3f} +- {c['cmc_err'][i]:.3f} "
+                f"| {g(a['speed_um_s'][i])} | {g(c['speed_um_s'][i])} | {g(a['travel_speed_um_s'][i])} "
+                f"| {g(c['travel_speed_um_s'][i])} |"
+            )
+        if fig == "fig7a":
+            out.append(
+                f"\nBest gradient: as printed {g(a['best_gradient_mM_mm'])}, calibrated "
+                f"{g(c['best_gradient_mM_mm'])} mM/mm; plateau from {g(a['plateau_from_mM_mm'])} and "
+                f"{g(c['plateau_from_mM_mm'])} mM/mm."
+            )
+        if fig == "fig7c":
+            out.append(
+                f"\nSpeed ~ n^k: k = {_exponent(a[key], a['speed_um_s']):.2f} as printed, "
+                f"{_exponent(c[key], c['speed_um_s']):.2f} calibrated (10 ms chords); travel speed "
+                f"{_exponent(a[key], a['travel_speed_um_s']):.2f} and {_exponent(c[key], c['travel_speed_um_s']):.2f}."
+            )
+        out.append("")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fit", type=Path, default=Path("paper_fit"))
+    ap.add_argument("--printed", type=Path, default=Path("docs/reproduction"))
+    ap.add_argument("--calibrated", type=Path, default=Path("reproduction_calibrated"))
+    a = ap.parse_args()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        lines = ["## Posterior", "", *posterior_tables(a.fit), "", "## Reachable region", ""]
+        lines += reachable_tables(a.fit)
+        lines += ["", "## Figures, as printed and calibrated", "", *figure_tables(a.printed, a.calibrated)]
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
