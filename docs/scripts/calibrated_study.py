@@ -15,7 +15,11 @@ prints the report's tables as markdown:
    oriented forces, 1 for aligned ones).
 
 Writes FIT/reachable.png (the accepted particles' speed against D, coloured by the mode).
+With --write-preset FILE it writes the preset (examples/presets/paper_calibrated.toml) from the
+fit's best.toml with its provenance in the header, and stops.
 
+    python docs/scripts/calibrated_study.py --fit paper_speed_mode --also paper_fit \
+        --write-preset examples/presets/paper_calibrated.toml
     python docs/scripts/calibrated_study.py --fit paper_fit --printed docs/reproduction \
         --calibrated reproduction_calibrated
 """
@@ -30,7 +34,6 @@ from pathlib import Path
 
 import numpy as np
 
-NAMES = ("speed_ballistic_um_s", "diffusion_um2_s", "angle_mode_deg")
 SHORT = {"speed_ballistic_um_s": "v", "diffusion_um2_s": "D", "angle_mode_deg": "mode"}
 
 
@@ -43,7 +46,8 @@ def posterior_tables(fit: Path) -> list[str]:
     cal = s["parameters"]
     priors = json.loads((fit / "calibration.json").read_text())["spec"]["parameters"]
     out = [
-        f"{s['n_simulations']} simulations in {s['wall_s'] / 60:.1f} min on {s['cores']} cores ({s['cpu']}); "
+        f"{s['n_simulations']} simulations in {s.get('wall_s_total', s['wall_s']) / 60:.1f} min on {s['cores']} cores "
+        f"({s['cpu']}); "
         f"last epsilon {s['generations'][-1]['epsilon']:.3g} after {len(s['generations'])} generations.",
         "",
         "| parameter | unit | prior | median | 90% interval | width / prior | best |",
@@ -52,7 +56,7 @@ def posterior_tables(fit: Path) -> list[str]:
     for p, e in cal.items():
         lo, hi = priors[p]["low"], priors[p]["high"]
         out.append(
-            f"| {p.split('.')[-1]} | {e['unit']} | {e['prior']} | {g(e['median'])} | [{g(e['q05'])}, {g(e['q95'])}] "
+            f"| {p.split('.')[-1]} | {e['unit'] or '1'} | {e['prior']} | {g(e['median'])} | [{g(e['q05'])}, {g(e['q95'])}] "
             f"| {(e['q95'] - e['q05']) / (hi - lo):.2f} | {g(e['best'])} |"
         )
     out += [
@@ -88,9 +92,10 @@ def accepted_particles(fit: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def reachable_tables(fit: Path) -> list[str]:
-    table = json.loads((fit / "calibration.json").read_text())["spec"]["targets"]["table"]
-    target = np.array([table[n]["value"] for n in NAMES])
-    err = np.array([table[n]["error"] for n in NAMES])
+    spec = json.loads((fit / "calibration.json").read_text())["spec"]
+    names = spec["statistics"]
+    target = np.array([spec["targets"]["table"][n]["value"] for n in names])
+    err = np.array([spec["targets"]["table"][n]["error"] for n in names])
     X, S = accepted_particles(fit)
     z = (S - target) / err
     ok = np.isfinite(z).all(axis=1)
@@ -102,20 +107,38 @@ def reachable_tables(fit: Path) -> list[str]:
         "| targets | within 1 error | within 2 errors |",
         "|---|---|---|",
     ]
-    for k in (1, 2, 3):
-        for c in itertools.combinations(range(3), k):
+    for k in range(1, len(names) + 1):
+        for c in itertools.combinations(range(len(names)), k):
             m1 = (np.abs(z[:, c]) <= 1).all(axis=1).mean()
             m2 = (np.abs(z[:, c]) <= 2).all(axis=1).mean()
-            out.append(f"| {' + '.join(SHORT[NAMES[i]] for i in c)} | {m1:.3f} | {m2:.3f} |")
-    fast = np.abs(z[:, 0]) <= 1
-    out += [
-        "",
-        f"Among the {fast.sum()} particles with v within 1 error: D from {g(S[fast, 1].min())} to "
-        f"{g(np.quantile(S[fast, 1], 0.5))} (median) um^2/s, mode median {g(np.median(S[fast, 2]))} deg; "
-        f"among those with D within 1 error ({(np.abs(z[:, 1]) <= 1).sum()}): v median "
-        f"{g(np.median(S[np.abs(z[:, 1]) <= 1, 0]))} um/s, at most {g(S[np.abs(z[:, 1]) <= 1, 0].max())} um/s.",
-    ]
-    _plot(fit, S, target, err)
+            out.append(f"| {' + '.join(SHORT[names[i]] for i in c)} | {m1:.3f} | {m2:.3f} |")
+    col = {n: i for i, n in enumerate(names)}
+    if {"speed_ballistic_um_s", "diffusion_um2_s"} <= set(col):
+        iv, iD = col["speed_ballistic_um_s"], col["diffusion_um2_s"]
+        fast, slow = np.abs(z[:, iv]) <= 1, np.abs(z[:, iD]) <= 1
+        out += [
+            "",
+            f"Among the {fast.sum()} particles with v within 1 error: D from {g(S[fast, iD].min())} to "
+            f"{g(S[fast, iD].max())} um^2/s (median {g(np.median(S[fast, iD]))}); among the {slow.sum()} with D within "
+            f"1 error: v median {g(np.median(S[slow, iv]))} um/s, at most {g(S[slow, iv].max())} um/s.",
+        ]
+        _plot(fit, S[:, [iv, iD, col.get("angle_mode_deg", iD)]], target[[iv, iD]], err[[iv, iD]])
+    pnames = list(spec["parameters"])
+    sw = [i for i, n in enumerate(pnames) if n.endswith("tumble_swivel_diffusion")]
+    if sw and "angle_mode_deg" in col:
+        im = col["angle_mode_deg"]
+        d = X[:, sw[0]]
+        out += [
+            "",
+            "| tumble swivel D, rad^2/s | particles | mode of angles: median [10%, 90%], deg | mode within 1 error |",
+            "|---|---|---|---|",
+        ]
+        for lo, hi in ((0, 1), (1, 5), (5, 10), (10, np.inf)):
+            m = (d >= lo) & (d < hi)
+            if m.sum():
+                q = np.quantile(S[m, im], [0.5, 0.1, 0.9])
+                within = (np.abs(z[m, im]) <= 1).mean()
+                out.append(f"| {lo:g}-{hi:g} | {m.sum()} | {q[0]:.1f} [{q[1]:.1f}, {q[2]:.1f}] | {within:.2f} |")
     return out
 
 
@@ -127,7 +150,9 @@ def _plot(fit, S, target, err):
 
     fig, ax = plt.subplots(figsize=(5.2, 4.0))
     sc = ax.scatter(S[:, 0], S[:, 1], c=S[:, 2], s=8, cmap="viridis", vmin=0, vmax=120)
-    ax.errorbar([target[0]], [target[1]], xerr=[err[0]], yerr=[err[1]], fmt="r*", ms=12, label="paper (Fig. 3)")
+    ax.errorbar(
+        [target[0]], [target[1]], xerr=[err[0]], yerr=[err[1]], fmt="r*", ms=12, capsize=3, label="paper (Fig. 3)"
+    )
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("ballistic speed v (um/s)")
@@ -204,12 +229,84 @@ def figure_tables(printed: Path, calibrated: Path) -> list[str]:
     return out
 
 
+def write_preset(fit: Path, path: Path, also: Path | None = None) -> None:
+    """Write the preset ``path`` from the calibration ``fit``: its best.toml (a runnable Figure 3
+    scenario at the best point) under a header with the provenance: the data, the method, the
+    posterior intervals, the best point's statistics and, from the calibration ``also`` (the fit
+    to all three numbers), what it says of the left-out statistic."""
+    s = json.loads((fit / "summary.json").read_text())
+    spec = json.loads((fit / "calibration.json").read_text())["spec"]
+    body = (fit / "best.toml").read_text()
+    body = "\n".join(line for line in body.splitlines() if not line.startswith("#"))
+    table = spec["targets"]["table"]
+    h = [
+        "# paper_calibrated: the model (with the tumble swivel and the attached-cell drag factors) calibrated",
+        "# against the paper's experimental Figure 3-4 numbers (Zhuang, Park and Sitti 2017; REFERENCE.md).",
+        "# A labelled preset, never a default: `microswim reproduce ... --preset paper_calibrated` gives every",
+        "# bead group of the figures this file's [microswimmers.propulsion] and drag factors; `microswim run`",
+        "# runs it as the Figure 3 motion study. Study and caveats: docs/calibration/REPORT.md, 'Calibrated study'.",
+        "#",
+        "# Data (the paper gives no uncertainties; the errors are assumed):",
+        *(f"#   {k} = {v['value']:g} +- {v['error']:g}" for k, v in table.items()),
+        *(
+            [
+                "#   Left out: D = 3.7 um^2/s, biased low in the paper itself and in conflict with the speed",
+                "#   within this model family (the report's three-number fit, below).",
+            ]
+            if "diffusion_um2_s" not in table
+            else []
+        ),
+        f"# Method: `microswim calibrate examples/calibration/{spec['name']}.toml` (ABC-SMC, pyabc),",
+        f"#   {s['n_simulations']} simulations of 90 beads each, {len(s['generations'])} generations, "
+        f"last epsilon {s['generations'][-1]['epsilon']:.3g};",
+        f"#   {s.get('wall_s_total', s['wall_s']) / 60:.0f} min on {s['cores']} cores ({s['cpu']}).",
+        "# Posterior (median, 90% interval; prior) and the best point, which this file holds:",
+    ]
+    for p, e in s["parameters"].items():
+        pr = spec["parameters"][p]
+        h.append(
+            f"#   {p.split('.')[-1]} = {e['best']:.4g} {e['unit'] or ''}  (median {e['median']:.3g}, "
+            f"[{e['q05']:.3g}, {e['q95']:.3g}]; {pr['prior']} [{pr['low']:g}, {pr['high']:g}])"
+        )
+    h.append(f"# The best point re-simulated with {len(s['best']['seeds'])} fresh seeds:")
+    for r in s["best"]["statistics"]:
+        h.append(
+            f"#   {r['statistic']} = {r['fit']:.3g} +- {r['fit_sd']:.2g} (target {r['target']:g}, z {r['z']:+.1f})"
+        )
+    if also is not None:
+        a = json.loads((also / "summary.json").read_text())
+        h.append(
+            f"# The three-number fit ({a['name']}) reaches no point with v and D both within their errors; its best:"
+        )
+        h.append(
+            "#   " + ", ".join(f"{r['statistic']} = {r['fit']:.3g} (z {r['z']:+.1f})" for r in a["best"]["statistics"])
+        )
+    h.append(
+        "# Drag factors fitted on 2.2 um beads with 1-3 cells are applied unchanged to other designs: an assumption."
+    )
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = "\n".join(h) + "\n" + body.lstrip("\n") + "\n"
+    text = text.replace('name = "motion_study_fig3"', 'name = "paper_calibrated"', 1)
+    text = text.replace(
+        'description = "2.2 um beads, 1-3 bacteria each, unbounded fluid, 20 C, 1 cP"',
+        'description = "calibrated against the paper\'s Fig. 3-4 experiments: 2.2 um beads, 1-3 bacteria, open fluid"',
+        1,
+    )
+    path.write_text(text)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fit", type=Path, default=Path("paper_fit"))
     ap.add_argument("--printed", type=Path, default=Path("docs/reproduction"))
     ap.add_argument("--calibrated", type=Path, default=Path("reproduction_calibrated"))
+    ap.add_argument("--write-preset", type=Path, default=None, help="write the preset file from --fit, then stop")
+    ap.add_argument("--also", type=Path, default=None, help="with --write-preset: the three-number fit's folder")
     a = ap.parse_args()
+    if a.write_preset:
+        write_preset(a.fit, a.write_preset, a.also)
+        print(f"wrote {a.write_preset}")
+        return
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         lines = ["## Posterior", "", *posterior_tables(a.fit), "", "## Reachable region", ""]

@@ -65,6 +65,13 @@ def test_recovers_known_parameters(experiment, tmp_path):
     assert len(s["best"]["statistics"]) == 11 and all(np.isfinite(x["z"]) for x in s["best"]["statistics"])
     sc = load_scenario(tmp_path / "out" / "best.toml")  # runnable
     assert sc.microswimmers[0].propulsion.run_force == pytest.approx(s["best"]["params"][FORCE])
+    # the best point: the closest of the 8 nearest particles over common selection seeds
+    cand = s["best"]["candidates"]
+    assert len(cand) == 8 and len({tuple(c["params"].values()) for c in cand}) == 8
+    by_post = post.sort_values("distance")[[FORCE, TORQUE]].drop_duplicates().to_numpy()[:8]
+    np.testing.assert_array_equal([list(c["params"].values()) for c in cand], by_post)
+    win = min(cand, key=lambda c: c["distance"])
+    assert s["best"]["params"] == win["params"] and all(np.isfinite(c["distance"]) for c in cand)
     for png in ("posterior_marginals", "posterior_pairs", "predictive", "fit_overlay"):
         assert (tmp_path / "out" / f"{png}.png").stat().st_size > 10_000
 
@@ -78,6 +85,9 @@ def test_resume_continues_from_the_database(experiment, tmp_path):
     assert [g["generation"] for g in gens] == [0, 1, 2]
     assert gens[:2] == first.summary["generations"]  # the first two generations were not redone
     assert gens[2]["epsilon"] < gens[1]["epsilon"]
+    # the wall time adds up over the calls on one directory
+    assert again.summary["wall_s_total"] == pytest.approx(first.summary["wall_s_total"] + again.summary["wall_s"])
+    assert first.summary["wall_s_total"] == first.summary["wall_s"]
     other = calibration_from_dict(calibration_dict(), source="other", folder=experiment)
     with pytest.raises(Exception, match="holds a different calibration"):
         run_calibration(other, out, workers=0, progress=False)

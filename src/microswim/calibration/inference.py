@@ -80,7 +80,8 @@ def weighted_quantile(x, w, q):
 def _identity(cal: Calibration) -> str:
     doc = {
         "spec": cal.spec.model_dump(
-            mode="json", exclude={"inference": {"budget", "generations", "predictive", "best_replicates"}}
+            mode="json",
+            exclude={"inference": {"budget", "generations", "predictive", "best_replicates", "best_candidates"}},
         ),
         "target": cal.target.tolist(),
         "sigma": cal.sigma.tolist(),
@@ -112,7 +113,7 @@ def _check_dir(cal: Calibration, out: Path, restart: bool) -> None:
                 f"use another -o DIR, or --restart to discard it"
             )
     if restart:
-        for name in ("abc.db", "optuna.db"):
+        for name in ("abc.db", "optuna.db", "summary.json"):
             (out / name).unlink(missing_ok=True)
     out.mkdir(parents=True, exist_ok=True)
     write_json(
@@ -337,6 +338,30 @@ def _seeds(root: int, n: int, key: int) -> list[int]:
     return [int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1)) for c in ss]
 
 
+def _mean_statistics(runs: list[dict]) -> np.ndarray:
+    """The mean of each statistic over replicate runs (NaN where none gave it)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmean(np.array([r["stats"] for r in runs]), axis=0)
+
+
+def select_best(cal: Calibration, pool, candidates: list[list[float]]) -> tuple[list[float], list[float]]:
+    """The best point among ``candidates`` (parameter vectors, closest first): each simulated
+    ``best_replicates`` times on the same fresh seeds (common random numbers, drawn apart from the
+    seeds of the reported z-scores), the winner the lowest distance of its mean statistics.
+    Returns (winner, the candidates' distances)."""
+    inf = cal.spec.inference
+    if len(candidates) == 1:
+        return candidates[0], [math.nan]
+    sim = simulator_of(cal)
+    seeds = _seeds(inf.seed, inf.best_replicates, 3)
+    runs = _run_all(pool, [(sim, v, s, False) for v in candidates for s in seeds])
+    k = len(seeds)
+    d = [distance(_mean_statistics(runs[i * k : (i + 1) * k]), cal.target, cal.sigma) for i in range(len(candidates))]
+    d = [x if math.isfinite(x) else math.inf for x in d]
+    return candidates[int(np.argmin(d))], d
+
+
 def _summarise(
     cal: Calibration,
     out: Path,
@@ -347,6 +372,8 @@ def _summarise(
     n_sims: int,
     wall_s: float,
     history: list | None,
+    candidates: list | None = None,
+    earlier_s: float = 0.0,
 ) -> dict:
     inf = cal.spec.inference
     sim = simulator_of(cal)
@@ -394,7 +421,8 @@ def _summarise(
         "method": inf.method,
         "distance": inf.distance,
         "n_simulations": int(n_sims),
-        "wall_s": wall_s,
+        "wall_s": wall_s,  # this call
+        "wall_s_total": earlier_s + wall_s,  # with the earlier calls on this directory that finished
         "cpu": cpu_name(),
         "cores": os.cpu_count(),
         "generations": gens,
@@ -415,6 +443,9 @@ def _summarise(
                 }
                 for lab, u, t, e, f, sd, zz in zip(labels, stat_unit, cal.target, cal.sigma, fit, fit_sd, z)
             ],
+            # the closest particles that competed for the best point, with their distance over the
+            # selection seeds (select_best); NaN for a single candidate
+            "candidates": candidates or [],
         },
     }
     write_json(out / "summary.json", summary)
@@ -431,7 +462,9 @@ def _summarise(
             )
             for p, v in zip(cal.names, best_values)
         ),
-        f"# distance of the best point over {len(best_seeds)} fresh runs: {summary['best']['distance']:.3g} "
+        f"# the best of the {max(len(candidates or []), 1)} particle(s) closest to the data, re-simulated on common "
+        "fresh seeds (select_best)",
+        f"# distance of the best point over {len(best_seeds)} other fresh runs: {summary['best']['distance']:.3g} "
         f"({len(labels)} statistics in units of their uncertainty); see summary.json",
     ]
     (out / "best.toml").write_text("\n".join(head) + "\n" + sc.to_toml() + "\n")
@@ -460,11 +493,19 @@ def run_calibration(
     _check_dir(cal, out, restart)
     inf = cal.spec.inference
     t0 = time.perf_counter()
+    earlier_s = 0.0  # wall time of the earlier calls on this directory that finished
+    if (out / "summary.json").exists():
+        try:
+            old = json.loads((out / "summary.json").read_text())
+            earlier_s = float(old.get("wall_s_total", old.get("wall_s", 0.0)))
+        except (OSError, ValueError):
+            earlier_s = 0.0
     with open_pool(workers, scheduler) as pool:
         if inf.method == "abc":
             _run_abc(cal, out, pool, progress)
             post, gens, hist = abc_posterior(cal, out)
-            best_values = [float(v) for v in post.sort_values("distance")[cal.names].iloc[0]]
+            near = post.sort_values("distance")[cal.names].drop_duplicates()
+            candidates = [[float(v) for v in row] for row in near.to_numpy()[: inf.best_candidates]]
             post.to_parquet(out / "posterior.parquet", index=False)
             import pyabc
 
@@ -479,10 +520,25 @@ def run_calibration(
             ok = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
             if not ok:
                 raise CalibrationError("no Optuna trial finished")
-            best_values = [float(study.best_trial.params[p]) for p in cal.names]
+            ok = sorted(ok, key=lambda t: t.value)
+            candidates = [[float(t.params[p]) for p in cal.names] for t in ok[: inf.best_candidates]]
             n_sims = len(ok)
             pd.DataFrame([{**t.params, "distance": t.value, "trial": t.number} for t in ok]).to_parquet(
                 out / "trials.parquet", index=False
             )
-        summary = _summarise(cal, out, pool, post, best_values, gens, n_sims, time.perf_counter() - t0, hist)
+        best_values, candidate_d = select_best(cal, pool, candidates)
+        chosen = [{"params": dict(zip(cal.names, v)), "distance": d} for v, d in zip(candidates, candidate_d)]
+        summary = _summarise(
+            cal,
+            out,
+            pool,
+            post,
+            best_values,
+            gens,
+            n_sims,
+            time.perf_counter() - t0,
+            hist,
+            candidates=chosen,
+            earlier_s=earlier_s,
+        )
     return CalibrationResult(summary, post, out)

@@ -208,6 +208,14 @@ class Inference(_Model):
     seed: int = Field(0, ge=0, description="seed of the sampler and of the simulations' seeds")
     predictive: int = Field(16, ge=0, description="posterior-predictive simulations for the plots")
     best_replicates: int = Field(4, ge=1, description="simulations of the best point, fresh seeds, for its z-scores")
+    best_candidates: int = Field(
+        8,
+        ge=1,
+        description="the particles (trials) closest to the data that compete for the best point: each is simulated "
+        "best_replicates times with common fresh seeds and the one of lowest distance of the mean statistics wins "
+        "(a single lucky seed does not pick it); its z-scores then come from other fresh seeds; 1 = the closest "
+        "particle, no re-selection",
+    )
 
 
 class CalibrationSpec(_Model):
