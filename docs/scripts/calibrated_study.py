@@ -56,7 +56,8 @@ def posterior_tables(fit: Path) -> list[str]:
     for p, e in cal.items():
         lo, hi = priors[p]["low"], priors[p]["high"]
         out.append(
-            f"| {p.split('.')[-1]} | {e['unit'] or '1'} | {e['prior']} | {g(e['median'])} | [{g(e['q05'])}, {g(e['q95'])}] "
+            f"| {p.split('.')[-1]} | {e['unit'] or '1'} | {e['prior']} | {g(e['median'])} "
+            f"| [{g(e['q05'])}, {g(e['q95'])}] "
             f"| {(e['q95'] - e['q05']) / (hi - lo):.2f} | {g(e['best'])} |"
         )
     out += [

@@ -109,7 +109,8 @@ def test_a_preset_reaches_every_bead_group_and_is_reported(quick_all, tmp_path):
         "[[microswimmers]]\ncount = 1\ndrag_factor_translation = 2.0\n"
     )
     res = CliRunner().invoke(
-        reproduce, ["fig3", "--quick", "-o", str(tmp_path / "p"), "--seed", "3", "--workers", "2", "--preset", str(preset)]
+        reproduce,
+        ["fig3", "--quick", "-o", str(tmp_path / "p"), "--seed", "3", "--workers", "2", "--preset", str(preset)],
     )
     assert res.exit_code == 0, res.output + repr(res.exception)
     a = json.loads((out / "fig3" / "summary.json").read_text())
@@ -129,3 +130,20 @@ def test_an_unknown_preset_is_one_clear_error_before_anything_runs(tmp_path):
     assert res.exit_code == 1 and "Traceback" not in res.output
     assert "preset 'no_such': no such file" in res.output and "paper_calibrated" in res.output
     assert not (tmp_path / "o").exists()
+
+
+def test_the_shipped_calibrated_preset_is_labelled_and_not_a_default():
+    """examples/presets/paper_calibrated.toml: a valid scenario whose header gives its data, method
+    and posterior; its parameters differ from the as-printed defaults, which stay as they are."""
+    from microswim.config import Propulsion
+    from microswim.studies.presets import PRESET_DIR, load_preset
+
+    p = load_preset("paper_calibrated")
+    assert p["_source"] == "paper_calibrated"
+    head = (PRESET_DIR / "paper_calibrated.toml").read_text().split("\nname = ")[0]
+    for word in ("Data", "Method", "Posterior", "90% interval", "ABC-SMC", "never a default"):
+        assert word in head, word
+    assert p["propulsion"]["tumble_swivel_diffusion"] > 0 and p["drag_factor_translation"] > 1
+    d = Propulsion()
+    assert (d.run_force, d.run_torque, d.tumble_torque, d.tumble_swivel_diffusion) == (0.3, 0.7, 0.4, 0.0)
+    assert common._PRESET is None and "propulsion" not in common.beads(3, 1.5, 5)

@@ -43,6 +43,7 @@ from .runner import FIGURES
 def reproduce(figures, quick, out, seed, workers, preset):
     """Reproduce the paper's FIGUREs (fig2 ... figS4, or all): DIR/FIGURE/figure.png,
     DIR/FIGURE/summary.json and DIR/REPORT.md with each result beside the paper's."""
+    from .runner import ScenarioError  # lazy, with the runner
     from .runner import reproduce as run  # lazy: 0.36 s at import (measured); `microswim --help` lists this command
 
     t0 = time.perf_counter()
@@ -56,8 +57,6 @@ def reproduce(figures, quick, out, seed, workers, preset):
             *([f"--preset {preset}"] if preset else []),
         ]
     )
-    from ..config import ScenarioError
-
     try:
         run(figures, out, quick=quick, seed=seed, workers=workers, echo=click.echo, command=cmd, preset=preset)
     except ScenarioError as e:

@@ -45,7 +45,8 @@ def preset_path(name_or_path: str | Path) -> Path:
 
 def load_preset(name_or_path: str | Path) -> dict:
     """The preset's fields (:data:`PRESET_FIELDS`) as a dict to merge into a bead group, with
-    ``"_source"`` (the shipped preset's name, or the path as given). The file is validated as a scenario; it needs a microswimmer group."""
+    ``"_source"`` (the shipped preset's name, or the path as given). The file is validated as a
+    scenario; it needs a microswimmer group."""
     path = preset_path(name_or_path)
     sc = load_scenario(path)
     if not sc.microswimmers:

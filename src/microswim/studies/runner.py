@@ -24,7 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config import ScenarioError  # noqa: F401 (a bad preset's error, caught by the CLI)
 from . import common, report
+from .presets import load_preset
 
 #: Figure names, in the paper's order; module names are these in lower case.
 FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7a", "fig7b", "fig7c", "figS2", "figS3", "figS4")
@@ -142,8 +144,6 @@ def reproduce(figures, out, *, quick=False, seed=1, workers=None, echo=None, com
 
     Returns {figure: summary}.
     """
-    from .presets import load_preset
-
     preset = None if preset is None else load_preset(preset)  # a bad preset fails before anything runs
     names = list(FIGURES) if "all" in figures else list(dict.fromkeys(figures))
     for n in names:
