@@ -10,6 +10,10 @@ exclude_docs: |
   calibration/*.json
   reproduction/*.json
   reproduction/*/summary.json
+  calibration/calibrated/*/abc.db
+  calibration/calibrated/*/*.json
+  calibration/calibrated/*/*.toml
+  calibration/calibrated/reproduction/*/summary.json
 
 theme:
   name: material
@@ -43,7 +47,8 @@ nav:
       - Performance: performance.md
   - Reports:
       - Reproduction of the paper: reproduction/REPORT.md
-      - Calibration (parameter recovery): calibration/REPORT.md
+      - Calibration (recovery, calibrated study): calibration/REPORT.md
+      - Reproduction with the calibrated preset: calibration/calibrated/reproduction/REPORT.md
   - Developers:
       - Architecture: architecture.md
       - API reference: api.md
