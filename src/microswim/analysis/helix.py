@@ -18,9 +18,27 @@ Helix fit of one segment (positions r_j at times t_j, um and s):
 3. angular velocity: slope of the unwrapped polar angle about the circle's
    centre against time (needs fewer than half a turn between samples);
    v_par: slope of the axial coordinate against time;
-4. all parameters refined by nonlinear least squares of the helix
-   r(t) = c + v_par t a + R (cos(omega t + phi) u + sin(omega t + phi) w) to
-   every coordinate (``scipy.optimize.least_squares``, Levenberg-Marquardt);
+4. the helix r(t) = c + v_par t a + R (cos(omega t + phi) u + sin(omega t + phi) w)
+   fitted to every coordinate by least squares with variable projection: given the axis a
+   and omega the model is linear in (c, v_par, A = R cos phi, B = R sin phi), so those are
+   eliminated in closed form and only (a, omega) are searched. With X_j the positions less
+   their mean and t_j the times less theirs (so c_a = 0), z_j = X_j.u + i X_j.w and
+   E = sum exp(i omega t_j), the projected cost is
+
+       F(a, omega) = sum |X_j|^2 - (a.m_t)^2 / S_tt - kappa Gamma,
+       m_t = sum t_j X_j,  S_tt = sum t_j^2,  kappa = n / (n^2 - |E|^2),
+       Gamma = |Z|^2 = |Pc|^2 + |Ps|^2 - (a.Pc)^2 - (a.Ps)^2 + 2 a.(Pc x Ps),
+       Pc = sum X_j cos(omega t_j),  Ps = sum X_j sin(omega t_j),
+
+   (Z = sum z_j exp(-i omega t_j); the optimal A + i B = n Z / (n^2 - |E|^2), v_par =
+   a.m_t / S_tt). At fixed omega, F is a quadratic in a on the unit sphere, whose global
+   minimum is a secular equation in a 3 x 3 eigenbasis: the profile f(omega) = min_a F is
+   exact and cheap (one pass over the points per omega), and even in omega ((a, omega) and
+   (-a, -omega) are one helix). omega is the local minimum of f downhill from the algebraic
+   start's |omega| (step 3): march in steps of a tenth of f's side-lobe spacing pi / max|t_j|
+   until f rises, the root of f' (the envelope theorem: dF/domega at the optimal axis) in
+   that bracket, then from a side lobe (omega +- pi / max|t_j|) where f is lower there, a few
+   times. The linear parameters by ``np.linalg.lstsq`` at the end;
 5. pitch = 2 pi v_par / |omega|, frequency = |omega| / (2 pi) Hz, handedness
    +1 (right) if the rotation about the travel direction is anticlockwise,
    -1 (left), 0 for circles and straight segments.
@@ -164,45 +182,115 @@ def _algebraic(t, pos, axis):
     return radius, centre, phi0, omega, v_par
 
 
-def _rotation_matrix(rotvec):
-    """The 3x3 rotation by the rotation vector rotvec (3,): Rodrigues' formula, written out (np.cross
-    and scipy's Rotation cost far more than the fit itself on 3-vectors)."""
-    th = float(np.sqrt(rotvec @ rotvec))
-    if th == 0.0:
-        return np.eye(3)
-    kx, ky, kz = rotvec / th
-    c, s = np.cos(th), np.sin(th)
-    C = 1.0 - c
-    return np.array([[c + kx * kx * C, kx * ky * C - kz * s, kx * kz * C + ky * s],
-                     [ky * kx * C + kz * s, c + ky * ky * C, ky * kz * C - kx * s],
-                     [kz * kx * C - ky * s, kz * ky * C + kx * s, c + kz * kz * C]])
+#: Profile search (shared with the compiled twin, checked equal in the tests): march steps of
+#: MARCH pi / max|t - mean t| in omega; the root of f' to NEWTON_RTOL (relative); at most
+#: MAX_HOPS hops to a lower side lobe; at most VP_MAXEV profile evaluations per descent.
+MARCH = 0.1
+NEWTON_RTOL = 1e-14
+MAX_HOPS = 4
+VP_MAXEV = 200
 
 
-def _helix_model(x, t, u0, w0, a0):
-    d1, d2, cx, cy, cz, v_par, radius, omega, phi0 = x
-    R = _rotation_matrix(d1 * u0 + d2 * w0)
-    u, w, a = R @ u0, R @ w0, R @ a0
-    ang = (omega * t + phi0)[:, None]
-    return np.array([cx, cy, cz]) + v_par * t[:, None] * a + radius * (
-        np.cos(ang) * u + np.sin(ang) * w), a
+def _sphere_min(M, b):
+    """argmin over unit vectors a of a^T M a - 2 b.a (global): a = (M - lambda I)^-1 b, lambda
+    below M's least eigenvalue m0, |a| = 1; in M's eigenbasis x = m0 - lambda solves
+    sum beta_i^2 / (m_i - m0 + x)^2 = 1 on [|beta_0|, |b|] (``scipy.optimize.brentq``); the hard
+    case (beta_0 = 0, |a(0)| < 1) adds the least eigenvector."""
+    m, V = np.linalg.eigh(M)
+    beta = V.T @ b
+    d = m - m[0]
+    if beta[0] == 0.0:
+        if not np.any(beta[1:]):
+            return V[:, 0]
+        y = np.divide(beta[1:], d[1:], out=np.zeros(2), where=d[1:] > 0)
+        if y @ y < 1.0:  # the hard case
+            return np.sqrt(1.0 - y @ y) * V[:, 0] + V[:, 1:] @ y
+    lo, hi = abs(beta[0]), float(np.linalg.norm(b))
+
+    def phi(x):
+        return np.sum((beta / (d + x)) ** 2) - 1.0
+
+    x = lo if phi(lo) <= 0.0 else optimize.brentq(phi, lo, hi, xtol=1e-300, rtol=8.9e-16, maxiter=500)
+    a = V @ (beta / (d + x))
+    return a / np.linalg.norm(a)
+
+
+def _profile(tc, X, om, Sxx, mt, Stt):
+    """The profile f(omega) = min over unit axes a of the projected cost F(a, omega) (module
+    docstring), its derivative f'(omega) = dF/domega at that axis (envelope theorem) and the
+    axis. Returns (f, f', a); f = inf where omega ~ 0."""
+    n = len(tc)
+    C, S = np.cos(om * tc), np.sin(om * tc)
+    Ec, Es, Ec1, Es1 = C.sum(), S.sum(), -(tc * S).sum(), (tc * C).sum()
+    D = n * n - Ec * Ec - Es * Es
+    if not D > 1e-12 * n * n:
+        return np.inf, 0.0, np.full(3, np.nan)
+    kap, kap1 = n / D, 2.0 * n * (Ec * Ec1 + Es * Es1) / D**2
+    Pc, Ps, Pc1, Ps1 = C @ X, S @ X, -(tc * S) @ X, (tc * C) @ X
+    M = kap * (np.outer(Pc, Pc) + np.outer(Ps, Ps)) - np.outer(mt, mt) / Stt
+    b = kap * np.cross(Pc, Ps)
+    a = _sphere_min(M, b)
+    gam = Pc @ Pc + Ps @ Ps - (a @ Pc) ** 2 - (a @ Ps) ** 2 + 2.0 * a @ np.cross(Pc, Ps)
+    gam1 = 2.0 * (Pc @ Pc1 - (a @ Pc) * (a @ Pc1) + Ps @ Ps1 - (a @ Ps) * (a @ Ps1)
+                  + a @ (np.cross(Pc1, Ps) + np.cross(Pc, Ps1)))
+    f = Sxx - (a @ mt) ** 2 / Stt - kap * gam
+    return f, -kap1 * gam - kap * gam1, a
+
+
+def _descend(tc, X, om0, Sxx, mt, Stt, dt):
+    """The local minimum of the profile downhill from |omega0| (omega > 0; the profile is even):
+    march in steps of MARCH pi / max|t| (a tenth of its side-lobe spacing) until f rises or f'
+    changes sign, then the root of f' in that bracket (``scipy.optimize.brentq``). Returns
+    (f, omega)."""
+    half = max(abs(tc[0]), abs(tc[-1]))
+    delta = MARCH * np.pi / half
+    om_max = np.pi / dt
+    cur = max(abs(om0), delta)
+    fcur, dcur, _ = _profile(tc, X, cur, Sxx, mt, Stt)
+    step = -delta if dcur > 0 else delta
+    lo = hi = cur
+    dlo = dhi = 0.0
+    for _ in range(VP_MAXEV - 1):
+        nxt = cur + step
+        if not (0.5 * delta < nxt < om_max):
+            break
+        fn, dn, _ = _profile(tc, X, nxt, Sxx, mt, Stt)
+        if fn >= fcur or dn * step > 0:
+            (lo, dlo), (hi, dhi) = sorted([(cur, dcur), (nxt, dn)])
+            break
+        cur, fcur, dcur = nxt, fn, dn
+    if lo < hi and dlo < 0 < dhi:
+        cur = optimize.brentq(lambda x: _profile(tc, X, x, Sxx, mt, Stt)[1], lo, hi,
+                              xtol=1e-300, rtol=NEWTON_RTOL)
+    return _profile(tc, X, cur, Sxx, mt, Stt)[0], cur
 
 
 def _refine(t, pos, axis, span):
-    """Least-squares fit of the helix r(t) = c + v_par t a + R (cos u + sin w)
-    to all coordinates (scipy.optimize.least_squares), from the algebraic start."""
+    """Variable projection (module docstring): the profile f(omega) minimised from the
+    algebraic start's omega (:func:`_descend`, then hops to a lower side lobe), the axis
+    there, the linear parameters (c, v_par, A, B) by ``np.linalg.lstsq``."""
     tc = t - t.mean()
-    u0, w0 = _frame(axis)
-    radius, centre, phi0, omega, v_par = _algebraic(tc, pos, axis)
-    x0 = np.array([0.0, 0.0, *centre, v_par, radius, omega, phi0])
-    scale = max(radius, 1e-12)
-
-    def resid(x):
-        return ((_helix_model(x, tc, u0, w0, axis)[0] - pos) / scale).ravel()
-
-    sol = optimize.least_squares(resid, x0, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15)
-    x = sol.x
-    model, a = _helix_model(x, tc, u0, w0, axis)
-    v_par, radius, omega = x[5], abs(x[6]), x[7]
+    omega0 = _algebraic(tc, pos, axis)[3]
+    X = pos - pos.mean(axis=0)
+    Sxx, mt, Stt = float(np.sum(X * X)), tc @ X, float(tc @ tc)
+    dt = float(np.median(np.diff(t)))
+    f, om = _descend(tc, X, omega0, Sxx, mt, Stt, dt)
+    lobe = np.pi / max(abs(tc[0]), abs(tc[-1]))
+    for _ in range(MAX_HOPS):
+        tries = [(fy, y) for y in (om + lobe, om - lobe) if 0.5 * MARCH * lobe < y < np.pi / dt
+                 for fy in [_profile(tc, X, y, Sxx, mt, Stt)[0]] if fy < f]
+        if not tries:
+            break
+        f, om = _descend(tc, X, min(tries)[1], Sxx, mt, Stt, dt)
+    a = _profile(tc, X, om, Sxx, mt, Stt)[2]
+    u, w = _frame(a)
+    # the linear parameters: the 3N x 6 design of c (3), v_par, A, B (R cos(om t + phi) = A cos - B sin)
+    C, S = np.cos(om * tc)[:, None], np.sin(om * tc)[:, None]
+    design = np.stack([*np.broadcast_to(np.eye(3), (len(tc), 3, 3)).transpose(2, 0, 1),
+                       tc[:, None] * a, C * u + S * w, -S * u + C * w], axis=-1).reshape(-1, 6)
+    lin = np.linalg.lstsq(design, pos.ravel(), rcond=None)[0]
+    model = (design @ lin).reshape(-1, 3)
+    v_par, radius, omega = lin[3], float(np.hypot(lin[4], lin[5])), om
     if v_par < 0:  # travel opposite to the chord-oriented axis: only for near-circles
         a, v_par, omega = -a, -v_par, -omega
     W = abs(omega)
@@ -417,12 +505,11 @@ def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, f
     (:mod:`microswim.analysis.helix_fast`: the window scores and all the fits of the
     track set in numba, one fit call for all segments; ~100 times faster); ``fast=False``
     runs this module's NumPy/SciPy reference. Both give the same segments and events
-    (boundaries, times; scores to rounding). The fits run the same Levenberg-Marquardt
-    (MINPACK's) from the same start, the fast one with the analytic Jacobian and a final
-    Newton polish: well-posed segments (a turn or more, radius above the rms residual)
-    agree to ~1e-7, the reference's own precision (its finite-difference Jacobian stops it
-    short of the minimum); segments with less than a turn or a radius below the noise
-    have flat, multi-modal costs, and a few per cent of them end in a different minimum
+    (boundaries, times; scores to rounding). The fits run the same variable-projection
+    search (march, bracket, side-lobe hops) on the same profile of the cost, the reference with
+    ``brentq`` on its derivative, the fast one with bracketed Newton steps: they agree to
+    ~1e-9 (relative) on well-posed segments (a turn or more, radius above the rms residual)
+    and, barring near-ties in the search's comparisons, on ill-posed ones too
     (tests/analysis/test_analysis_helix_fast.py).
 
     Returns

@@ -14,29 +14,18 @@ The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled 
   boundary W frames earlier (the same sums), so it is solved once.
 * :func:`fit_segments`: :func:`.helix.fit_helix` on many segments in one call: the straight
   and at-rest branches, the axis start (chord covariances, the quarter-turn lag), the
-  algebraic start (Kasa circle fit, unwrapped phase, line fits; closed forms instead of
-  ``lstsq``/``polyfit``) in the reference's frame (the SVD of I - a a^T, LAPACK's, as
-  NumPy's), and the least-squares refinement of the same model
-  r(t) = c + v t a + R (cos(omega t + phi) u + sin(omega t + phi) w) on the same
-  parameters (d1, d2, c, v, R, omega, phi; the frame rotated by d1 u0 + d2 w0):
-
-  1. MINPACK's Levenberg-Marquardt (lmder and lmpar, what
-     ``scipy.optimize.least_squares(method="lm")`` runs; here with the normal equations
-     J^T J instead of the QR factors, the same steps in exact arithmetic) with the analytic
-     Jacobian instead of finite differences. In the frame's coordinates a point's Jacobian
-     columns are linear in t, sin and cos of the phase (rotation: b_k x (R cos, R sin, v t)
-     with b_k the left Jacobian of the rotation times u0 or w0; c: the identity; v:
-     (0, 0, t); R: (cos, sin, 0); omega and phi: t R (-sin, cos, 0), R (-sin, cos, 0)), so
-     J^T J (9 x 9) and J^T r are formed from per-point moments, with no 3N x 9 matrix. The
-     same algorithm on the same start follows the reference's path, so both land in the
-     same minimum also where the cost has several (less than a turn, radius below the
-     noise);
-  2. from MINPACK's stop (relative tolerances LM_TOL), Newton steps (J^T J plus the
-     second-order term sum r_i d2 r_i, analytic; Gauss-Newton where that is not positive
-     definite), on a retracted parametrisation (c, a rotation d1 u + d2 w of the current
-     frame, v, A = R cos phi, B = R sin phi, omega), until the predicted decrease is below
-     the rounding of the cost: the minimum to rounding, where the reference's
-     finite-difference Jacobian leaves it ~1e-8 (relative, well-posed segments) away.
+  algebraic start's omega (Kasa circle fit, unwrapped phase, line fits; closed forms instead
+  of ``lstsq``/``polyfit``) in the reference's frame (the SVD of I - a a^T, LAPACK's, as
+  NumPy's), and the variable-projection fit of :mod:`.helix` (its module docstring has the
+  equations): the profile f(omega) from the sums of :func:`_vp_sums` (one pass over the points
+  per omega: sum t^k cos, sum t^k sin, sum t^k X cos, sum t^k X sin, k = 0, 1, 2), the axis at
+  each omega the global minimum of a quadratic on the unit sphere (:func:`_sphere_min`: a
+  secular equation in the eigenbasis of a 3 x 3 matrix), f' by the envelope theorem and f''
+  as the Schur complement of the analytic 3 x 3 Hessian of the projected cost
+  (:func:`_vp_cost`); the same march, bracket, hops and stopping rules as the reference, with
+  Newton's method kept inside the bracket where the reference runs ``brentq`` on f' (the
+  same root). The linear parameters in closed form, the rms residual by a direct pass (no
+  cancellation: noise-free helices give it at rounding).
 
   cos and sin of the phase on a regular time grid: advanced by the rotation of one frame,
   exact values every 32 points (rounding below 1e-14).
@@ -59,20 +48,12 @@ FIT_FIELDS = ("axis_x", "axis_y", "axis_z", "radius_um", "pitch_um", "omega_rad_
 
 STRAIGHT_RTOL = 1e-9  # the reference's helix.STRAIGHT_RTOL (checked equal in the tests)
 _DEG = 180.0 / np.pi
-#: MINPACK phase: its ftol and xtol (the reference: 1e-15; from 1e-8 on the Newton polish
-#: finishes) and its limit on function evaluations (scipy's default for 9 parameters).
-LM_TOL = 1e-8
-LM_MAXFEV = 900
-#: Newton polish: at most POLISH_ITER iterations (or MAX_REJECT rejected steps in a row);
-#: stop when a step moves the model by less than XTOL times sqrt(N) times the start radius,
-#: or when the predicted decrease of the cost is below PRED_RTOL times the cost (rounding).
-POLISH_ITER = 50
-MAX_REJECT = 40
-XTOL = 1e-13
-PRED_RTOL = 1e-14
-#: (Gauss-Newton phase of :func:`_newton` when not polishing: Newton once a step lowers the
-#: cost by less than this fraction.)
-POLISH_RTOL = 1e-10
+#: Profile search: march steps of MARCH pi / max|t - mean t| in omega, Newton until a step is
+#: below NEWTON_RTOL omega.
+MARCH = 0.1
+NEWTON_RTOL = 1e-14
+MAX_HOPS = 4
+VP_MAXEV = 200
 
 
 @numba.njit(cache=True)
@@ -485,181 +466,6 @@ def _algebraic(t, pos, a, u, w):
 
 
 @numba.njit(cache=True)
-def _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, want, dt_reg):
-    """Sum of squared residuals of the helix model at (tc, X) (X relative positions);
-    if ``want`` >= 1: J^T J into H (9, 9) and J^T r into g (9,); if ``want`` == 2 also
-    the second-order term sum_i r_i d2 r_i into S2 (9, 9; the Hessian of half the cost
-    is H + S2). Parameter order (c_u, c_w, c_a, d1, d2, v, A, B, omega), c's step in the
-    frame's coordinates, the rotation d1 u + d2 w by the exponential map.
-
-    ``dt_reg`` > 0: the times are a regular grid of that step (to 1e-11 of it), and
-    cos, sin(omega t) are advanced by the rotation of one step between exact values
-    every 32 points (rounding error below 1e-14); 0: exact cos, sin at every point."""
-    n = tc.shape[0]
-    cd = np.cos(om * dt_reg)
-    sd = np.sin(om * dt_reg)
-    C = 1.0
-    S = 0.0
-    cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2]
-    cw = c[0] * w[0] + c[1] * w[1] + c[2] * w[2]
-    ca = c[0] * a[0] + c[1] * a[1] + c[2] * a[2]
-    cost = 0.0
-    sC = sS = stC = stS = 0.0
-    sP = sQ = stP = stQ = stt_P = stt_Q = sPP = sQQ = sPQ = 0.0
-    g0 = g1 = g2 = g3 = g4 = g5 = g6 = g7 = g8 = 0.0
-    # second-order moments
-    tvea = Qew = Peu = Pew = Qeu = teu = tew = 0.0
-    Sea = Cea = tPea = tQea = tSeu = tCew = tCeu = tSew = ttPeu = ttQew = 0.0
-    for j in range(n):
-        t = tc[j]
-        if dt_reg == 0.0 or (j & 31) == 0:
-            C = np.cos(om * t)
-            S = np.sin(om * t)
-        else:
-            C, S = C * cd - S * sd, S * cd + C * sd
-        P = A * C - B * S
-        Q = A * S + B * C
-        x0, x1, x2 = X[j, 0], X[j, 1], X[j, 2]
-        eu = cu + P - (x0 * u[0] + x1 * u[1] + x2 * u[2])
-        ew = cw + Q - (x0 * w[0] + x1 * w[1] + x2 * w[2])
-        ea = ca + v * t - (x0 * a[0] + x1 * a[1] + x2 * a[2])
-        cost += eu * eu + ew * ew + ea * ea
-        if want >= 1:
-            vt = v * t
-            sC += C
-            sS += S
-            stC += t * C
-            stS += t * S
-            sP += P
-            sQ += Q
-            stP += t * P
-            stQ += t * Q
-            stt_P += t * t * P
-            stt_Q += t * t * Q
-            sPP += P * P
-            sQQ += Q * Q
-            sPQ += P * Q
-            g0 += eu
-            g1 += ew
-            g2 += ea
-            g3 += -vt * ew + Q * ea
-            g4 += vt * eu - P * ea
-            g5 += t * ea
-            g6 += C * eu + S * ew
-            g7 += -S * eu + C * ew
-            g8 += t * (-Q * eu + P * ew)
-        if want == 2:
-            Qew += Q * ew
-            Peu += P * eu
-            Pew += P * ew
-            Qeu += Q * eu
-            teu += t * eu
-            tew += t * ew
-            Sea += S * ea
-            Cea += C * ea
-            tPea += t * P * ea
-            tQea += t * Q * ea
-            tSeu += t * S * eu
-            tCew += t * C * ew
-            tCeu += t * C * eu
-            tSew += t * S * ew
-            ttPeu += t * t * P * eu
-            ttQew += t * t * Q * ew
-    if want >= 1:
-        st = 0.0
-        stt = 0.0
-        for j in range(n):
-            st += tc[j]
-            stt += tc[j] * tc[j]
-        tvea = v * g5
-        H[:, :] = 0.0
-        H[0, 0] = H[1, 1] = H[2, 2] = float(n)
-        H[0, 4] = v * st
-        H[0, 6] = sC
-        H[0, 7] = -sS
-        H[0, 8] = -stQ
-        H[1, 3] = -v * st
-        H[1, 6] = sS
-        H[1, 7] = sC
-        H[1, 8] = stP
-        H[2, 3] = sQ
-        H[2, 4] = -sP
-        H[2, 5] = st
-        H[3, 3] = v * v * stt + sQQ
-        H[3, 4] = -sPQ
-        H[3, 5] = stQ
-        H[3, 6] = -v * stS
-        H[3, 7] = -v * stC
-        H[3, 8] = -v * stt_P
-        H[4, 4] = v * v * stt + sPP
-        H[4, 5] = -stP
-        H[4, 6] = v * stC
-        H[4, 7] = -v * stS
-        H[4, 8] = -v * stt_Q
-        H[5, 5] = stt
-        H[6, 6] = H[7, 7] = float(n)
-        H[6, 8] = -B * st
-        H[7, 8] = A * st
-        H[8, 8] = (A * A + B * B) * stt
-        if want == 2:
-            S2[:, :] = 0.0
-            S2[3, 3] = -tvea - Qew
-            S2[4, 4] = -tvea - Peu
-            S2[3, 4] = 0.5 * (Pew + Qeu)
-            S2[3, 5] = -tew
-            S2[4, 5] = teu
-            S2[3, 6] = Sea
-            S2[4, 6] = -Cea
-            S2[3, 7] = Cea
-            S2[4, 7] = Sea
-            S2[3, 8] = tPea
-            S2[4, 8] = tQea
-            S2[6, 8] = -tSeu + tCew
-            S2[7, 8] = -tCeu - tSew
-            S2[8, 8] = -ttPeu - ttQew
-        for i in range(9):
-            for k in range(i):
-                H[i, k] = H[k, i]
-                if want == 2:
-                    S2[i, k] = S2[k, i]
-        g[0], g[1], g[2], g[3], g[4] = g0, g1, g2, g3, g4
-        g[5], g[6], g[7], g[8] = g5, g6, g7, g8
-    return cost
-
-
-@numba.njit(cache=True)
-def _solve_damped(H, D, mu, g, h, L):
-    """h = -(H + mu diag(D))^-1 g by Cholesky; False if not positive definite."""
-    for i in range(9):
-        for k in range(9):
-            L[i, k] = H[i, k]
-        L[i, i] += mu * D[i]
-    for k in range(9):
-        s = L[k, k]
-        for m in range(k):
-            s -= L[k, m] * L[k, m]
-        if not s > 0.0:
-            return False
-        L[k, k] = np.sqrt(s)
-        for i in range(k + 1, 9):
-            s = L[i, k]
-            for m in range(k):
-                s -= L[i, m] * L[k, m]
-            L[i, k] = s / L[k, k]
-    for i in range(9):  # forward: L y = -g
-        s = -g[i]
-        for m in range(i):
-            s -= L[i, m] * h[m]
-        h[i] = s / L[i, i]
-    for i in range(8, -1, -1):  # back: L^T h = y
-        s = h[i]
-        for m in range(i + 1, 9):
-            s -= L[m, i] * h[m]
-        h[i] = s / L[i, i]
-    return True
-
-
-@numba.njit(cache=True)
 def _rotate_frame(u, w, a, d1, d2, un, wn, an):
     """(un, wn, an): the frame rotated by the rotation vector d1 u + d2 w (Rodrigues),
     re-orthonormalised (a normalised, u made normal to it, w = a x u)."""
@@ -699,557 +505,401 @@ def _rotate_frame(u, w, a, d1, d2, un, wn, an):
     wn[2] = an[0] * un[1] - an[1] * un[0]
 
 
+
+# ------------------------------------------------- variable projection (the fit's core)
+
+
 @numba.njit(cache=True)
-def _newton(tc, X, c, u, w, a, v, A, B, om, dt_reg, scale, polish0, max_iter):
-    """Levenberg-Marquardt on the parameters (c, frame rotation, v, A, B, omega) with the
-    frame retracted after each step: Gauss-Newton steps until the cost settles, then
-    Newton steps (``polish0``: from the start). c, u, w, a are updated in place.
-    Returns (cost, v, A, B, omega, iterations)."""
+def _vp_sums(tc, X, om, dt_reg, order, s, P):
+    """The omega-dependent sums of the projected cost: s[k] = (sum t^k cos omega t,
+    sum t^k sin omega t) and P[k] = (sum t^k X cos omega t, sum t^k X sin omega t) for
+    k = 0 .. order (s: (3, 2), P: (3, 2, 3)).
+
+    ``dt_reg`` > 0: the times are a regular grid of that step, and cos, sin are advanced
+    by the rotation of one step between exact values every 32 points (rounding below
+    1e-14); 0: exact cos, sin at every point."""
     n = tc.shape[0]
-    cn = np.empty(3)
-    un = np.empty(3)
-    wn = np.empty(3)
-    an = np.empty(3)
-    H = np.empty((9, 9))
-    S2 = np.empty((9, 9))
-    g = np.empty(9)
-    Hn = np.empty((9, 9))
-    S2n = np.empty((9, 9))
-    gn = np.empty(9)
-    Hf = np.empty((9, 9))
-    Lw = np.empty((9, 9))
-    h = np.empty(9)
-    D = np.zeros(9)
-    cost = _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 2 if polish0 else 1, dt_reg)
-    for i in range(9):
-        D[i] = max(H[i, i], 1e-300)
-    mu = 1e-3
-    nu = 2.0
-    xtol = XTOL * scale * np.sqrt(n)
-    it = 0
-    rejected = 0
-    polish = polish0
-    while it < max_iter and rejected < MAX_REJECT:
-        it += 1
-        # Gauss-Newton (J^T J) until the cost has settled, then Newton (J^T J plus the
-        # second-order term: quadratic convergence for noisy data too) where that is
-        # positive definite
-        newton = False
-        if polish:
-            for i in range(9):
-                for k in range(9):
-                    Hf[i, k] = H[i, k] + S2[i, k]
-            newton = _solve_damped(Hf, D, mu, g, h, Lw)
-        if not newton:
-            Hf[:, :] = H
-            if not _solve_damped(Hf, D, mu, g, h, Lw):
-                mu *= nu
-                nu *= 2.0
-                rejected += 1
-                continue
-        step = 0.0
-        pred = 0.0  # predicted decrease of the cost (sum of squares)
-        for i in range(9):
-            step += D[i] * h[i] * h[i]
-            hHh = 0.0
-            for k in range(9):
-                hHh += Hf[i, k] * h[k]
-            pred += h[i] * hHh + 2.0 * mu * D[i] * h[i] * h[i]
-        if np.sqrt(step) <= xtol:
-            break
-        for k in range(3):
-            cn[k] = c[k] + h[0] * u[k] + h[1] * w[k] + h[2] * a[k]
-        _rotate_frame(u, w, a, h[3], h[4], un, wn, an)
-        vn = v + h[5]
-        An = A + h[6]
-        Bn = B + h[7]
-        omn = om + h[8]
-        cost_n = _moments(tc, X, cn, un, wn, an, vn, An, Bn, omn, Hn, S2n, gn,
-                          2 if polish else 1, dt_reg)
-        # a step whose predicted gain is below the rounding of the cost is taken as long
-        # as the cost does not visibly rise, and ends the iteration
-        tiny = pred <= PRED_RTOL * cost
-        rho = (cost - cost_n) / pred if pred > 0.0 else -1.0
-        if rho > 0.0 or (tiny and cost_n <= cost * (1.0 + PRED_RTOL)):
-            settled = cost_n >= cost * (1.0 - POLISH_RTOL)
-            c[:] = cn
-            u[:] = un
-            w[:] = wn
-            a[:] = an
-            v, A, B, om = vn, An, Bn, omn
-            cost = cost_n
-            H[:, :] = Hn
-            S2[:, :] = S2n
-            g[:] = gn
-            for i in range(9):
-                D[i] = max(D[i], H[i, i])
-            if tiny:
-                break
-            if settled and not polish:  # the second-order term at this point
-                polish = True
-                cost = _moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 2, dt_reg)
-            mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
-            nu = 2.0
-            rejected = 0
+    s[:, :] = 0.0
+    P[:, :, :] = 0.0
+    cd = np.cos(om * dt_reg)
+    sd = np.sin(om * dt_reg)
+    C = 1.0
+    S = 0.0
+    c0 = s0 = c1 = s1 = c2 = s2 = 0.0
+    pc00 = pc01 = pc02 = ps00 = ps01 = ps02 = 0.0
+    pc10 = pc11 = pc12 = ps10 = ps11 = ps12 = 0.0
+    pc20 = pc21 = pc22 = ps20 = ps21 = ps22 = 0.0
+    for j in range(n):
+        t = tc[j]
+        if dt_reg == 0.0 or (j & 31) == 0:
+            C = np.cos(om * t)
+            S = np.sin(om * t)
         else:
-            mu *= nu
-            nu *= 2.0
-            rejected += 1
-    return cost, v, A, B, om, it
-
-
-# ------------------------------------------- the reference's least squares, compiled
-#
-# scipy.optimize.least_squares(method="lm") runs MINPACK's lmder (scaling from the column
-# norms, initial step bound factor 100, at most 100 n function evaluations) on the
-# reference's parameters x = (d1, d2, c_x, c_y, c_z, v, R, omega, phi), the frame
-# (u, w, a) = Rot(d1 u0 + d2 w0) (u0, w0, a0), with a finite-difference Jacobian. The same
-# algorithm (lmder and lmpar, written with the normal equations J^T J instead of the QR
-# factors: the same steps in exact arithmetic) on the same parameters and start, with the
-# analytic Jacobian, follows the same path and stops at the same minimum.
-
-
-@numba.njit(cache=True)
-def _rodrigues(d1, d2, u0, w0, a0, u, w, a, b1, b2, want_b=True):
-    """The frame rotated by theta = d1 u0 + d2 w0 (the reference's _rotation_matrix) into
-    u, w, a, and b_k = J_l(theta) e_k (e_1 = u0, e_2 = w0; J_l the left Jacobian of the
-    rotation: d Rot / d d_k = [b_k]x Rot)."""
-    t0 = d1 * u0[0] + d2 * w0[0]
-    t1 = d1 * u0[1] + d2 * w0[1]
-    t2 = d1 * u0[2] + d2 * w0[2]
-    th = np.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
-    if th == 0.0:
-        u[:] = u0
-        w[:] = w0
-        a[:] = a0
-        b1[:] = u0
-        b2[:] = w0
-        return
-    kx, ky, kz = t0 / th, t1 / th, t2 / th
-    c, s = np.cos(th), np.sin(th)
-    C = 1.0 - c
-    R00, R01, R02 = c + kx * kx * C, kx * ky * C - kz * s, kx * kz * C + ky * s
-    R10, R11, R12 = ky * kx * C + kz * s, c + ky * ky * C, ky * kz * C - kx * s
-    R20, R21, R22 = kz * kx * C - ky * s, kz * ky * C + kx * s, c + kz * kz * C
-    for x, y in ((u0, u), (w0, w), (a0, a)):
-        y[0] = R00 * x[0] + R01 * x[1] + R02 * x[2]
-        y[1] = R10 * x[0] + R11 * x[1] + R12 * x[2]
-        y[2] = R20 * x[0] + R21 * x[1] + R22 * x[2]
-    if not want_b:
-        return
-    if th < 1e-4:
-        f1 = 0.5 - th * th / 24.0
-        f2 = 1.0 / 6.0 - th * th / 120.0
-    else:
-        f1 = (1.0 - c) / (th * th)
-        f2 = (th - s) / (th * th * th)
-    for e, b in ((u0, b1), (w0, b2)):
-        # J_l e = e + f1 theta x e + f2 theta x (theta x e)
-        x0 = t1 * e[2] - t2 * e[1]
-        x1 = t2 * e[0] - t0 * e[2]
-        x2 = t0 * e[1] - t1 * e[0]
-        y0 = t1 * x2 - t2 * x1
-        y1 = t2 * x0 - t0 * x2
-        y2 = t0 * x1 - t1 * x0
-        b[0] = e[0] + f1 * x0 + f2 * y0
-        b[1] = e[1] + f1 * x1 + f2 * y1
-        b[2] = e[2] + f1 * x2 + f2 * y2
+            C, S = C * cd - S * sd, S * cd + C * sd
+        x0, x1, x2 = X[j, 0], X[j, 1], X[j, 2]
+        c0 += C
+        s0 += S
+        pc00 += x0 * C
+        pc01 += x1 * C
+        pc02 += x2 * C
+        ps00 += x0 * S
+        ps01 += x1 * S
+        ps02 += x2 * S
+        if order >= 1:
+            tC = t * C
+            tS = t * S
+            c1 += tC
+            s1 += tS
+            pc10 += x0 * tC
+            pc11 += x1 * tC
+            pc12 += x2 * tC
+            ps10 += x0 * tS
+            ps11 += x1 * tS
+            ps12 += x2 * tS
+            if order >= 2:
+                ttC = t * tC
+                ttS = t * tS
+                c2 += ttC
+                s2 += ttS
+                pc20 += x0 * ttC
+                pc21 += x1 * ttC
+                pc22 += x2 * ttC
+                ps20 += x0 * ttS
+                ps21 += x1 * ttS
+                ps22 += x2 * ttS
+    s[0, 0], s[0, 1], s[1, 0], s[1, 1], s[2, 0], s[2, 1] = c0, s0, c1, s1, c2, s2
+    P[0, 0, 0], P[0, 0, 1], P[0, 0, 2] = pc00, pc01, pc02
+    P[0, 1, 0], P[0, 1, 1], P[0, 1, 2] = ps00, ps01, ps02
+    P[1, 0, 0], P[1, 0, 1], P[1, 0, 2] = pc10, pc11, pc12
+    P[1, 1, 0], P[1, 1, 1], P[1, 1, 2] = ps10, ps11, ps12
+    P[2, 0, 0], P[2, 0, 1], P[2, 0, 2] = pc20, pc21, pc22
+    P[2, 1, 0], P[2, 1, 1], P[2, 1, 2] = ps20, ps21, ps22
 
 
 @numba.njit(cache=True)
-def _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, want, fr, st, stt, wk):
-    """Sum of squared residuals of the reference's model at parameters x (X = positions
-    less pm, their mean); if ``want``, J^T J into JJ (9, 9) and J^T r into g (9,).
+def _dot(x, y):
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
 
-    In the frame's coordinates a point's Jacobian columns are linear in t, S = sin psi,
-    C = cos psi (psi = omega t + phi): d_k: b_k x (R C, R S, v t); c: the identity;
-    v: (0, 0, t); R: (C, S, 0); omega: t R (-S, C, 0); phi: R (-S, C, 0). So J^T J is
-    formed from the moments of t, S, C and J^T r from those of the residuals times t, S,
-    C (one pass, no per-point Jacobian). fr: (5, 3) scratch for u, w, a, b1, b2;
-    st, stt: sum of tc and tc^2; wk: (8, 3, 3) scratch."""
-    n = tc.shape[0]
-    u, w, a, b1, b2 = fr[0], fr[1], fr[2], fr[3], fr[4]
-    _rodrigues(x[0], x[1], u0, w0, a0, u, w, a, b1, b2, want)
-    c0, c1, c2 = x[2] - pm[0], x[3] - pm[1], x[4] - pm[2]
-    v, R, om, ph = x[5], x[6], x[7], x[8]
-    cu = c0 * u[0] + c1 * u[1] + c2 * u[2]
-    cw = c0 * w[0] + c1 * w[1] + c2 * w[2]
-    ca = c0 * a[0] + c1 * a[1] + c2 * a[2]
+
+@numba.njit(cache=True)
+def _triple(a, x, y):
+    """a . (x cross y)."""
+    return (a[0] * (x[1] * y[2] - x[2] * y[1]) + a[1] * (x[2] * y[0] - x[0] * y[2])
+            + a[2] * (x[0] * y[1] - x[1] * y[0]))
+
+
+@numba.njit(cache=True)
+def _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, want, g, H):
+    """The projected cost F(a, omega) = Sxx - (a.m_t)^2 / S_tt - kappa Gamma (module
+    docstring) from the sums of :func:`_vp_sums`; ``want``: its gradient g (3,) and Hessian
+    H (3, 3) in the local parameters (e1, e2, omega), the axis rotated by e1 u + e2 w.
+    Returns inf where n^2 - |E|^2 <= 1e-12 n^2 (omega ~ 0: no circle)."""
+    Ec, Es = s[0, 0], s[0, 1]
+    D = n * n - Ec * Ec - Es * Es
+    if not D > 1e-12 * n * n:
+        return np.inf
+    kap = n / D
+    Pc, Ps = P[0, 0], P[0, 1]
+    am = _dot(a, mt)
+    aP = _dot(a, Pc)
+    aS = _dot(a, Ps)
+    h0 = _triple(a, Pc, Ps)
+    Gam = _dot(Pc, Pc) + _dot(Ps, Ps) - aP * aP - aS * aS + 2.0 * h0
+    F = Sxx - am * am / Stt - kap * Gam
+    if not want:
+        return F
+    # omega derivatives of the sums: Pc' = -P1s, Ps' = P1c, Pc'' = -P2c, Ps'' = -P2s (E alike)
+    Ec1, Es1, Ec2, Es2 = -s[1, 1], s[1, 0], -s[2, 0], -s[2, 1]
+    D1 = -2.0 * (Ec * Ec1 + Es * Es1)
+    D2 = -2.0 * (Ec1 * Ec1 + Es1 * Es1 + Ec * Ec2 + Es * Es2)
+    k1 = -n * D1 / (D * D)
+    k2 = -n * D2 / (D * D) + 2.0 * n * D1 * D1 / (D * D * D)
+    Pc1 = -P[1, 1]
+    Ps1 = P[1, 0]
+    Pc2 = -P[2, 0]
+    Ps2 = -P[2, 1]
+    aP1 = _dot(a, Pc1)
+    aS1 = _dot(a, Ps1)
+    aP2 = _dot(a, Pc2)
+    aS2 = _dot(a, Ps2)
+    h1 = _triple(a, Pc1, Ps) + _triple(a, Pc, Ps1)
+    h2 = _triple(a, Pc2, Ps) + 2.0 * _triple(a, Pc1, Ps1) + _triple(a, Pc, Ps2)
+    G1 = 2.0 * (_dot(Pc, Pc1) - aP * aP1 + _dot(Ps, Ps1) - aS * aS1 + h1)
+    G2 = 2.0 * (_dot(Pc1, Pc1) - aP1 * aP1 + _dot(Pc, Pc2) - aP * aP2
+                + _dot(Ps1, Ps1) - aS1 * aS1 + _dot(Ps, Ps2) - aS * aS2 + h2)
+    # the axis: gradient ga and Hessian Ha of F in the ambient a (fixed omega); the local
+    # directions d1 = -w (rotation about u), d2 = u (about w); second order of the rotation
+    # -|e|^2 a / 2
+    mu_ = -_dot(w, mt)
+    mw_ = _dot(u, mt)
+    Pu = -_dot(w, Pc)
+    Pw = _dot(u, Pc)
+    Su = -_dot(w, Ps)
+    Sw = _dot(u, Ps)
+    # h0 = a.(Pc x Ps): gradient Pc x Ps, its components along d1, d2
+    x0 = Pc[1] * Ps[2] - Pc[2] * Ps[1]
+    x1 = Pc[2] * Ps[0] - Pc[0] * Ps[2]
+    x2 = Pc[0] * Ps[1] - Pc[1] * Ps[0]
+    hu = -(w[0] * x0 + w[1] * x1 + w[2] * x2)
+    hw = u[0] * x0 + u[1] * x1 + u[2] * x2
+    ga_a = -2.0 * am * am / Stt + 2.0 * kap * (aP * aP + aS * aS - h0)
+    g[0] = -2.0 * am * mu_ / Stt + 2.0 * kap * (aP * Pu + aS * Su - hu)
+    g[1] = -2.0 * am * mw_ / Stt + 2.0 * kap * (aP * Pw + aS * Sw - hw)
+    g[2] = -k1 * Gam - kap * G1
+    H[0, 0] = -2.0 * mu_ * mu_ / Stt + 2.0 * kap * (Pu * Pu + Su * Su) - ga_a
+    H[1, 1] = -2.0 * mw_ * mw_ / Stt + 2.0 * kap * (Pw * Pw + Sw * Sw) - ga_a
+    H[0, 1] = -2.0 * mu_ * mw_ / Stt + 2.0 * kap * (Pu * Pw + Su * Sw)
+    H[1, 0] = H[0, 1]
+    # mixed: d/domega of ga . d_k
+    P1u = -_dot(w, Pc1)
+    P1w = _dot(u, Pc1)
+    S1u = -_dot(w, Ps1)
+    S1w = _dot(u, Ps1)
+    y0 = Pc1[1] * Ps[2] - Pc1[2] * Ps[1] + Pc[1] * Ps1[2] - Pc[2] * Ps1[1]
+    y1 = Pc1[2] * Ps[0] - Pc1[0] * Ps[2] + Pc[2] * Ps1[0] - Pc[0] * Ps1[2]
+    y2 = Pc1[0] * Ps[1] - Pc1[1] * Ps[0] + Pc[0] * Ps1[1] - Pc[1] * Ps1[0]
+    h1u = -(w[0] * y0 + w[1] * y1 + w[2] * y2)
+    h1w = u[0] * y0 + u[1] * y1 + u[2] * y2
+    H[0, 2] = 2.0 * k1 * (aP * Pu + aS * Su - hu) + 2.0 * kap * (
+        aP1 * Pu + aP * P1u + aS1 * Su + aS * S1u - h1u)
+    H[1, 2] = 2.0 * k1 * (aP * Pw + aS * Sw - hw) + 2.0 * kap * (
+        aP1 * Pw + aP * P1w + aS1 * Sw + aS * S1w - h1w)
+    H[2, 0] = H[0, 2]
+    H[2, 1] = H[1, 2]
+    H[2, 2] = -k2 * Gam - 2.0 * k1 * G1 - kap * G2
+    return F
+
+
+
+@numba.njit(cache=True)
+def _vp_linear(tc, X, u, w, a, om, dt_reg, mt, Stt):
+    """The linear parameters at (a, omega) in closed form and the residual sum of squares
+    by a direct pass (no cancellation: exact helices give rms at rounding).
+    Returns (cost, v, R)."""
+    n = float(tc.shape[0])
+    s = np.empty((3, 2))
+    P = np.empty((3, 2, 3))
+    _vp_sums(tc, X, om, dt_reg, 0, s, P)
+    Ec, Es = s[0, 0], s[0, 1]
+    D = n * n - Ec * Ec - Es * Es
+    Pc, Ps = P[0, 0], P[0, 1]
+    Zr = _dot(u, Pc) + _dot(w, Ps)
+    Zi = _dot(w, Pc) - _dot(u, Ps)
+    A = n * Zr / D
+    B = n * Zi / D
+    cu = -(Ec * Zr - Es * Zi) / D
+    cw = -(Ec * Zi + Es * Zr) / D
+    v = _dot(a, mt) / Stt
     cd = np.cos(om * dt_reg)
     sd = np.sin(om * dt_reg)
     C = 1.0
     S = 0.0
     cost = 0.0
-    mS = mC = mtS = mtC = mSS = mSC = mttS = mttC = mtSS = mtSC = 0.0
-    eu_ = ew_ = ea_ = teu = Seu = Ceu = tew = Sew = Cew = tea = Sea = Cea = tSeu = tCew = 0.0
-    for j in range(n):
+    for j in range(tc.shape[0]):
         t = tc[j]
         if dt_reg == 0.0 or (j & 31) == 0:
-            C = np.cos(om * t + ph)
-            S = np.sin(om * t + ph)
+            C = np.cos(om * t)
+            S = np.sin(om * t)
         else:
             C, S = C * cd - S * sd, S * cd + C * sd
         x0, x1, x2 = X[j, 0], X[j, 1], X[j, 2]
-        eu = cu + R * C - (x0 * u[0] + x1 * u[1] + x2 * u[2])
-        ew = cw + R * S - (x0 * w[0] + x1 * w[1] + x2 * w[2])
-        ea = ca + v * t - (x0 * a[0] + x1 * a[1] + x2 * a[2])
+        eu = cu + A * C - B * S - (x0 * u[0] + x1 * u[1] + x2 * u[2])
+        ew = cw + A * S + B * C - (x0 * w[0] + x1 * w[1] + x2 * w[2])
+        ea = v * t - (x0 * a[0] + x1 * a[1] + x2 * a[2])
         cost += eu * eu + ew * ew + ea * ea
-        if want:
-            tS = t * S
-            tC = t * C
-            mS += S
-            mC += C
-            mtS += tS
-            mtC += tC
-            mSS += S * S
-            mSC += S * C
-            mttS += t * tS
-            mttC += t * tC
-            mtSS += tS * S
-            mtSC += tS * C
-            eu_ += eu
-            ew_ += ew
-            ea_ += ea
-            teu += t * eu
-            Seu += S * eu
-            Ceu += C * eu
-            tew += t * ew
-            Sew += S * ew
-            Cew += C * ew
-            tea += t * ea
-            Sea += S * ea
-            Cea += C * ea
-            tSeu += tS * eu
-            tCew += tC * ew
-    if want:
-        mCC = n - mSS
-        mtCC = st - mtSS
-        M = wk[0]  # moments of the basis (t, S, C)
-        M[0, 0], M[0, 1], M[0, 2] = stt, mtS, mtC
-        M[1, 0], M[1, 1], M[1, 2] = mtS, mSS, mSC
-        M[2, 0], M[2, 1], M[2, 2] = mtC, mSC, mCC
-        Mt = wk[1]  # sum t S (t, S, C), sum t C (t, S, C)
-        Mt[0, 0], Mt[0, 1], Mt[0, 2] = mttS, mtSS, mtSC
-        Mt[1, 0], Mt[1, 1], Mt[1, 2] = mttC, mtSC, mtCC
-        m1 = wk[1, 2]
-        m1[0], m1[1], m1[2] = st, mS, mC
-        E = wk[2]  # residual moments: sum e_comp (t, S, C)
-        E[0, 0], E[0, 1], E[0, 2] = teu, Seu, Ceu
-        E[1, 0], E[1, 1], E[1, 2] = tew, Sew, Cew
-        E[2, 0], E[2, 1], E[2, 2] = tea, Sea, Cea
-        K = wk[3:5]  # K[k, comp] = coefficients of J_k's component on (t, S, C)
-        for k in range(2):
-            bk = b1 if k == 0 else b2
-            pu = bk[0] * u[0] + bk[1] * u[1] + bk[2] * u[2]
-            pw = bk[0] * w[0] + bk[1] * w[1] + bk[2] * w[2]
-            pa = bk[0] * a[0] + bk[1] * a[1] + bk[2] * a[2]
-            K[k, 0, 0], K[k, 0, 1], K[k, 0, 2] = pw * v, -pa * R, 0.0
-            K[k, 1, 0], K[k, 1, 1], K[k, 1, 2] = -pu * v, 0.0, pa * R
-            K[k, 2, 0], K[k, 2, 1], K[k, 2, 2] = 0.0, pu * R, -pw * R
-        MK = wk[5:7]  # M K[k, comp]
-        for k in range(2):
-            for q in range(3):
-                for i in range(3):
-                    s = 0.0
-                    for m in range(3):
-                        s += M[i, m] * K[k, q, m]
-                    MK[k, q, i] = s
-        JJ[:, :] = 0.0
-        for k in range(2):
-            for l in range(k, 2):  # noqa: E741 - the index names of the formula
-                s = 0.0
-                for q in range(3):
-                    for i in range(3):
-                        s += K[k, q, i] * MK[l, q, i]
-                JJ[k, l] = s
-            sk = wk[7, 0]  # frame sums of J_k's components
-            for q in range(3):
-                sk[q] = K[k, q, 0] * m1[0] + K[k, q, 1] * m1[1] + K[k, q, 2] * m1[2]
-            for i in range(3):
-                JJ[k, 2 + i] = sk[0] * u[i] + sk[1] * w[i] + sk[2] * a[i]
-            JJ[k, 5] = MK[k, 2, 0]
-            JJ[k, 6] = MK[k, 0, 2] + MK[k, 1, 1]
-            tf = 0.0
-            for i in range(3):
-                tf += -K[k, 0, i] * Mt[0, i] + K[k, 1, i] * Mt[1, i]
-            JJ[k, 7] = R * tf
-            JJ[k, 8] = R * (-MK[k, 0, 1] + MK[k, 1, 2])
-            gk = 0.0
-            for q in range(3):
-                for i in range(3):
-                    gk += K[k, q, i] * E[q, i]
-            g[k] = gk
-        for i in range(3):
-            JJ[2 + i, 2 + i] = float(n)
-            JJ[2 + i, 5] = a[i] * st
-            JJ[2 + i, 6] = mC * u[i] + mS * w[i]
-            JJ[2 + i, 7] = R * (-mtS * u[i] + mtC * w[i])
-            JJ[2 + i, 8] = R * (-mS * u[i] + mC * w[i])
-        JJ[5, 5] = stt
-        JJ[6, 6] = float(n)
-        JJ[7, 7] = R * R * stt
-        JJ[7, 8] = R * R * st
-        JJ[8, 8] = R * R * n
-        for i in range(9):
-            for k in range(i):
-                JJ[i, k] = JJ[k, i]
-        for i in range(3):
-            g[2 + i] = eu_ * u[i] + ew_ * w[i] + ea_ * a[i]
-        g[5] = tea
-        g[6] = Ceu + Sew
-        g[7] = R * (-tSeu + tCew)
-        g[8] = R * (-Seu + Cew)
-    return cost
+    return cost, v, np.sqrt(A * A + B * B)
 
 
 @numba.njit(cache=True)
-def _chol(M, D, par, L):
-    """Cholesky factor L of M + par diag(D)^2 (lower); False if not positive definite."""
-    for i in range(9):
-        for k in range(9):
-            L[i, k] = M[i, k]
-        L[i, i] += par * D[i] * D[i]
-    for k in range(9):
-        s = L[k, k]
-        for m in range(k):
-            s -= L[k, m] * L[k, m]
-        if not s > 0.0:
-            return False
-        d = np.sqrt(s)
-        L[k, k] = d
-        inv = 1.0 / d
-        for i in range(k + 1, 9):
-            s = L[i, k]
-            for m in range(k):
-                s -= L[i, m] * L[k, m]
-            L[i, k] = s * inv
-    return True
-
-
-@numba.njit(cache=True)
-def _chol_solve(L, b, x):
-    """x = (L L^T)^-1 b."""
-    for i in range(9):
-        s = b[i]
-        for m in range(i):
-            s -= L[i, m] * x[m]
-        x[i] = s / L[i, i]
-    for i in range(8, -1, -1):
-        s = x[i]
-        for m in range(i + 1, 9):
-            s -= L[m, i] * x[m]
-        x[i] = s / L[i, i]
-
-
-@numba.njit(cache=True)
-def _lower_norm(L, b, y):
-    """|L^-1 b| (forward substitution)."""
-    s2 = 0.0
-    for i in range(9):
-        s = b[i]
-        for m in range(i):
-            s -= L[i, m] * y[m]
-        y[i] = s / L[i, i]
-        s2 += y[i] * y[i]
-    return np.sqrt(s2)
-
-
-@numba.njit(cache=True)
-def _lmpar(JJ, D, g, delta, par, x, L, wa, wb, L0, full, xgn):
-    """MINPACK's lmpar: par >= 0 with |D x| within 10 % of delta (or 0 if the Gauss-Newton
-    step is shorter), x = (J^T J + par D^2)^-1 J^T r (the step is -x). Returns par.
-    L0, full, xgn: the Cholesky factor of J^T J (full: positive definite) and the
-    Gauss-Newton solution, computed once per Jacobian."""
-    dwarf = 2.2250738585072014e-308
-    x[:] = xgn
-    dxnorm = 0.0
-    for i in range(9):
-        dxnorm += (D[i] * x[i]) ** 2
-    dxnorm = np.sqrt(dxnorm)
-    fp = dxnorm - delta
-    if fp <= 0.1 * delta:
-        return 0.0
-    parl = 0.0
-    if full:
-        for i in range(9):
-            wa[i] = D[i] * (D[i] * x[i] / dxnorm)
-        temp = _lower_norm(L0, wa, wb)
-        parl = ((fp / delta) / temp) / temp
-    gn = 0.0
-    for i in range(9):
-        gn += (g[i] / D[i]) ** 2
-    gnorm = np.sqrt(gn)
-    paru = gnorm / delta
-    if paru == 0.0:
-        paru = dwarf / min(delta, 0.1)
-    par = max(par, parl)
-    par = min(par, paru)
-    if par == 0.0:
-        par = gnorm / dxnorm
-    it = 0
-    while True:
-        it += 1
-        if par == 0.0:
-            par = max(dwarf, 0.001 * paru)
-        if not _chol(JJ, D, par, L):
-            par = max(par * 10.0, 1e-300)
-            if it >= 10:
-                break
-            continue
-        _chol_solve(L, g, x)
-        dxnorm = 0.0
-        for i in range(9):
-            dxnorm += (D[i] * x[i]) ** 2
-        dxnorm = np.sqrt(dxnorm)
-        temp = fp
-        fp = dxnorm - delta
-        if abs(fp) <= 0.1 * delta or (parl == 0.0 and fp <= temp < 0.0) or it == 10:
+def _sphere_min(M00, M01, M02, M11, M12, M22, b, work, a):
+    """a = argmin over unit vectors of a^T M a - 2 b.a (M symmetric 3x3), the global minimum
+    (into a (3,)): a = (M - lambda I)^-1 b with lambda below M's least eigenvalue m0 and
+    |a| = 1. In M's eigenbasis (eigenvalues m_i, b's components beta_i) x = m0 - lambda is the
+    root of psi(x) = 1 / |a(x)| - 1, |a(x)|^2 = sum beta_i^2 / (m_i - m0 + x)^2, increasing
+    and concave in x: Newton from x = |beta_0| (psi <= 0 there) rises to it monotonically.
+    The hard case (beta_0 = 0 and |a(0)| < 1): a = a(0) + tau v_0, tau >= 0 with |a| = 1.
+    The eigen-decomposition: :func:`eig3_min`'s Jacobi rotations."""
+    eig3_min(M00, M01, M02, M11, M12, M22, work)
+    A = work[0]
+    V = work[1]
+    i0, i1, i2 = 0, 1, 2  # ascending order of the eigenvalues
+    if A[i1, i1] < A[i0, i0]:
+        i0, i1 = i1, i0
+    if A[i2, i2] < A[i1, i1]:
+        i1, i2 = i2, i1
+    if A[i1, i1] < A[i0, i0]:
+        i0, i1 = i1, i0
+    m0 = A[i0, i0]
+    d1 = A[i1, i1] - m0
+    d2 = A[i2, i2] - m0
+    be0 = V[0, i0] * b[0] + V[1, i0] * b[1] + V[2, i0] * b[2]
+    be1 = V[0, i1] * b[0] + V[1, i1] * b[1] + V[2, i1] * b[2]
+    be2 = V[0, i2] * b[0] + V[1, i2] * b[1] + V[2, i2] * b[2]
+    x = abs(be0)
+    y1 = y2 = 0.0
+    if x == 0.0:
+        y1 = be1 / d1 if d1 > 0.0 else 0.0
+        y2 = be2 / d2 if d2 > 0.0 else 0.0
+    if x == 0.0 and not (be1 == 0.0 and be2 == 0.0) and y1 * y1 + y2 * y2 < 1.0:  # hard case
+        tau = np.sqrt(1.0 - y1 * y1 - y2 * y2)
+        for k in range(3):
+            a[k] = tau * V[k, i0] + y1 * V[k, i1] + y2 * V[k, i2]
+        return
+    if x == 0.0 and be1 == 0.0 and be2 == 0.0:  # b = 0: the least eigenvector
+        for k in range(3):
+            a[k] = V[k, i0]
+        return
+    for _it in range(100):
+        r0 = be0 / x
+        r1 = be1 / (d1 + x)
+        r2 = be2 / (d2 + x)
+        q = r0 * r0 + r1 * r1 + r2 * r2
+        nrm = np.sqrt(q)
+        dq = -2.0 * (r0 * r0 / x + r1 * r1 / (d1 + x) + r2 * r2 / (d2 + x))  # d|a|^2 / dx
+        psi = 1.0 / nrm - 1.0
+        dpsi = -0.5 * dq / (q * nrm)
+        step = -psi / dpsi
+        if not step > 0.0:
             break
-        for i in range(9):
-            wa[i] = D[i] * (D[i] * x[i] / dxnorm)
-        temp = _lower_norm(L, wa, wb)
-        parc = ((fp / delta) / temp) / temp
-        if fp > 0.0:
-            parl = max(parl, par)
-        if fp < 0.0:
-            paru = min(paru, par)
-        par = max(parl, par + parc)
-    return par
+        x += step
+        if step <= 4.4e-16 * x:
+            break
+    r0 = be0 / x
+    r1 = be1 / (d1 + x)
+    r2 = be2 / (d2 + x)
+    nrm = np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+    for k in range(3):
+        a[k] = (r0 * V[k, i0] + r1 * V[k, i1] + r2 * V[k, i2]) / nrm
 
 
 @numba.njit(cache=True)
-def _lmder(tc, X, x, pm, u0, w0, a0, dt_reg, ftol, xtol, gtol, maxfev):
-    """MINPACK's lmder (mode 1: scaling by the column norms; factor 100) with the normal
-    equations, on the reference's parameters x (updated in place). Returns (cost, info,
-    number of function evaluations)."""
-    n = tc.shape[0]
-    st = 0.0
-    stt = 0.0
-    for j in range(n):
-        st += tc[j]
-        stt += tc[j] * tc[j]
-    wk = np.empty((8, 3, 3))
-    epsmch = 2.220446049250313e-16
-    fr = np.empty((5, 3))
-    JJ = np.empty((9, 9))
-    g = np.empty(9)
-    L = np.empty((9, 9))
-    L0 = np.empty((9, 9))
-    xgn = np.empty(9)
-    p = np.empty(9)
-    xn = np.empty(9)
-    wa = np.empty(9)
-    wb = np.empty(9)
-    D = np.zeros(9)
-    JJn = np.empty((9, 9))
-    gn = np.empty(9)
-    # the Jacobian of each evaluated point is formed in the same pass (nearly every trial
-    # step is taken, and MINPACK then asks for the Jacobian there)
-    cost = _lm_eval(tc, X, x, pm, u0, w0, a0, dt_reg, JJ, g, True, fr, st, stt, wk)
+def _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work):
+    """The profile f(omega) = min over unit axes a of the projected cost F(a, omega): the
+    axis a (the global minimum, :func:`_sphere_min`) with its frame (u, w) into a, u, w,
+    and f, f' (envelope: dF/domega at a) and f'' (the Schur complement of the axis block of
+    F's Hessian). Returns (f, f', f''); inf where omega ~ 0."""
+    n = float(tc.shape[0])
+    _vp_sums(tc, X, om, dt_reg, 2, s, P)
+    Ec, Es = s[0, 0], s[0, 1]
+    Dn = n * n - Ec * Ec - Es * Es
+    if not Dn > 1e-12 * n * n:
+        return np.inf, 0.0, 0.0
+    kap = n / Dn
+    Pc, Ps = P[0, 0], P[0, 1]
+    # F = Sxx - kappa (|Pc|^2 + |Ps|^2) + a^T M a - 2 b.a with
+    # M = kappa (Pc Pc^T + Ps Ps^T) - m_t m_t^T / S_tt and b = kappa Pc x Ps
+    M00 = kap * (Pc[0] * Pc[0] + Ps[0] * Ps[0]) - mt[0] * mt[0] / Stt
+    M01 = kap * (Pc[0] * Pc[1] + Ps[0] * Ps[1]) - mt[0] * mt[1] / Stt
+    M02 = kap * (Pc[0] * Pc[2] + Ps[0] * Ps[2]) - mt[0] * mt[2] / Stt
+    M11 = kap * (Pc[1] * Pc[1] + Ps[1] * Ps[1]) - mt[1] * mt[1] / Stt
+    M12 = kap * (Pc[1] * Pc[2] + Ps[1] * Ps[2]) - mt[1] * mt[2] / Stt
+    M22 = kap * (Pc[2] * Pc[2] + Ps[2] * Ps[2]) - mt[2] * mt[2] / Stt
+    b = np.empty(3)
+    b[0] = kap * (Pc[1] * Ps[2] - Pc[2] * Ps[1])
+    b[1] = kap * (Pc[2] * Ps[0] - Pc[0] * Ps[2])
+    b[2] = kap * (Pc[0] * Ps[1] - Pc[1] * Ps[0])
+    _sphere_min(M00, M01, M02, M11, M12, M22, b, work, a)
+    uu, ww = _frame(a)
+    u[:] = uu
+    w[:] = ww
+    F = _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, True, g, H)
+    det = H[0, 0] * H[1, 1] - H[0, 1] * H[0, 1]
+    f2 = H[2, 2]
+    if det > 0.0:
+        f2 -= (H[1, 1] * H[0, 2] * H[0, 2] - 2.0 * H[0, 1] * H[0, 2] * H[1, 2]
+               + H[0, 0] * H[1, 2] * H[1, 2]) / det
+    return F, g[2], f2
+
+
+@numba.njit(cache=True)
+def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
+    """The local minimum of the profile f(omega) (even in omega; searched on omega > 0)
+    downhill from |omega0|: march in steps of MARCH pi / max|t| (a tenth of the spacing of
+    the profile's side lobes) until f rises, then the root of f' in the bracket about the
+    lowest point by Newton's method kept inside the bracket of f''s sign change (bisection
+    where a Newton step leaves it). a, u, w: the axis and frame there. Returns (f, omega,
+    evaluations)."""
+    s = np.empty((3, 2))
+    P = np.empty((3, 2, 3))
+    g = np.empty(3)
+    H = np.empty((3, 3))
+    work = np.empty((2, 3, 3))
+    half = max(abs(tc[0]), abs(tc[tc.shape[0] - 1]))
+    delta = MARCH * np.pi / half
+    om_max = np.pi / dt_med if dt_med > 0.0 else np.inf  # (Nyquist)
+    cur = max(abs(om0), delta)
+    fcur, dcur, ccur = _profile(tc, X, cur, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
     nfev = 1
-    fnorm = np.sqrt(cost)
-    par = 0.0
-    it = 1
-    info = 0
-    delta = 0.0
-    xnorm = 0.0
-    while True:  # outer: a new Jacobian (JJ, g at x)
-        if it == 1:
-            for i in range(9):
-                cn = np.sqrt(max(JJ[i, i], 0.0))
-                D[i] = cn if cn != 0.0 else 1.0
-            xnorm = 0.0
-            for i in range(9):
-                xnorm += (D[i] * x[i]) ** 2
-            xnorm = np.sqrt(xnorm)
-            delta = 100.0 * xnorm
-            if delta == 0.0:
-                delta = 100.0
-        gnorm = 0.0
-        if fnorm != 0.0:
-            for i in range(9):
-                cn = np.sqrt(max(JJ[i, i], 0.0))
-                if cn != 0.0:
-                    gnorm = max(gnorm, abs(g[i] / fnorm) / cn)
-        if gnorm <= gtol:
-            info = 4
+    step = -delta if dcur > 0.0 else delta  # downhill
+    lo = hi = cur
+    dlo = dhi = 0.0
+    while nfev < maxev:
+        nxt = cur + step
+        if not (nxt > 0.5 * delta and nxt < om_max):
             break
-        for i in range(9):
-            D[i] = max(D[i], np.sqrt(max(JJ[i, i], 0.0)))
-        full = _chol(JJ, D, 0.0, L0)
-        if not full:  # rank-deficient: a tiny damping for the Gauss-Newton direction
-            _chol(JJ, D, 1e-14, L0)
-        _chol_solve(L0, g, xgn)
-        while True:  # inner: until a step is accepted
-            par = _lmpar(JJ, D, g, delta, par, p, L, wa, wb, L0, full, xgn)
-            pnorm = 0.0
-            for i in range(9):
-                xn[i] = x[i] - p[i]
-                pnorm += (D[i] * p[i]) ** 2
-            pnorm = np.sqrt(pnorm)
-            if it == 1:
-                delta = min(delta, pnorm)
-            cost1 = _lm_eval(tc, X, xn, pm, u0, w0, a0, dt_reg, JJn, gn, True, fr, st, stt, wk)
+        fn, dn, cn = _profile(tc, X, nxt, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
+        nfev += 1
+        if fn >= fcur or dn * step > 0.0:  # f rose, or f' changed sign: a bracket
+            if step > 0.0:
+                lo, dlo, hi, dhi = cur, dcur, nxt, dn
+            else:
+                lo, dlo, hi, dhi = nxt, dn, cur, dcur
+            break
+        cur, fcur, dcur, ccur = nxt, fn, dn, cn
+    x, dx, cx = cur, dcur, ccur
+    if lo < hi and dlo < 0.0 and dhi > 0.0:  # Newton on f' inside the bracket
+        while nfev < maxev and dx != 0.0:
+            if dx < 0.0:
+                lo = x
+            else:
+                hi = x
+            xn = x - dx / cx if cx > 0.0 else 0.5 * (lo + hi)
+            if not (xn > lo and xn < hi):
+                xn = 0.5 * (lo + hi)
+            done = abs(xn - x) <= NEWTON_RTOL * x or hi - lo <= NEWTON_RTOL * hi
+            x = xn
+            _fx, dx, cx = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
             nfev += 1
-            fnorm1 = np.sqrt(cost1)
-            actred = -1.0
-            if 0.1 * fnorm1 < fnorm:
-                actred = 1.0 - (fnorm1 / fnorm) ** 2
-            Jp2 = 0.0
-            for i in range(9):
-                s = 0.0
-                for k in range(9):
-                    s += JJ[i, k] * p[k]
-                Jp2 += p[i] * s
-            temp1 = np.sqrt(max(Jp2, 0.0)) / fnorm
-            temp2 = np.sqrt(par) * pnorm / fnorm
-            prered = temp1 * temp1 + temp2 * temp2 / 0.5
-            dirder = -(temp1 * temp1 + temp2 * temp2)
-            ratio = actred / prered if prered != 0.0 else 0.0
-            if ratio <= 0.25:
-                if actred >= 0.0:
-                    temp = 0.5
-                else:
-                    temp = 0.5 * dirder / (dirder + 0.5 * actred)
-                if 0.1 * fnorm1 >= fnorm or temp < 0.1:
-                    temp = 0.1
-                delta = temp * min(delta, pnorm / 0.1)
-                par = par / temp
-            elif par == 0.0 or ratio >= 0.75:
-                delta = pnorm / 0.5
-                par = 0.5 * par
-            if ratio >= 1e-4:  # accepted
-                x[:] = xn
-                JJ[:, :] = JJn
-                g[:] = gn
-                xnorm = 0.0
-                for i in range(9):
-                    xnorm += (D[i] * x[i]) ** 2
-                xnorm = np.sqrt(xnorm)
-                fnorm = fnorm1
-                cost = cost1
-                it += 1
-            if abs(actred) <= ftol and prered <= ftol and 0.5 * ratio <= 1.0:
-                info = 1
-            if delta <= xtol * xnorm:
-                info = 3 if info == 1 else 2
-            if info != 0:
+            if done:
                 break
-            if nfev >= maxfev:
-                info = 5
-            if abs(actred) <= epsmch and prered <= epsmch and 0.5 * ratio <= 1.0:
-                info = 6
-            if delta <= epsmch * xnorm:
-                info = 7
-            if gnorm <= epsmch:
-                info = 8
-            if info != 0:
-                break
-            if ratio >= 1e-4:
-                break
-        if info != 0:
+    fx, _dx, _cx = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
+    return fx, x, nfev + 1
+
+
+@numba.njit(cache=True)
+def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
+    """:func:`_descend` from |omega0|, then from the profile's value one side-lobe spacing
+    (pi / max|t|) above and below the minimum found, where that is lower (at most
+    MAX_HOPS times). a, u, w: the axis and frame at the result. Returns (f, omega,
+    evaluations)."""
+    s = np.empty((3, 2))
+    P = np.empty((3, 2, 3))
+    g = np.empty(3)
+    H = np.empty((3, 3))
+    work = np.empty((2, 3, 3))
+    ab = np.empty(3)
+    half = max(abs(tc[0]), abs(tc[tc.shape[0] - 1]))
+    lobe = np.pi / half
+    om_max = np.pi / dt_med if dt_med > 0.0 else np.inf
+    f, om, nfev = _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev)
+    for _hop in range(MAX_HOPS):
+        best = f
+        start = 0.0
+        for sgn in (1.0, -1.0):
+            y = om + sgn * lobe
+            if not (y > 0.5 * MARCH * lobe and y < om_max):
+                continue
+            fy, _d, _c = _profile(tc, X, y, dt_reg, Sxx, mt, Stt, s, P, ab, u, w, g, H, work)
+            nfev += 1
+            if fy < best:
+                best = fy
+                start = y
+        if start == 0.0:
             break
-    return cost, info, nfev
+        f, om, ne = _descend(tc, X, start, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev)
+        nfev += ne
+    _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
+    return f, om, nfev + 1
 
 
 @numba.njit(cache=True)
@@ -1267,11 +917,13 @@ def _svd_frame(a):
     return u, w
 
 
+
+
 @numba.njit(cache=True)
-def _refine_lm(t, pos, axis, dt_med, out):
-    """The reference's _refine: MINPACK's Levenberg-Marquardt (:func:`_lmder`) from the
-    algebraic start, analytic Jacobian; the HelixFit fields into out (15,). Returns the
-    number of function evaluations."""
+def _refine_vp(t, pos, axis, dt_med, out):
+    """The reference's _refine: the projected cost minimised over (axis, omega) from the
+    algebraic start (:func:`_varpro`), the linear parameters in closed form; the HelixFit
+    fields into out (15,). Returns the number of cost evaluations."""
     n = t.shape[0]
     tm = 0.0
     for j in range(n):
@@ -1279,30 +931,31 @@ def _refine_lm(t, pos, axis, dt_med, out):
     tm /= n
     tc = t - tm
     u0, w0 = _svd_frame(axis)
-    radius, centre, phi0, om, v = _algebraic(tc, pos, axis, u0, w0)
-    x = np.array([0.0, 0.0, centre[0], centre[1], centre[2], v, radius, om, phi0])
+    om = _algebraic(tc, pos, axis, u0, w0)[3]
     pm = np.zeros(3)
     for j in range(n):
         for k in range(3):
             pm[k] += pos[j, k]
     pm /= n
     X = pos - pm
+    Sxx = 0.0
+    Stt = 0.0
+    mt = np.zeros(3)
+    for j in range(n):
+        Stt += tc[j] * tc[j]
+        for k in range(3):
+            Sxx += X[j, k] * X[j, k]
+            mt[k] += tc[j] * X[j, k]
     dt_reg = dt_med  # a regular grid (to 1e-11 of the step)?
     for j in range(n - 1):
         if not abs((t[j + 1] - t[j]) - dt_reg) <= 1e-11 * dt_reg:
             dt_reg = 0.0
             break
-    cost, _info, nfev = _lmder(tc, X, x, pm, u0, w0, axis, dt_reg, LM_TOL, LM_TOL, 1e-15,
-                               LM_MAXFEV)
-    fr = np.empty((5, 3))
-    _rodrigues(x[0], x[1], u0, w0, axis, fr[0], fr[1], fr[2], fr[3], fr[4])
-    u, w, a = fr[0].copy(), fr[1].copy(), fr[2].copy()
-    c = x[2:5] - pm
-    A = x[6] * np.cos(x[8])
-    B = x[6] * np.sin(x[8])
-    cost, v, A, B, om, _it = _newton(tc, X, c, u, w, a, x[5], A, B, x[7], dt_reg,
-                                     max(radius, 1e-12), True, POLISH_ITER)
-    R = np.sqrt(A * A + B * B)
+    a = np.empty(3)
+    u = np.empty(3)
+    w = np.empty(3)
+    _f, om, nfev = _search(tc, X, om, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, VP_MAXEV)
+    cost, v, R = _vp_linear(tc, X, u, w, a, om, dt_reg, mt, Stt)
     if v < 0.0:  # travel opposite to the chord-oriented axis: only for near-circles
         a = -a
         v = -v
@@ -1323,7 +976,6 @@ def _refine_lm(t, pos, axis, dt_med, out):
     out[13] = t[n - 1]
     out[14] = n
     return nfev
-
 
 @numba.njit(cache=True)
 def fit_one(t, pos, out, work):
@@ -1380,7 +1032,7 @@ def fit_one(t, pos, out, work):
     if lag > 1:  # quarter-turn chords: the same axial component, less noise
         mean, cov = _chord_moments(t, pos, lag)
         axis = _oriented_axis(mean, cov, work)
-    return _refine_lm(t, pos, axis, dt, out)
+    return _refine_vp(t, pos, axis, dt, out)
 
 
 @numba.njit(cache=True)
