@@ -11,7 +11,6 @@ from microswim.analysis import (
     propulsion_kinematics,
     synthetic,
 )
-from microswim.analysis.helix import _rotation_matrix
 from microswim.model import helix_kinematics
 
 
@@ -132,10 +131,3 @@ def test_a_segment_at_rest_has_no_axis_and_no_warning():
         warnings.simplefilter("error")
         fit = fit_helix(t, pos)
     assert np.isnan(fit.axis).all() and fit.speed_um_s == 0.0 and fit.radius_um == 0.0
-
-
-def test_rotation_matrix_of_the_helix_fit_is_scipys():
-
-    rng = np.random.default_rng(3)
-    for rv in [np.zeros(3), *rng.standard_normal((20, 3)), np.array([1e-9, 0, 0])]:
-        np.testing.assert_allclose(_rotation_matrix(rv), Rotation.from_rotvec(rv).as_matrix(), atol=1e-14)

@@ -2,12 +2,11 @@
 reference (``fast=False``): the same segments and events, the same fitted helices.
 
 Tolerances. Segment boundaries, event rows and times are identical; scores (degrees) agree to
-rounding. Fitted fields: to rtol 1e-6 on well-posed segments (a turn or more, radius above the
-rms residual), which is the reference's own precision: it stops where its forward-difference
-Jacobian is orthogonal to the residuals, ~1e-8 to 1e-7 (relative) from the minimum, while the
-fast path polishes to rounding. Ill-posed segments (less than a turn, radius below the noise)
-have flat, multi-modal costs; both run MINPACK's algorithm from the same start, so most land in
-the same minimum, but not all; there the fast path must not end at a higher cost.
+rounding. Fitted fields: both run the same variable-projection search on the same profile of the
+cost (the reference with brentq on its derivative, the fast path with bracketed Newton steps), so
+they end at the same root: well-posed segments (a turn or more, radius above the rms residual) to
+rtol 1e-7 or better; ill-posed ones (less than a turn, radius below the noise: flat, multi-modal
+profiles) mostly too, and the fast path must never end at a higher cost.
 """
 
 import numpy as np
@@ -132,100 +131,160 @@ def test_circle_line_rest_and_noisy_single_fits():
     np.testing.assert_allclose(fast["axis"], ref.axis, atol=1e-7)
 
 
-def test_fast_fit_is_the_exact_minimum():
-    """At the fast fit the gradient of the cost vanishes to rounding (cosines of the residual
-    with the Jacobian's columns < 1e-9; the reference's forward-difference stop leaves
-    ~1e-7)."""
+def helix_cost(p, tc, pos):
+    """Sum of squared residuals of the full helix model: p = (axis polar angle, azimuth, omega,
+    c_x, c_y, c_z, v, A, B), the frame (u, w) of the axis as the fast path builds it."""
+    th, ph, om = p[:3]
+    a = np.array([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)])
+    u, w = helix_fast._frame(a)
+    co, si = np.cos(om * tc)[:, None], np.sin(om * tc)[:, None]
+    model = p[3:6] + p[6] * tc[:, None] * a + (p[7] * co - p[8] * si) * u + (p[7] * si + p[8] * co) * w
+    return np.sum((model - pos) ** 2)
+
+
+def projected_cost(a, om, tc, pos):
+    """min over (c, v, A, B) of the helix model's squared residuals at (a, omega), by lstsq of the
+    3N x 6 design (independent of the closed form)."""
+    u, w = helix_fast._frame(a)
+    n = len(tc)
+    co, si = np.cos(om * tc)[:, None], np.sin(om * tc)[:, None]
+    cols = [np.tile(e, (n, 1)) for e in np.eye(3)] + [tc[:, None] * a, co * u + si * w, -si * u + co * w]
+    design = np.stack(cols, axis=-1).reshape(3 * n, 6)
+    lin, *_ = np.linalg.lstsq(design, pos.ravel(), rcond=None)
+    return np.sum((design @ lin - pos.ravel()) ** 2), lin
+
+
+def test_fast_fit_is_a_true_minimum():
+    """At the fast fit the gradient of the full 9-parameter least-squares cost vanishes (central
+    differences: cosines of the residual with the Jacobian's columns below 1e-6, the differences'
+    own precision), and no nearby (axis, omega) has a lower projected cost."""
     rng = np.random.default_rng(4)
     n = 150
     t = np.arange(n) * 0.01
     pos = synthetic.helix_positions(t, 0.8, 5.0, 3.0, axis=(0, 1, 1)) + rng.normal(0, 0.1, (n, 3))
     fast = fast_fit(t, pos)
-    a, v = fast["axis"], fast["axial_speed_um_s"]
-    om = fast["omega_rad_s"] * fast["handedness"]
-    u, w = helix_fast._frame(a)
     tc = t - t.mean()
-    X = pos - pos.mean(axis=0)
-    # c, A, B given a, v, omega: linear least squares (their values at the minimum)
-    co, si = np.cos(om * tc)[:, None], np.sin(om * tc)[:, None]
-    lin = np.stack([np.tile(np.eye(3), (n, 1, 1))[:, :, k] for k in range(3)]
-                   + [co * u + si * w, -si * u + co * w], axis=-1).reshape(3 * n, 5)
-    sol = np.linalg.lstsq(lin, (X - v * tc[:, None] * a).ravel(), rcond=None)[0]
-    H, S2, g = np.empty((9, 9)), np.empty((9, 9)), np.empty(9)
-    cost = helix_fast._moments(tc, X, sol[:3], u, w, a, v, sol[3], sol[4], om, H, S2, g, 2, 0.0)
+    a, om = fast["axis"], fast["omega_rad_s"] * (fast["handedness"] or 1.0)
+    cost, lin = projected_cost(a, om, tc, pos)
     assert np.sqrt(cost / n) == pytest.approx(fast["rms_um"], rel=1e-9)
-    assert np.hypot(sol[3], sol[4]) == pytest.approx(fast["radius_um"], rel=1e-9)
-    cosines = np.abs(g) / np.sqrt(np.diag(H) * cost)
-    assert cosines.max() < 1e-9
-    ref = fit_helix(t, pos)  # the reference: close, within its stopping precision
-    assert ref.radius_um == pytest.approx(fast["radius_um"], rel=1e-6)
-    assert ref.rms_um >= fast["rms_um"] * (1 - 1e-12)
+    assert np.hypot(lin[4], lin[5]) == pytest.approx(fast["radius_um"], rel=1e-9)
+    assert lin[3] == pytest.approx(fast["axial_speed_um_s"], rel=1e-9)
+    p = np.array([np.arccos(a[2]), np.arctan2(a[1], a[0]), om, *lin])
+    assert helix_cost(p, tc, pos) == pytest.approx(cost, rel=1e-12)
+    eps = 1e-6
+    resid_norm = np.sqrt(cost)
+    for k in range(9):
+        e = np.zeros(9)
+        e[k] = eps * max(1.0, abs(p[k]))
+        grad = (helix_cost(p + e, tc, pos) - helix_cost(p - e, tc, pos)) / (2 * e[k])
+        col = np.sqrt(((helix_cost(p + e, tc, pos) + helix_cost(p - e, tc, pos) - 2 * cost) / 2) / e[k] ** 2)
+        assert abs(grad) / 2 <= 1e-6 * resid_norm * col, k
+    for d in rng.normal(size=(40, 3)) * [1e-4, 1e-4, 1e-3]:
+        b = Rotation.from_rotvec(np.cross(a, d[:2] @ np.eye(3)[:2])).apply(a)
+        assert projected_cost(b, om + d[2], tc, pos)[0] >= cost * (1 - 1e-12)
+    ref = fit_helix(t, pos)
+    assert ref.radius_um == pytest.approx(fast["radius_um"], rel=1e-9)
+    assert ref.rms_um == pytest.approx(fast["rms_um"], rel=1e-12)
 
 
 # ------------------------------------------------------------------ kernels
 
 
-def test_jacobian_of_the_reference_model_is_exact():
-    """The analytic J^T J and J^T r of the reference's parametrisation (rotation vector
-    d1 u0 + d2 w0 away from zero) against central differences of helix._helix_model."""
+def test_projected_cost_gradient_and_hessian_are_exact():
+    """_vp_cost (closed form from the sums of _vp_sums) against the lstsq projected cost, and its
+    gradient and Hessian in the local parameters (e1, e2, omega; the axis rotated by e1 u + e2 w)
+    against central differences of it; the regular-grid recurrence gives the same sums."""
     rng = np.random.default_rng(0)
-    n = 50
-    tc = np.linspace(-1, 1, n)
-    pos = rng.normal(size=(n, 3)) + 5
-    pm = pos.mean(axis=0)
-    a0 = rng.normal(size=3)
-    a0 /= np.linalg.norm(a0)
-    u0, w0 = helix_fast._svd_frame(a0)
-    np.testing.assert_array_equal(u0, helix._frame(a0)[0])  # LAPACK's SVD, as NumPy's
-    x = np.array([0.3, -0.2, 5.1, 4.9, 5.2, 1.3, 0.7, 5.0, 0.4])
-    JJ, g, fr, wk = np.empty((9, 9)), np.empty(9), np.empty((5, 3)), np.empty((8, 3, 3))
-    cost = helix_fast._lm_eval(tc, pos - pm, x, pm, u0, w0, a0, 0.0, JJ, g, True, fr,
-                               tc.sum(), (tc * tc).sum(), wk)
+    n = 60
+    t = np.arange(n) * 0.02
+    pos = synthetic.helix_positions(t, 1.0, 4.0, 2.5, axis=(1, 0.3, 0)) + rng.normal(0, 0.2, (n, 3))
+    tc = t - t.mean()
+    X = pos - pos.mean(axis=0)
+    Sxx, mt, Stt = np.sum(X * X), tc @ X, tc @ tc
+    s, P, g, H = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3))
+    for a, om in [(np.array([0.9, 0.4, 0.1]), 14.0), (np.array([0.2, 0.3, -0.9]), -7.0),
+                  (np.array([1.0, 0.0, 0.0]), 40.0)]:
+        a = a / np.linalg.norm(a)
+        u, w = helix_fast._frame(a)
+        helix_fast._vp_sums(tc, X, om, 0.0, 2, s, P)
+        F = helix_fast._vp_cost(float(n), Sxx, mt, Stt, a, u, w, s, P, True, g, H)
+        assert F == pytest.approx(projected_cost(a, om, tc, pos)[0], rel=1e-11)
+        s2, P2 = np.empty((3, 2)), np.empty((3, 2, 3))
+        helix_fast._vp_sums(tc, X, om, t[1] - t[0], 2, s2, P2)
+        np.testing.assert_allclose(P2, P, rtol=0, atol=1e-12 * np.abs(P).max())
 
-    def resid(x):
-        return (helix._helix_model(x, tc, u0, w0, a0)[0] - pos).ravel()
+        def cost(h):
+            un, wn, an = np.empty(3), np.empty(3), np.empty(3)
+            helix_fast._rotate_frame(u, w, a, h[0], h[1], un, wn, an)
+            return projected_cost(an, om + h[2], tc, pos)[0]
 
-    assert cost == pytest.approx(np.sum(resid(x) ** 2), rel=1e-13)
-    eps = 1e-6
-    J = np.array([(resid(x + e) - resid(x - e)) / (2 * eps) for e in np.eye(9) * eps]).T
-    np.testing.assert_allclose(JJ, J.T @ J, rtol=0, atol=1e-8 * np.abs(JJ).max())
-    np.testing.assert_allclose(g, J.T @ resid(x), rtol=0, atol=1e-8 * np.abs(g).max())
-    # the regular-grid trigonometric recurrence gives the same sums
-    JJ2, g2 = np.empty((9, 9)), np.empty(9)
-    cost2 = helix_fast._lm_eval(tc, pos - pm, x, pm, u0, w0, a0, tc[1] - tc[0], JJ2, g2, True,
-                                fr, tc.sum(), (tc * tc).sum(), wk)
-    assert cost2 == pytest.approx(cost, rel=1e-13)
-    np.testing.assert_allclose(g2, g, rtol=1e-11, atol=1e-12 * np.abs(g).max())
+        eps = 1e-4
+        E = np.eye(3) * eps
+        grad = np.array([(cost(e) - cost(-e)) / (2 * eps) for e in E])
+        np.testing.assert_allclose(g, grad, rtol=0, atol=1e-6 * max(np.abs(g).max(), F))
+        num = np.array([[(cost(E[i] + E[k]) - cost(E[i] - E[k]) - cost(E[k] - E[i]) + cost(-E[i] - E[k]))
+                         / (4 * eps * eps) for k in range(3)] for i in range(3)])
+        np.testing.assert_allclose(H, num, rtol=0, atol=1e-5 * np.abs(H).max())
 
 
-def test_newton_hessian_is_exact():
-    """_moments: J^T J + second-order term = half the Hessian of the cost (central
-    differences), on the retracted parametrisation."""
-    rng = np.random.default_rng(0)
-    n = 50
-    tc = np.linspace(-1, 1, n)
-    X = rng.normal(size=(n, 3))
-    a = rng.normal(size=3)
-    a /= np.linalg.norm(a)
-    u, w = helix_fast._frame(a)
-    c, (v, A, B, om) = rng.normal(size=3), (1.3, 0.7, -0.4, 5.0)
-    H, S2, g = np.empty((9, 9)), np.empty((9, 9)), np.empty(9)
-    helix_fast._moments(tc, X, c, u, w, a, v, A, B, om, H, S2, g, 2, 0.0)
+def test_sphere_minimum_is_global_and_the_reference():
+    """_sphere_min (Jacobi eigenbasis, Newton on the secular equation) = helix._sphere_min (eigh,
+    brentq), and no unit vector of a dense sample has a lower value; the hard case too."""
+    rng = np.random.default_rng(2)
+    work = np.empty((2, 3, 3))
+    sample = rng.normal(size=(20000, 3))
+    sample /= np.linalg.norm(sample, axis=1)[:, None]
+    cases = []
+    for _ in range(60):
+        Q = rng.normal(size=(3, 3))
+        cases.append((Q + Q.T, rng.normal(size=3) * 10.0 ** rng.uniform(-3, 1)))
+    V = Rotation.random(random_state=3).as_matrix()
+    cases.append((V @ np.diag([-1.0, 2.0, 3.0]) @ V.T, V @ [0.0, 0.5, 0.5]))  # hard case
+    cases.append((V @ np.diag([-1.0, 2.0, 3.0]) @ V.T, np.zeros(3)))  # b = 0
+    for M, b in cases:
+        a = np.empty(3)
+        helix_fast._sphere_min(M[0, 0], M[0, 1], M[0, 2], M[1, 1], M[1, 2], M[2, 2], b, work, a)
+        ref = helix._sphere_min(M, b)
+        assert np.linalg.norm(a) == pytest.approx(1.0, abs=1e-14)
 
-    def cost(h):
-        un, wn, an = np.empty(3), np.empty(3), np.empty(3)
-        helix_fast._rotate_frame(u, w, a, h[3], h[4], un, wn, an)
-        return helix_fast._moments(tc, X, c + h[0] * u + h[1] * w + h[2] * a, un, wn, an,
-                                   v + h[5], A + h[6], B + h[7], om + h[8], H.copy(), S2.copy(),
-                                   g.copy(), 0, 0.0)
+        def val(x):
+            return np.einsum("...i,ij,...j->...", x, M, x) - 2.0 * x @ b
 
-    eps = 1e-4
-    E = np.eye(9) * eps
-    num = np.array([[(cost(E[i] + E[k]) - cost(E[i] - E[k]) - cost(E[k] - E[i]) + cost(-E[i] - E[k]))
-                     / (8 * eps * eps) for k in range(9)] for i in range(9)])
-    np.testing.assert_allclose(H + S2, num, rtol=0, atol=1e-6 * np.abs(H).max())
-    grad = np.array([(cost(e) - cost(-e)) / (4 * eps) for e in E])
-    np.testing.assert_allclose(g, grad, rtol=0, atol=1e-7 * np.abs(g).max())
+        scale = np.abs(M).max() + np.linalg.norm(b)
+        assert val(a) == pytest.approx(val(ref), abs=1e-13 * scale)
+        assert val(a) <= val(sample).min() + 1e-13 * scale
+        if np.any(b):
+            np.testing.assert_allclose(a, ref, atol=1e-7)
+
+
+def test_profile_is_the_reference_and_its_derivatives_exact():
+    """The compiled profile f(omega), f'(omega) and the axis = the reference's; f' and f'' against
+    central differences of f."""
+    rng = np.random.default_rng(5)
+    n = 90
+    t = np.arange(n) * 0.01
+    pos = synthetic.helix_positions(t, 0.7, 3.0, 4.0, axis=(0, 0.2, 1)) + rng.normal(0, 0.1, (n, 3))
+    tc = t - t.mean()
+    X = pos - pos.mean(axis=0)
+    Sxx, mt, Stt = np.sum(X * X), tc @ X, tc @ tc
+    s, P, g, H, work = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3)), np.empty((2, 3, 3))
+    a, u, w = np.empty(3), np.empty(3), np.empty(3)
+
+    def prof(om):
+        return helix_fast._profile(tc, X, om, 0.0, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
+
+    for om in (5.0, 20.0, 25.1, 33.0, 60.0):
+        f, d, c = prof(om)
+        fr, dr, ar = helix._profile(tc, X, om, Sxx, mt, Stt)
+        assert f == pytest.approx(fr, rel=1e-12) and d == pytest.approx(dr, rel=1e-7, abs=1e-9 * Sxx)
+        np.testing.assert_allclose(a, ar, atol=1e-9)
+        assert f == pytest.approx(projected_cost(a, om, tc, pos)[0], rel=1e-11)
+        h = 1e-4 * om
+        fp, dp, _ = prof(om + h)
+        fm, dm, _ = prof(om - h)
+        assert d == pytest.approx((fp - fm) / (2 * h), rel=1e-5, abs=1e-8 * Sxx)
+        assert c == pytest.approx((dp - dm) / (2 * h), rel=1e-4, abs=1e-7 * Sxx)
+        assert prof(-om)[0] == pytest.approx(f, rel=1e-12)  # even in omega
 
 
 def test_eig3_min_agrees_with_eigh():
@@ -292,7 +351,8 @@ def test_batched_period_estimates_are_the_single_ones():
 def test_kernels_are_cached_and_constants_shared():
     for f in (helix_fast.fit_segments, helix_fast.window_scores):
         assert type(f._cache).__name__ != "NullCache"
-    assert helix_fast.STRAIGHT_RTOL == helix.STRAIGHT_RTOL
+    for name in ("STRAIGHT_RTOL", "MARCH", "NEWTON_RTOL", "MAX_HOPS", "VP_MAXEV"):
+        assert getattr(helix_fast, name) == getattr(helix, name), name
 
 
 # ------------------------------------------------------------------ track sets
@@ -339,7 +399,7 @@ def test_motion_study_same_as_reference():
     assert_fields_close(fs, rs, rtol=1e-6, mask=wp)
     assert np.all(fs["rms_um"].to_numpy() <= rs["rms_um"].to_numpy() * (1 + 1e-9) + 1e-12)
     rel = np.abs(fs["radius_um"].to_numpy() - rs["radius_um"].to_numpy()) / rs["radius_um"].to_numpy()
-    assert np.mean(rel <= 1e-6) >= 0.75  # the ill-posed ones mostly too
+    assert np.mean(rel <= 1e-6) >= 0.95  # the ill-posed ones nearly all too (the same search)
     af, ar = angles_between_segments(*fast), angles_between_segments(*ref)
     both = np.isin(re["before"], rs["segment"][wp]) & np.isin(re["after"], rs["segment"][wp])
     np.testing.assert_allclose(af["angle_deg"][both], ar["angle_deg"][both], rtol=0, atol=1e-4)
