@@ -207,7 +207,7 @@ def test_projected_cost_gradient_and_hessian_are_exact():
         a = a / np.linalg.norm(a)
         u, w = helix_fast._frame(a)
         helix_fast._vp_sums(tc, X, om, 0.0, 2, s, P)
-        F = helix_fast._vp_cost(float(n), Sxx, mt, Stt, a, u, w, s, P, True, g, H)
+        F = helix_fast._vp_cost(float(n), Sxx, mt, Stt, a, u, w, s, P, 2, g, H)
         assert F == pytest.approx(projected_cost(a, om, tc, pos)[0], rel=1e-11)
         s2, P2 = np.empty((3, 2)), np.empty((3, 2, 3))
         helix_fast._vp_sums(tc, X, om, t[1] - t[0], 2, s2, P2)
@@ -231,7 +231,7 @@ def test_sphere_minimum_is_global_and_the_reference():
     """_sphere_min (Jacobi eigenbasis, Newton on the secular equation) = helix._sphere_min (eigh,
     brentq), and no unit vector of a dense sample has a lower value; the hard case too."""
     rng = np.random.default_rng(2)
-    work = np.empty((2, 3, 3))
+    work = np.zeros((3, 3, 3))
     sample = rng.normal(size=(20000, 3))
     sample /= np.linalg.norm(sample, axis=1)[:, None]
     cases = []
@@ -267,11 +267,11 @@ def test_profile_is_the_reference_and_its_derivatives_exact():
     tc = t - t.mean()
     X = pos - pos.mean(axis=0)
     Sxx, mt, Stt = np.sum(X * X), tc @ X, tc @ tc
-    s, P, g, H, work = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3)), np.empty((2, 3, 3))
+    s, P, g, H, work = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3)), np.zeros((3, 3, 3))
     a, u, w = np.empty(3), np.empty(3), np.empty(3)
 
     def prof(om):
-        return helix_fast._profile(tc, X, om, 0.0, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
+        return helix_fast._profile(tc, X, om, 0.0, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 2)
 
     for om in (5.0, 20.0, 25.1, 33.0, 60.0):
         f, d, c = prof(om)

@@ -351,6 +351,25 @@ def _frame(a):
 
 
 @numba.njit(cache=True)
+def _frame_into(a, u, w):
+    """:func:`_frame` into u, w (no allocation)."""
+    k = 0
+    if abs(a[1]) < abs(a[k]):
+        k = 1
+    if abs(a[2]) < abs(a[k]):
+        k = 2
+    d = a[k]
+    for i in range(3):
+        u[i] = (1.0 if i == k else 0.0) - d * a[i]
+    nrm = np.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    for i in range(3):
+        u[i] /= nrm
+    w[0] = a[1] * u[2] - a[2] * u[1]
+    w[1] = a[2] * u[0] - a[0] * u[2]
+    w[2] = a[0] * u[1] - a[1] * u[0]
+
+
+@numba.njit(cache=True)
 def _line_fit(t, y):
     """Slope and intercept of the least-squares line y = s t + b (np.polyfit(t, y, 1))."""
     n = t.shape[0]
@@ -591,8 +610,9 @@ def _triple(a, x, y):
 @numba.njit(cache=True)
 def _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, want, g, H):
     """The projected cost F(a, omega) = Sxx - (a.m_t)^2 / S_tt - kappa Gamma (module
-    docstring) from the sums of :func:`_vp_sums`; ``want``: its gradient g (3,) and Hessian
-    H (3, 3) in the local parameters (e1, e2, omega), the axis rotated by e1 u + e2 w.
+    docstring) from the sums of :func:`_vp_sums`; ``want`` 2 (sums to order 2): its gradient
+    g (3,) and Hessian H (3, 3) in the local parameters (e1, e2, omega), the axis rotated by
+    e1 u + e2 w; 1 (sums to order 1): g[2] = dF/domega only; 0: F only.
     Returns inf where n^2 - |E|^2 <= 1e-12 n^2 (omega ~ 0: no circle)."""
     Ec, Es = s[0, 0], s[0, 1]
     D = n * n - Ec * Ec - Es * Es
@@ -609,22 +629,26 @@ def _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, want, g, H):
     if not want:
         return F
     # omega derivatives of the sums: Pc' = -P1s, Ps' = P1c, Pc'' = -P2c, Ps'' = -P2s (E alike)
-    Ec1, Es1, Ec2, Es2 = -s[1, 1], s[1, 0], -s[2, 0], -s[2, 1]
+    Ec1, Es1 = -s[1, 1], s[1, 0]
     D1 = -2.0 * (Ec * Ec1 + Es * Es1)
-    D2 = -2.0 * (Ec1 * Ec1 + Es1 * Es1 + Ec * Ec2 + Es * Es2)
     k1 = -n * D1 / (D * D)
-    k2 = -n * D2 / (D * D) + 2.0 * n * D1 * D1 / (D * D * D)
     Pc1 = -P[1, 1]
     Ps1 = P[1, 0]
-    Pc2 = -P[2, 0]
-    Ps2 = -P[2, 1]
     aP1 = _dot(a, Pc1)
     aS1 = _dot(a, Ps1)
+    h1 = _triple(a, Pc1, Ps) + _triple(a, Pc, Ps1)
+    G1 = 2.0 * (_dot(Pc, Pc1) - aP * aP1 + _dot(Ps, Ps1) - aS * aS1 + h1)
+    g[2] = -k1 * Gam - kap * G1
+    if want == 1:  # dF/domega only (the sums to order 1)
+        return F
+    Ec2, Es2 = -s[2, 0], -s[2, 1]
+    D2 = -2.0 * (Ec1 * Ec1 + Es1 * Es1 + Ec * Ec2 + Es * Es2)
+    k2 = -n * D2 / (D * D) + 2.0 * n * D1 * D1 / (D * D * D)
+    Pc2 = -P[2, 0]
+    Ps2 = -P[2, 1]
     aP2 = _dot(a, Pc2)
     aS2 = _dot(a, Ps2)
-    h1 = _triple(a, Pc1, Ps) + _triple(a, Pc, Ps1)
     h2 = _triple(a, Pc2, Ps) + 2.0 * _triple(a, Pc1, Ps1) + _triple(a, Pc, Ps2)
-    G1 = 2.0 * (_dot(Pc, Pc1) - aP * aP1 + _dot(Ps, Ps1) - aS * aS1 + h1)
     G2 = 2.0 * (_dot(Pc1, Pc1) - aP1 * aP1 + _dot(Pc, Pc2) - aP * aP2
                 + _dot(Ps1, Ps1) - aS1 * aS1 + _dot(Ps, Ps2) - aS * aS2 + h2)
     # the axis: gradient ga and Hessian Ha of F in the ambient a (fixed omega); the local
@@ -645,7 +669,6 @@ def _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, want, g, H):
     ga_a = -2.0 * am * am / Stt + 2.0 * kap * (aP * aP + aS * aS - h0)
     g[0] = -2.0 * am * mu_ / Stt + 2.0 * kap * (aP * Pu + aS * Su - hu)
     g[1] = -2.0 * am * mw_ / Stt + 2.0 * kap * (aP * Pw + aS * Sw - hw)
-    g[2] = -k1 * Gam - kap * G1
     H[0, 0] = -2.0 * mu_ * mu_ / Stt + 2.0 * kap * (Pu * Pu + Su * Su) - ga_a
     H[1, 1] = -2.0 * mw_ * mw_ / Stt + 2.0 * kap * (Pw * Pw + Sw * Sw) - ga_a
     H[0, 1] = -2.0 * mu_ * mw_ / Stt + 2.0 * kap * (Pu * Pw + Su * Sw)
@@ -718,8 +741,10 @@ def _sphere_min(M00, M01, M02, M11, M12, M22, b, work, a):
     root of psi(x) = 1 / |a(x)| - 1, |a(x)|^2 = sum beta_i^2 / (m_i - m0 + x)^2, increasing
     and concave in x: Newton from x = |beta_0| (psi <= 0 there) rises to it monotonically.
     The hard case (beta_0 = 0 and |a(0)| < 1): a = a(0) + tau v_0, tau >= 0 with |a| = 1.
-    The eigen-decomposition: :func:`eig3_min`'s Jacobi rotations."""
-    eig3_min(M00, M01, M02, M11, M12, M22, work)
+    The eigen-decomposition: :func:`eig3_min`'s Jacobi rotations (work (3, 3, 3); from the
+    eigenvectors of the previous call where work[2, 2, 0] == 1: a nearby omega's matrix)."""
+    eig3_min(M00, M01, M02, M11, M12, M22, work, work[2, 2, 0] == 1.0)
+    work[2, 2, 0] = 1.0
     A = work[0]
     V = work[1]
     i0, i1, i2 = 0, 1, 2  # ascending order of the eigenvalues
@@ -773,13 +798,14 @@ def _sphere_min(M00, M01, M02, M11, M12, M22, b, work, a):
 
 
 @numba.njit(cache=True)
-def _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work):
+def _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, order):
     """The profile f(omega) = min over unit axes a of the projected cost F(a, omega): the
     axis a (the global minimum, :func:`_sphere_min`) with its frame (u, w) into a, u, w,
-    and f, f' (envelope: dF/domega at a) and f'' (the Schur complement of the axis block of
-    F's Hessian). Returns (f, f', f''); inf where omega ~ 0."""
+    and f, f' (envelope: dF/domega at a; ``order`` >= 1) and f'' (the Schur complement of the
+    axis block of F's Hessian; ``order`` 2). Returns (f, f', f''), 0 for those not asked for;
+    inf where omega ~ 0."""
     n = float(tc.shape[0])
-    _vp_sums(tc, X, om, dt_reg, 2, s, P)
+    _vp_sums(tc, X, om, dt_reg, order, s, P)
     Ec, Es = s[0, 0], s[0, 1]
     Dn = n * n - Ec * Ec - Es * Es
     if not Dn > 1e-12 * n * n:
@@ -794,15 +820,15 @@ def _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work):
     M11 = kap * (Pc[1] * Pc[1] + Ps[1] * Ps[1]) - mt[1] * mt[1] / Stt
     M12 = kap * (Pc[1] * Pc[2] + Ps[1] * Ps[2]) - mt[1] * mt[2] / Stt
     M22 = kap * (Pc[2] * Pc[2] + Ps[2] * Ps[2]) - mt[2] * mt[2] / Stt
-    b = np.empty(3)
+    b = work[2, 0]
     b[0] = kap * (Pc[1] * Ps[2] - Pc[2] * Ps[1])
     b[1] = kap * (Pc[2] * Ps[0] - Pc[0] * Ps[2])
     b[2] = kap * (Pc[0] * Ps[1] - Pc[1] * Ps[0])
     _sphere_min(M00, M01, M02, M11, M12, M22, b, work, a)
-    uu, ww = _frame(a)
-    u[:] = uu
-    w[:] = ww
-    F = _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, True, g, H)
+    _frame_into(a, u, w)
+    F = _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, order, g, H)
+    if order < 2:
+        return F, g[2] if order == 1 else 0.0, 0.0
     det = H[0, 0] * H[1, 1] - H[0, 1] * H[0, 1]
     f2 = H[2, 2]
     if det > 0.0:
@@ -815,21 +841,22 @@ def _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work):
 def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
     """The local minimum of the profile f(omega) (even in omega; searched on omega > 0)
     downhill from |omega0|: march in steps of MARCH pi / max|t| (a tenth of the spacing of
-    the profile's side lobes) until f rises, then the root of f' in the bracket about the
-    lowest point by Newton's method kept inside the bracket of f''s sign change (bisection
-    where a Newton step leaves it). a, u, w: the axis and frame there. Returns (f, omega,
-    evaluations)."""
+    the profile's side lobes; f and f' there) until f rises or f' changes sign, then the
+    root of f' in that bracket: a secant step, then Newton's method (f'') kept inside the
+    bracket of f''s sign change (bisection where a step leaves it). a, u, w: the axis and
+    frame at the result. Returns (f, omega, evaluations)."""
     s = np.empty((3, 2))
     P = np.empty((3, 2, 3))
     g = np.empty(3)
     H = np.empty((3, 3))
-    work = np.empty((2, 3, 3))
+    work = np.zeros((3, 3, 3))
     half = max(abs(tc[0]), abs(tc[tc.shape[0] - 1]))
     delta = MARCH * np.pi / half
     om_max = np.pi / dt_med if dt_med > 0.0 else np.inf  # (Nyquist)
     cur = max(abs(om0), delta)
-    fcur, dcur, ccur = _profile(tc, X, cur, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
+    fcur, dcur, _c = _profile(tc, X, cur, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 1)
     nfev = 1
+    last = cur  # where a, u, w were last evaluated
     step = -delta if dcur > 0.0 else delta  # downhill
     lo = hi = cur
     dlo = dhi = 0.0
@@ -837,18 +864,29 @@ def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
         nxt = cur + step
         if not (nxt > 0.5 * delta and nxt < om_max):
             break
-        fn, dn, cn = _profile(tc, X, nxt, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
+        fn, dn, _c = _profile(tc, X, nxt, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 1)
         nfev += 1
+        last = nxt
         if fn >= fcur or dn * step > 0.0:  # f rose, or f' changed sign: a bracket
             if step > 0.0:
                 lo, dlo, hi, dhi = cur, dcur, nxt, dn
             else:
                 lo, dlo, hi, dhi = nxt, dn, cur, dcur
             break
-        cur, fcur, dcur, ccur = nxt, fn, dn, cn
-    x, dx, cx = cur, dcur, ccur
-    if lo < hi and dlo < 0.0 and dhi > 0.0:  # Newton on f' inside the bracket
-        while nfev < maxev and dx != 0.0:
+        cur, fcur, dcur = nxt, fn, dn
+    x = cur
+    fx = fcur
+    if lo < hi and dlo < 0.0 and dhi > 0.0:  # the root of f' inside the bracket
+        xn = lo - dlo * (hi - lo) / (dhi - dlo)  # secant
+        if not (xn > lo and xn < hi):
+            xn = 0.5 * (lo + hi)
+        while nfev < maxev:
+            x = xn
+            fx, dx, cx = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 2)
+            nfev += 1
+            last = x
+            if dx == 0.0 or hi - lo <= NEWTON_RTOL * hi:
+                break
             if dx < 0.0:
                 lo = x
             else:
@@ -856,14 +894,12 @@ def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
             xn = x - dx / cx if cx > 0.0 else 0.5 * (lo + hi)
             if not (xn > lo and xn < hi):
                 xn = 0.5 * (lo + hi)
-            done = abs(xn - x) <= NEWTON_RTOL * x or hi - lo <= NEWTON_RTOL * hi
-            x = xn
-            _fx, dx, cx = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
-            nfev += 1
-            if done:
+            if abs(xn - x) <= NEWTON_RTOL * x:
                 break
-    fx, _dx, _cx = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
-    return fx, x, nfev + 1
+    if last != x:
+        fx, _d, _c = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 0)
+        nfev += 1
+    return fx, x, nfev
 
 
 @numba.njit(cache=True)
@@ -876,8 +912,10 @@ def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
     P = np.empty((3, 2, 3))
     g = np.empty(3)
     H = np.empty((3, 3))
-    work = np.empty((2, 3, 3))
+    work = np.zeros((3, 3, 3))
     ab = np.empty(3)
+    ub = np.empty(3)
+    wb = np.empty(3)
     half = max(abs(tc[0]), abs(tc[tc.shape[0] - 1]))
     lobe = np.pi / half
     om_max = np.pi / dt_med if dt_med > 0.0 else np.inf
@@ -889,7 +927,7 @@ def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
             y = om + sgn * lobe
             if not (y > 0.5 * MARCH * lobe and y < om_max):
                 continue
-            fy, _d, _c = _profile(tc, X, y, dt_reg, Sxx, mt, Stt, s, P, ab, u, w, g, H, work)
+            fy, _d, _c = _profile(tc, X, y, dt_reg, Sxx, mt, Stt, s, P, ab, ub, wb, g, H, work, 0)
             nfev += 1
             if fy < best:
                 best = fy
@@ -898,8 +936,7 @@ def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
             break
         f, om, ne = _descend(tc, X, start, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev)
         nfev += ne
-    _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work)
-    return f, om, nfev + 1
+    return f, om, nfev
 
 
 @numba.njit(cache=True)
