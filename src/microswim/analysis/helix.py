@@ -604,22 +604,24 @@ def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_poi
     starts, stops, seg_piece, seg_k = [], [], [], []
     ev_piece, ev_data = [], []
     for j, (a0, b0) in enumerate(zip(lo.tolist(), hi.tolist())):
-        segs, rows = _split_piece(T[a0:b0], POS[a0:b0], periods[j], min_angle_deg, 0.2, 1, True)
-        for k, (a, b) in enumerate(segs):
-            if b - a >= min_points:
-                starts.append(a0 + a)
-                stops.append(a0 + b)
-                seg_piece.append(j)
-                seg_k.append(k)
-        for k, row in enumerate(rows):
-            ev_piece.append(j)
-            ev_data.append((*row, k))
-    if starts:
-        fits, _ = helix_fast.fit_segments(T, POS, np.array(starts, np.int64),
-                                          np.array(stops, np.int64))
+        segs, rows = helix_fast.split_piece(T[a0:b0], POS[a0:b0], periods[j], min_angle_deg, 0.2, 1)
+        k = np.flatnonzero(segs[:, 1] - segs[:, 0] >= min_points)
+        starts.append(a0 + segs[k, 0])
+        stops.append(a0 + segs[k, 1])
+        seg_piece.append(np.full(len(k), j))
+        seg_k.append(k)
+        ev_piece.append(np.full(len(rows), j))
+        ev_data.append(np.column_stack([rows, np.arange(len(rows))]))
+    starts = np.concatenate(starts) if starts else np.empty(0, np.int64)
+    stops = np.concatenate(stops) if stops else np.empty(0, np.int64)
+    if len(starts):
+        fits, _ = helix_fast.fit_segments(T, POS, starts.astype(np.int64), stops.astype(np.int64))
     else:
         fits = np.empty((0, len(helix_fast.FIT_FIELDS)))
-    ev = np.array(ev_data, dtype=np.float64).reshape(-1, 4)
+    ev = np.concatenate(ev_data) if ev_data else np.empty((0, 4))
+    seg_piece = np.concatenate(seg_piece) if seg_piece else np.empty(0, np.int64)
+    seg_k = np.concatenate(seg_k) if seg_k else np.empty(0, np.int64)
+    ev_piece = np.concatenate(ev_piece) if ev_piece else np.empty(0, np.int64)
     return {"fits": fits, "seg_piece": np.array(seg_piece, np.int64),
             "seg_index": np.array(seg_k, np.int64), "events": ev[:, :3],
             "ev_piece": np.array(ev_piece, np.int64), "ev_before": ev[:, 3].astype(np.int64)}

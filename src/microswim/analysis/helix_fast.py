@@ -39,7 +39,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["FIT_FIELDS", "eig3_min", "fit_segments", "window_scores"]
+__all__ = ["FIT_FIELDS", "eig3_min", "find_peaks_distance", "fit_segments", "split_piece", "window_scores"]
 
 #: Columns of the array returned by :func:`fit_segments`.
 FIT_FIELDS = ("axis_x", "axis_y", "axis_z", "radius_um", "pitch_um", "omega_rad_s",
@@ -1086,3 +1086,159 @@ def fit_segments(t, pos, starts, stops):
         a, b = starts[k], stops[k]
         iters[k] = fit_one(t[a:b], pos[a:b], out[k], work)
     return out, iters
+
+
+# ------------------------------------------------------------ segmentation of one piece
+
+
+@numba.njit(cache=True)
+def _local_maxima(x):
+    """scipy.signal._peak_finding_utils._local_maxima_1d: indices of the local maxima of x
+    (the middle of a plateau, rounded down)."""
+    n = x.shape[0]
+    out = np.empty(max(n // 2, 1), dtype=np.int64)
+    m = 0
+    i = 1
+    i_max = n - 1
+    while i < i_max:
+        if x[i - 1] < x[i]:
+            i_ahead = i + 1
+            while i_ahead < i_max and x[i_ahead] == x[i]:
+                i_ahead += 1
+            if x[i_ahead] < x[i]:
+                out[m] = (i + i_ahead - 1) // 2
+                m += 1
+                i = i_ahead
+        i += 1
+    return out[:m]
+
+
+@numba.njit(cache=True)
+def find_peaks_distance(x, distance):
+    """``scipy.signal.find_peaks(x, distance=distance)[0]``: the local maxima, then, highest
+    first, every lower one closer than ``distance`` samples removed (scipy's
+    _select_by_peak_distance; ties in height in the order of a stable sort)."""
+    peaks = _local_maxima(x)
+    k = peaks.shape[0]
+    d = np.ceil(distance)
+    keep = np.ones(k, dtype=np.bool_)
+    order = np.argsort(x[peaks], kind="mergesort")
+    for i in range(k - 1, -1, -1):
+        j = order[i]
+        if not keep[j]:
+            continue
+        q = j - 1
+        while q >= 0 and peaks[j] - peaks[q] < d:
+            keep[q] = False
+            q -= 1
+        q = j + 1
+        while q < k and peaks[q] - peaks[j] < d:
+            keep[q] = False
+            q += 1
+    return peaks[keep]
+
+
+@numba.njit(cache=True)
+def _chords(t, pos, idx, lag, out):
+    """(pos[idx[j + lag]] - pos[idx[j]]) / (t[j + lag] - t[j]) into out (n - lag, 3)."""
+    for j in range(out.shape[0]):
+        dtj = t[j + lag] - t[j]
+        for k in range(3):
+            out[j, k] = (pos[idx[j + lag], k] - pos[idx[j], k]) / dtj
+
+
+@numba.njit(cache=True)
+def split_piece(t, pos, period, min_angle_deg, pause_fraction, trim):
+    """:func:`.helix._split_piece` (``fast=True``, the period given) compiled: the same
+    steps (median frame step, lags, chord speeds and pauses, the active frames' chords,
+    :func:`window_scores`, :func:`find_peaks_distance`, the score threshold, snapping to a
+    pause within half a window, segments less ``trim`` frames at each end). Returns
+    segments (K, 2) int64 (start, stop) and events (E, 3) (t_s, t_end_s, score_deg)."""
+    n = t.shape[0]
+    if n < 12:
+        if n >= 4:
+            seg = np.empty((1, 2), dtype=np.int64)
+            seg[0, 0] = 0
+            seg[0, 1] = n
+            return seg, np.empty((0, 3))
+        return np.empty((0, 2), dtype=np.int64), np.empty((0, 3))
+    dts = np.empty(n - 1)
+    for j in range(n - 1):
+        dts[j] = t[j + 1] - t[j]
+    dt = np.median(dts)
+    if np.isfinite(period):
+        P = int(np.rint(period / dt))
+    else:
+        P = n // 4
+    L = max(1, int(np.rint(P / 4)))
+    W = P + L
+    allidx = np.arange(n)
+    c = np.empty((n - L, 3))
+    _chords(t, pos, allidx, L, c)
+    speed = np.empty(n - L)
+    for j in range(n - L):
+        speed[j] = np.sqrt(c[j, 0] * c[j, 0] + c[j, 1] * c[j, 1] + c[j, 2] * c[j, 2])
+    thr = pause_fraction * np.median(speed)
+    paused = np.zeros(n, dtype=np.bool_)
+    for j in range(n - L):
+        paused[L // 2 + j] = speed[j] < thr
+    active = np.flatnonzero(~paused)
+    na = active.shape[0]
+    if na < 2 * L + 8:
+        seg = np.empty((1, 2), dtype=np.int64)
+        seg[0, 0] = 0
+        seg[0, 1] = n
+        return seg, np.empty((0, 3))
+    ta = np.empty(na)
+    for j in range(na):
+        ta[j] = t[0] + dt * j
+    ca = np.empty((na - L, 3))
+    _chords(ta, pos, active, L, ca)
+    W = min(max(W, L + 4), max(L + 4, na // 2))
+    score, gain = window_scores(ca, W, L)
+    pk = find_peaks_distance(gain, W)
+    sel = np.empty(pk.shape[0], dtype=np.int64)
+    m = 0
+    for p in pk:
+        if score[p] >= min_angle_deg and p > 0 and p < na:
+            sel[m] = p
+            m += 1
+    peaks = sel[:m]
+    ncut = 0
+    cuts = np.empty(na, dtype=np.int64)
+    for j in range(na - 1):
+        if active[j + 1] - active[j] > 1:
+            cuts[ncut] = j + 1
+            ncut += 1
+    if ncut > 0 and m > 0:  # snap to a pause within half a window (the first nearest cut)
+        for i in range(m):
+            best = 0
+            for q in range(1, ncut):
+                if abs(peaks[i] - cuts[q]) < abs(peaks[i] - cuts[best]):
+                    best = q
+            if abs(peaks[i] - cuts[best]) <= W // 2:
+                peaks[i] = cuts[best]
+        peaks = np.unique(peaks)
+        m = peaks.shape[0]
+    ev = np.empty((m, 3))
+    edges = np.empty(2 * m + 2, dtype=np.int64)
+    edges[0] = 0
+    for i in range(m):
+        p = peaks[i]
+        lo = active[p - 1] + 1
+        hi = active[p] - 1
+        if hi < lo:  # no pause: the boundary is a frame
+            lo = hi = active[p]
+        edges[2 * i + 1] = lo
+        edges[2 * i + 2] = hi
+        ev[i, 0] = t[lo]
+        ev[i, 1] = t[hi]
+        ev[i, 2] = score[p]
+    edges[2 * m + 1] = n - 1
+    seg = np.empty((m + 1, 2), dtype=np.int64)
+    for i in range(m + 1):
+        a = edges[2 * i]
+        b = edges[2 * i + 1]
+        seg[i, 0] = a + trim if a > 0 else a
+        seg[i, 1] = (b - trim if b < n - 1 else b) + 1
+    return seg, ev
