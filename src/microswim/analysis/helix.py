@@ -164,7 +164,11 @@ def fit_helix(t, pos):
 
 
 def _frame(axis):
-    u = np.linalg.svd(np.eye(3) - np.outer(axis, axis))[0][:, 0]
+    """A unit u normal to the unit axis, and w = axis x u (right-handed u, w, axis): u is the
+    axis' least component's unit vector less its projection on the axis, normalised."""
+    k = int(np.argmin(np.abs(axis)))
+    u = np.eye(3)[k] - axis[k] * axis
+    u /= np.linalg.norm(u)
     return u, np.cross(axis, u)
 
 

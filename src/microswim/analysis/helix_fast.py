@@ -15,8 +15,8 @@ The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled 
 * :func:`fit_segments`: :func:`.helix.fit_helix` on many segments in one call: the straight
   and at-rest branches, the axis start (chord covariances, the quarter-turn lag), the
   algebraic start's omega (Kasa circle fit, unwrapped phase, line fits; closed forms instead
-  of ``lstsq``/``polyfit``) in the reference's frame (the SVD of I - a a^T, LAPACK's, as
-  NumPy's), and the variable-projection fit of :mod:`.helix` (its module docstring has the
+  of ``lstsq``/``polyfit``) in the reference's frame (:func:`_frame`), and the
+  variable-projection fit of :mod:`.helix` (its module docstring has the
   equations): the profile f(omega) from the sums of :func:`_vp_sums` (one pass over the points
   per omega: sum t^k cos, sum t^k sin, sum t^k X cos, sum t^k X sin, k = 0, 1, 2), the axis at
   each omega the global minimum of a quadratic on the unit sphere (:func:`_sphere_min`: a
@@ -940,23 +940,6 @@ def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
 
 
 @numba.njit(cache=True)
-def _svd_frame(a):
-    """The reference's _frame: u the first left singular vector of I - a a^T (LAPACK's SVD,
-    as NumPy's), w = a x u."""
-    M = np.eye(3)
-    for i in range(3):
-        for k in range(3):
-            M[i, k] -= a[i] * a[k]
-    U = np.linalg.svd(M)[0]
-    u = U[:, 0].copy()
-    w = np.array([a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2],
-                  a[0] * u[1] - a[1] * u[0]])
-    return u, w
-
-
-
-
-@numba.njit(cache=True)
 def _refine_vp(t, pos, axis, dt_med, out):
     """The reference's _refine: the projected cost minimised over (axis, omega) from the
     algebraic start (:func:`_varpro`), the linear parameters in closed form; the HelixFit
@@ -967,7 +950,7 @@ def _refine_vp(t, pos, axis, dt_med, out):
         tm += t[j]
     tm /= n
     tc = t - tm
-    u0, w0 = _svd_frame(axis)
+    u0, w0 = _frame(axis)
     om = _algebraic(tc, pos, axis, u0, w0)[3]
     pm = np.zeros(3)
     for j in range(n):

@@ -320,8 +320,9 @@ class SummaryPlan:
                 if len(a)
                 else np.full(self.angle_bins, math.nan)
             )
+            if "angle_mode_deg" in self.statistics:  # a kernel density on a grid: only when asked for
+                out["angle_mode_deg"] = reorientation.angle_mode(a)
             out.update(
-                angle_mode_deg=reorientation.angle_mode(a),
                 angle_mean_deg=float(a.mean()) if len(a) else math.nan,
                 n_reorientations=n_ev,
                 angle_histogram=hist,
