@@ -322,6 +322,44 @@ def test_window_scores_agree_with_reference():
             assert (np.abs(s1 - s0) > 1e-9).sum() <= 0.05 * len(s0) if noise else True
 
 
+def test_find_peaks_distance_is_scipys():
+    """find_peaks_distance = scipy.signal.find_peaks(x, distance=d)[0], plateaus included (peak
+    heights distinct: scipy orders equal heights by an unstable sort)."""
+    from scipy import signal
+
+    rng = np.random.default_rng(11)
+    for trial in range(200):
+        n = int(rng.integers(1, 400))
+        x = np.cumsum(rng.normal(size=n)) + rng.normal(size=n)
+        if trial % 2:  # plateaus of distinct heights
+            for start in rng.integers(0, n, size=max(1, n // 20)):
+                x[start:start + int(rng.integers(2, 6))] = x[start]
+        for d in (1, 2, 7, 31.5, 200):
+            np.testing.assert_array_equal(helix_fast.find_peaks_distance(x, d), signal.find_peaks(x, distance=d)[0])
+
+
+def test_split_piece_is_the_reference():
+    """The compiled per-piece segmentation = helix._split_piece(fast=True): the same segments and
+    events (exactly), on tracks with pauses and reorientations, short pieces and no period."""
+    rng = np.random.default_rng(12)
+    tracks, _ = synthetic.reorienting_helical_tracks(4, 12.0, 0.02, rng, noise_um=0.05, pause_s=0.2)
+    pieces = [(g["t"].to_numpy(), g[["x", "y", "z"]].to_numpy()) for _, g in tracks.groupby("particle")]
+    mot = motion_study_tracks(3, 5.0, 2)
+    pieces += [(g["t"].to_numpy(), g[["x", "y", "z"]].to_numpy()) for _, g in mot.groupby("particle")]
+    n_events = 0
+    for t, pos in pieces:
+        t, pos = np.ascontiguousarray(t), np.ascontiguousarray(pos)
+        for n in (len(t), 300, 41, 13, 12, 11, 5, 3):
+            a, b = t[:n], pos[:n]
+            for period in (helix._estimate_period_fast(a, b), np.nan, 0.37):
+                segs, rows = helix._split_piece(a, b, period, 20.0, 0.2, 1, True)
+                s2, r2 = helix_fast.split_piece(a, b, period, 20.0, 0.2, 1)
+                assert [tuple(x) for x in s2.tolist()] == [tuple(x) for x in segs]
+                np.testing.assert_array_equal(r2, np.array(rows, dtype=float).reshape(-1, 3))
+                n_events += len(rows)
+    assert n_events >= 30
+
+
 def test_period_estimate_is_the_reference():
     rng = np.random.default_rng(7)
     tracks, _ = synthetic.reorienting_helical_tracks(4, 12.0, 0.02, rng, noise_um=0.05)

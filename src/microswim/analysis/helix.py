@@ -586,7 +586,8 @@ def _estimate_periods_fast(T, POS, lo, hi):
 
 def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_points=6):
     """:func:`segment_tracks` on arrays (compiled path): the helical segments of the
-    contiguous pieces T[lo[j]:hi[j]], POS[lo[j]:hi[j]] and their fits.
+    contiguous pieces T[lo[j]:hi[j]], POS[lo[j]:hi[j]] (:func:`helix_fast.split_piece`, the
+    compiled :func:`_split_piece`) and their fits (:func:`helix_fast.fit_segments`).
 
     Parameters
     ----------

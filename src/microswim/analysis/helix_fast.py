@@ -12,6 +12,13 @@ The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled 
   ``np.linalg.eigh``: they agree to rounding, and the thresholded results (peaks of the
   gain, score >= min_angle_deg) are the same. A left window is the right window of the
   boundary W frames earlier (the same sums), so it is solved once.
+* :func:`split_piece`: :func:`.helix._split_piece` (the fast path's steps: the period given,
+  :func:`window_scores`) on one piece in one compiled call: median frame step, lags, chord
+  speeds and pauses, the active frames' chords, the window scores, the peaks of the gain at
+  least W frames apart (:func:`find_peaks_distance`, scipy's ``find_peaks(x, distance=W)``:
+  local maxima with plateaus, then the highest first, removing lower ones within W), the
+  score threshold, snapping to a pause within half a window, the segments less ``trim``
+  frames at each end: the same segments and events (tests).
 * :func:`fit_segments`: :func:`.helix.fit_helix` on many segments in one call: the straight
   and at-rest branches, the axis start (chord covariances, the quarter-turn lag), the
   algebraic start's omega (Kasa circle fit, unwrapped phase, line fits; closed forms instead
