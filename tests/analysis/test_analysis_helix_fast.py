@@ -206,11 +206,12 @@ def test_projected_cost_gradient_and_hessian_are_exact():
                   (np.array([1.0, 0.0, 0.0]), 40.0)]:
         a = a / np.linalg.norm(a)
         u, w = helix_fast._frame(a)
-        helix_fast._vp_sums(tc, X, om, 0.0, 2, s, P)
+        XT, cs = np.ascontiguousarray(X.T), np.empty((2, n))
+        helix_fast._vp_sums(tc, XT, om, 0.0, 2, s, P, cs)
         F = helix_fast._vp_cost(float(n), Sxx, mt, Stt, a, u, w, s, P, 2, g, H)
         assert F == pytest.approx(projected_cost(a, om, tc, pos)[0], rel=1e-11)
         s2, P2 = np.empty((3, 2)), np.empty((3, 2, 3))
-        helix_fast._vp_sums(tc, X, om, t[1] - t[0], 2, s2, P2)
+        helix_fast._vp_sums(tc, XT, om, t[1] - t[0], 2, s2, P2, cs)
         np.testing.assert_allclose(P2, P, rtol=0, atol=1e-12 * np.abs(P).max())
 
         def cost(h):
@@ -269,9 +270,10 @@ def test_profile_is_the_reference_and_its_derivatives_exact():
     Sxx, mt, Stt = np.sum(X * X), tc @ X, tc @ tc
     s, P, g, H, work = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3)), np.zeros((3, 3, 3))
     a, u, w = np.empty(3), np.empty(3), np.empty(3)
+    XT, cs = np.ascontiguousarray(X.T), np.empty((2, n))
 
     def prof(om):
-        return helix_fast._profile(tc, X, om, 0.0, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 2)
+        return helix_fast._profile(tc, XT, cs, om, 0.0, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 2)
 
     for om in (5.0, 20.0, 25.1, 33.0, 60.0):
         f, d, c = prof(om)
@@ -384,6 +386,12 @@ def test_batched_period_estimates_are_the_single_ones():
     one = np.array([helix._estimate_period_fast(T[a:b], POS[a:b]) for a, b in zip(lo, hi)])
     np.testing.assert_array_equal(many, one)
     assert np.isfinite(one).sum() >= 3
+    # whole tracks, back to back (the path of pieces_from_arrays: views instead of gathered rows)
+    lo, hi = np.array([0, 601, 1202], np.int64), np.array([601, 1202, 1803], np.int64)
+    many = helix._estimate_periods_fast(T, POS, lo, hi)
+    one = np.array([helix._estimate_period_fast(T[a:b], POS[a:b]) for a, b in zip(lo, hi)])
+    np.testing.assert_array_equal(many, one)
+    assert np.isfinite(one).all()
 
 
 def test_kernels_are_cached_and_constants_shared():

@@ -563,8 +563,13 @@ def _estimate_periods_fast(T, POS, lo, hi):
     n = hi - lo - 1  # chords per piece
     for m in np.unique(n[n >= 12]):
         idx = np.flatnonzero(n == m)
-        rows = lo[idx, None] + np.arange(m + 1)[None, :]  # (G, m + 1)
-        t, pos = T[rows], POS[rows]
+        a0 = lo[idx[0]]
+        if np.array_equal(lo[idx], a0 + (m + 1) * np.arange(len(idx))):  # back to back: views
+            t = T[a0: a0 + len(idx) * (m + 1)].reshape(len(idx), m + 1)
+            pos = POS[a0: a0 + len(idx) * (m + 1)].reshape(len(idx), m + 1, POS.shape[1])
+        else:
+            rows = lo[idx, None] + np.arange(m + 1)[None, :]  # (G, m + 1)
+            t, pos = T[rows], POS[rows]
         c = (pos[:, 1:] - pos[:, :-1]) / (t[:, 1:] - t[:, :-1])[:, :, None]
         c = c - c.mean(axis=1, keepdims=True)
         k = m // 4 + 1

@@ -536,70 +536,69 @@ def _rotate_frame(u, w, a, d1, d2, un, wn, an):
 
 
 @numba.njit(cache=True)
-def _vp_sums(tc, X, om, dt_reg, order, s, P):
-    """The omega-dependent sums of the projected cost: s[k] = (sum t^k cos omega t,
-    sum t^k sin omega t) and P[k] = (sum t^k X cos omega t, sum t^k X sin omega t) for
-    k = 0 .. order (s: (3, 2), P: (3, 2, 3)).
-
-    ``dt_reg`` > 0: the times are a regular grid of that step, and cos, sin are advanced
-    by the rotation of one step between exact values every 32 points (rounding below
-    1e-14); 0: exact cos, sin at every point."""
+def _trig(tc, om, dt_reg, cs):
+    """cs[j] = (cos omega t_j, sin omega t_j): on a regular grid (``dt_reg`` > 0) advanced by
+    the rotation of one step between exact values every 32 points (rounding below 1e-14);
+    else exact at every point."""
     n = tc.shape[0]
-    s[:, :] = 0.0
-    P[:, :, :] = 0.0
+    if dt_reg == 0.0:
+        for j in range(n):
+            cs[0, j] = np.cos(om * tc[j])
+            cs[1, j] = np.sin(om * tc[j])
+        return
     cd = np.cos(om * dt_reg)
     sd = np.sin(om * dt_reg)
     C = 1.0
     S = 0.0
-    c0 = s0 = c1 = s1 = c2 = s2 = 0.0
-    pc00 = pc01 = pc02 = ps00 = ps01 = ps02 = 0.0
-    pc10 = pc11 = pc12 = ps10 = ps11 = ps12 = 0.0
-    pc20 = pc21 = pc22 = ps20 = ps21 = ps22 = 0.0
     for j in range(n):
-        t = tc[j]
-        if dt_reg == 0.0 or (j & 31) == 0:
-            C = np.cos(om * t)
-            S = np.sin(om * t)
+        if (j & 31) == 0:
+            C = np.cos(om * tc[j])
+            S = np.sin(om * tc[j])
         else:
             C, S = C * cd - S * sd, S * cd + C * sd
-        x0, x1, x2 = X[j, 0], X[j, 1], X[j, 2]
-        c0 += C
-        s0 += S
-        pc00 += x0 * C
-        pc01 += x1 * C
-        pc02 += x2 * C
-        ps00 += x0 * S
-        ps01 += x1 * S
-        ps02 += x2 * S
-        if order >= 1:
-            tC = t * C
-            tS = t * S
-            c1 += tC
-            s1 += tS
-            pc10 += x0 * tC
-            pc11 += x1 * tC
-            pc12 += x2 * tC
-            ps10 += x0 * tS
-            ps11 += x1 * tS
-            ps12 += x2 * tS
-            if order >= 2:
-                ttC = t * tC
-                ttS = t * tS
-                c2 += ttC
-                s2 += ttS
-                pc20 += x0 * ttC
-                pc21 += x1 * ttC
-                pc22 += x2 * ttC
-                ps20 += x0 * ttS
-                ps21 += x1 * ttS
-                ps22 += x2 * ttS
-    s[0, 0], s[0, 1], s[1, 0], s[1, 1], s[2, 0], s[2, 1] = c0, s0, c1, s1, c2, s2
-    P[0, 0, 0], P[0, 0, 1], P[0, 0, 2] = pc00, pc01, pc02
-    P[0, 1, 0], P[0, 1, 1], P[0, 1, 2] = ps00, ps01, ps02
-    P[1, 0, 0], P[1, 0, 1], P[1, 0, 2] = pc10, pc11, pc12
-    P[1, 1, 0], P[1, 1, 1], P[1, 1, 2] = ps10, ps11, ps12
-    P[2, 0, 0], P[2, 0, 1], P[2, 0, 2] = pc20, pc21, pc22
-    P[2, 1, 0], P[2, 1, 1], P[2, 1, 2] = ps20, ps21, ps22
+        cs[0, j] = C
+        cs[1, j] = S
+
+
+@numba.njit(cache=True, fastmath={"reassoc", "contract"})
+def _moment_sums(tc, XT, cs, order, s, P):
+    """The sums of :func:`_vp_sums` from the cosines and sines cs (2, n) and the positions XT
+    (3, n); reassociated (SIMD) sums: they differ from sequential ones by rounding."""
+    n = tc.shape[0]
+    for k in range(order + 1):
+        a0 = a1 = 0.0
+        p0 = p1 = p2 = q0 = q1 = q2 = 0.0
+        for j in range(n):
+            tk = 1.0
+            if k == 1:
+                tk = tc[j]
+            elif k == 2:
+                tk = tc[j] * tc[j]
+            C = tk * cs[0, j]
+            S = tk * cs[1, j]
+            a0 += C
+            a1 += S
+            p0 += XT[0, j] * C
+            p1 += XT[1, j] * C
+            p2 += XT[2, j] * C
+            q0 += XT[0, j] * S
+            q1 += XT[1, j] * S
+            q2 += XT[2, j] * S
+        s[k, 0] = a0
+        s[k, 1] = a1
+        P[k, 0, 0], P[k, 0, 1], P[k, 0, 2] = p0, p1, p2
+        P[k, 1, 0], P[k, 1, 1], P[k, 1, 2] = q0, q1, q2
+
+
+@numba.njit(cache=True)
+def _vp_sums(tc, XT, om, dt_reg, order, s, P, cs):
+    """The omega-dependent sums of the projected cost: s[k] = (sum t^k cos omega t,
+    sum t^k sin omega t) and P[k] = (sum t^k X cos omega t, sum t^k X sin omega t) for
+    k = 0 .. order (s: (3, 2), P: (3, 2, 3)); XT (3, n) the positions X transposed; cs (2, n)
+    scratch.
+    cos, sin by :func:`_trig`."""
+    _trig(tc, om, dt_reg, cs)
+    _moment_sums(tc, XT, cs, order, s, P)
 
 
 @numba.njit(cache=True)
@@ -702,14 +701,14 @@ def _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, want, g, H):
 
 
 @numba.njit(cache=True)
-def _vp_linear(tc, X, u, w, a, om, dt_reg, mt, Stt):
+def _vp_linear(tc, X, XT, cs, u, w, a, om, dt_reg, mt, Stt):
     """The linear parameters at (a, omega) in closed form and the residual sum of squares
     by a direct pass (no cancellation: exact helices give rms at rounding).
     Returns (cost, v, R)."""
     n = float(tc.shape[0])
     s = np.empty((3, 2))
     P = np.empty((3, 2, 3))
-    _vp_sums(tc, X, om, dt_reg, 0, s, P)
+    _vp_sums(tc, XT, om, dt_reg, 0, s, P, cs)
     Ec, Es = s[0, 0], s[0, 1]
     D = n * n - Ec * Ec - Es * Es
     Pc, Ps = P[0, 0], P[0, 1]
@@ -720,18 +719,11 @@ def _vp_linear(tc, X, u, w, a, om, dt_reg, mt, Stt):
     cu = -(Ec * Zr - Es * Zi) / D
     cw = -(Ec * Zi + Es * Zr) / D
     v = _dot(a, mt) / Stt
-    cd = np.cos(om * dt_reg)
-    sd = np.sin(om * dt_reg)
-    C = 1.0
-    S = 0.0
     cost = 0.0
-    for j in range(tc.shape[0]):
+    for j in range(tc.shape[0]):  # cs: cos, sin at omega (from _vp_sums)
         t = tc[j]
-        if dt_reg == 0.0 or (j & 31) == 0:
-            C = np.cos(om * t)
-            S = np.sin(om * t)
-        else:
-            C, S = C * cd - S * sd, S * cd + C * sd
+        C = cs[0, j]
+        S = cs[1, j]
         x0, x1, x2 = X[j, 0], X[j, 1], X[j, 2]
         eu = cu + A * C - B * S - (x0 * u[0] + x1 * u[1] + x2 * u[2])
         ew = cw + A * S + B * C - (x0 * w[0] + x1 * w[1] + x2 * w[2])
@@ -805,14 +797,14 @@ def _sphere_min(M00, M01, M02, M11, M12, M22, b, work, a):
 
 
 @numba.njit(cache=True)
-def _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, order):
+def _profile(tc, XT, cs, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, order):
     """The profile f(omega) = min over unit axes a of the projected cost F(a, omega): the
     axis a (the global minimum, :func:`_sphere_min`) with its frame (u, w) into a, u, w,
     and f, f' (envelope: dF/domega at a; ``order`` >= 1) and f'' (the Schur complement of the
     axis block of F's Hessian; ``order`` 2). Returns (f, f', f''), 0 for those not asked for;
     inf where omega ~ 0."""
     n = float(tc.shape[0])
-    _vp_sums(tc, X, om, dt_reg, order, s, P)
+    _vp_sums(tc, XT, om, dt_reg, order, s, P, cs)
     Ec, Es = s[0, 0], s[0, 1]
     Dn = n * n - Ec * Ec - Es * Es
     if not Dn > 1e-12 * n * n:
@@ -845,7 +837,7 @@ def _profile(tc, X, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, order):
 
 
 @numba.njit(cache=True)
-def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
+def _descend(tc, XT, cs, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
     """The local minimum of the profile f(omega) (even in omega; searched on omega > 0)
     downhill from |omega0|: march in steps of MARCH pi / max|t| (a tenth of the spacing of
     the profile's side lobes; f and f' there) until f rises or f' changes sign, then the
@@ -861,7 +853,7 @@ def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
     delta = MARCH * np.pi / half
     om_max = np.pi / dt_med if dt_med > 0.0 else np.inf  # (Nyquist)
     cur = max(abs(om0), delta)
-    fcur, dcur, _c = _profile(tc, X, cur, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 1)
+    fcur, dcur, _c = _profile(tc, XT, cs, cur, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 1)
     nfev = 1
     last = cur  # where a, u, w were last evaluated
     step = -delta if dcur > 0.0 else delta  # downhill
@@ -871,7 +863,7 @@ def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
         nxt = cur + step
         if not (nxt > 0.5 * delta and nxt < om_max):
             break
-        fn, dn, _c = _profile(tc, X, nxt, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 1)
+        fn, dn, _c = _profile(tc, XT, cs, nxt, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 1)
         nfev += 1
         last = nxt
         if fn >= fcur or dn * step > 0.0:  # f rose, or f' changed sign: a bracket
@@ -889,7 +881,7 @@ def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
             xn = 0.5 * (lo + hi)
         while nfev < maxev:
             x = xn
-            fx, dx, cx = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 2)
+            fx, dx, cx = _profile(tc, XT, cs, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 2)
             nfev += 1
             last = x
             if dx == 0.0 or hi - lo <= NEWTON_RTOL * hi:
@@ -904,13 +896,13 @@ def _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
             if abs(xn - x) <= NEWTON_RTOL * x:
                 break
     if last != x:
-        fx, _d, _c = _profile(tc, X, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 0)
+        fx, _d, _c = _profile(tc, XT, cs, x, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, 0)
         nfev += 1
     return fx, x, nfev
 
 
 @numba.njit(cache=True)
-def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
+def _search(tc, XT, cs, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
     """:func:`_descend` from |omega0|, then from the profile's value one side-lobe spacing
     (pi / max|t|) above and below the minimum found, where that is lower (at most
     MAX_HOPS times). a, u, w: the axis and frame at the result. Returns (f, omega,
@@ -926,7 +918,7 @@ def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
     half = max(abs(tc[0]), abs(tc[tc.shape[0] - 1]))
     lobe = np.pi / half
     om_max = np.pi / dt_med if dt_med > 0.0 else np.inf
-    f, om, nfev = _descend(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev)
+    f, om, nfev = _descend(tc, XT, cs, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev)
     for _hop in range(MAX_HOPS):
         best = f
         start = 0.0
@@ -934,14 +926,14 @@ def _search(tc, X, om0, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev):
             y = om + sgn * lobe
             if not (y > 0.5 * MARCH * lobe and y < om_max):
                 continue
-            fy, _d, _c = _profile(tc, X, y, dt_reg, Sxx, mt, Stt, s, P, ab, ub, wb, g, H, work, 0)
+            fy, _d, _c = _profile(tc, XT, cs, y, dt_reg, Sxx, mt, Stt, s, P, ab, ub, wb, g, H, work, 0)
             nfev += 1
             if fy < best:
                 best = fy
                 start = y
         if start == 0.0:
             break
-        f, om, ne = _descend(tc, X, start, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev)
+        f, om, ne = _descend(tc, XT, cs, start, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, maxev)
         nfev += ne
     return f, om, nfev
 
@@ -981,8 +973,10 @@ def _refine_vp(t, pos, axis, dt_med, out):
     a = np.empty(3)
     u = np.empty(3)
     w = np.empty(3)
-    _f, om, nfev = _search(tc, X, om, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, VP_MAXEV)
-    cost, v, R = _vp_linear(tc, X, u, w, a, om, dt_reg, mt, Stt)
+    XT = np.ascontiguousarray(X.T)
+    cs = np.empty((2, n))
+    _f, om, nfev = _search(tc, XT, cs, om, dt_reg, dt_med, Sxx, mt, Stt, a, u, w, VP_MAXEV)
+    cost, v, R = _vp_linear(tc, X, XT, cs, u, w, a, om, dt_reg, mt, Stt)
     if v < 0.0:  # travel opposite to the chord-oriented axis: only for near-circles
         a = -a
         v = -v

@@ -400,7 +400,8 @@ def msd_sums_batched(pos: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndar
 
     The same FFT identity as :func:`microswim.analysis.msd.msd_fft` (positions shifted to their
     mean; sum_j |r_{j+k} - r_j|^2 = Q(k) + Q'(k) - 2 C(k) with Q, Q' the partial sums of |r|^2
-    and C the autocorrelation), one real FFT over all tracks and components; equal to it to
+    and C the autocorrelation), one real FFT over all tracks and components, of length T + K
+    (zero-padded: the circular correlation has no wrap-around at lags <= K); equal to it to
     rounding (tested).
     """
     T, B, d = pos.shape
@@ -409,7 +410,7 @@ def msd_sums_batched(pos: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndar
     if T < 2:
         return S, N
     r = pos - pos.mean(axis=0)
-    n = sp_fft.next_fast_len(2 * T - 1, real=True)
+    n = sp_fft.next_fast_len(T + K, real=True)  # no wrap-around at lags <= K
     f = sp_fft.rfft(np.ascontiguousarray(r.transpose(1, 2, 0)), n=n, axis=-1)  # (B, d, n // 2 + 1)
     C = sp_fft.irfft(f.real**2 + f.imag**2, n=n, axis=-1)[:, :, : K + 1].sum(axis=1).T  # (K + 1, B)
     sq = np.sum(r * r, axis=2)  # (T, B)
