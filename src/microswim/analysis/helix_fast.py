@@ -35,7 +35,8 @@ The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled 
   cancellation: noise-free helices give it at rounding).
 
   cos and sin of the phase on a regular time grid: advanced by the rotation of one frame,
-  exact values every 32 points (rounding below 1e-14).
+  exact values every 32 points (rounding below 1e-14); the moment sums reassociated
+  (``fastmath`` reassoc/contract: SIMD), which moves them by rounding only.
 
 Output rows of :func:`fit_segments` are the :class:`.helix.HelixFit` fields in
 :data:`FIT_FIELDS` order.
@@ -55,8 +56,9 @@ FIT_FIELDS = ("axis_x", "axis_y", "axis_z", "radius_um", "pitch_um", "omega_rad_
 
 STRAIGHT_RTOL = 1e-9  # the reference's helix.STRAIGHT_RTOL (checked equal in the tests)
 _DEG = 180.0 / np.pi
-#: Profile search: march steps of MARCH pi / max|t - mean t| in omega, Newton until a step is
-#: below NEWTON_RTOL omega.
+#: Profile search (the reference's helix.MARCH, ... ; checked equal in the tests): march steps of
+#: MARCH pi / max|t - mean t| in omega, Newton until a step is below NEWTON_RTOL omega, at most
+#: MAX_HOPS hops to a lower side lobe, at most VP_MAXEV profile evaluations per descent.
 MARCH = 0.1
 NEWTON_RTOL = 1e-14
 MAX_HOPS = 4
@@ -1001,7 +1003,7 @@ def _refine_vp(t, pos, axis, dt_med, out):
 @numba.njit(cache=True)
 def fit_one(t, pos, out, work):
     """:func:`.helix.fit_helix` of one segment (N >= 4), fields into out (15,).
-    Returns the number of function evaluations of the MINPACK phase (0: straight or at
+    Returns the number of profile evaluations of the variable-projection search (0: straight or at
     rest)."""
     n = t.shape[0]
     mean, cov = _chord_moments(t, pos, 1)
@@ -1061,7 +1063,7 @@ def fit_segments(t, pos, starts, stops):
     """:func:`.helix.fit_helix` of the segments t[starts[k]:stops[k]] (each >= 4 points).
 
     Returns (K, 15) float64 rows of :data:`FIT_FIELDS` and (K,) numbers of function
-    evaluations of the MINPACK phase (0 for straight and resting segments)."""
+    evaluations of the profile search (0 for straight and resting segments)."""
     K = starts.shape[0]
     out = np.empty((K, 15))
     iters = np.zeros(K, dtype=np.int64)
