@@ -214,9 +214,8 @@ def test_projected_cost_gradient_and_hessian_are_exact():
         helix_fast._vp_sums(tc, XT, om, t[1] - t[0], 2, s2, P2, cs)
         np.testing.assert_allclose(P2, P, rtol=0, atol=1e-12 * np.abs(P).max())
 
-        def cost(h):
-            un, wn, an = np.empty(3), np.empty(3), np.empty(3)
-            helix_fast._rotate_frame(u, w, a, h[0], h[1], un, wn, an)
+        def cost(h):  # the axis turned by the rotation vector h0 u + h1 w (the kernel's parameters)
+            an = Rotation.from_rotvec(h[0] * u + h[1] * w).apply(a)
             return projected_cost(an, om + h[2], tc, pos)[0]
 
         eps = 1e-4

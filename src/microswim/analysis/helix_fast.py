@@ -493,47 +493,6 @@ def _algebraic(t, pos, a, u, w):
     return radius, centre, phi0, omega, v_par
 
 
-@numba.njit(cache=True)
-def _rotate_frame(u, w, a, d1, d2, un, wn, an):
-    """(un, wn, an): the frame rotated by the rotation vector d1 u + d2 w (Rodrigues),
-    re-orthonormalised (a normalised, u made normal to it, w = a x u)."""
-    k0 = d1 * u[0] + d2 * w[0]
-    k1 = d1 * u[1] + d2 * w[1]
-    k2 = d1 * u[2] + d2 * w[2]
-    th = np.sqrt(k0 * k0 + k1 * k1 + k2 * k2)
-    if th == 0.0:
-        un[:] = u
-        wn[:] = w
-        an[:] = a
-        return
-    k0 /= th
-    k1 /= th
-    k2 /= th
-    cth = np.cos(th)
-    sth = np.sin(th)
-    for x, y in ((u, un), (a, an)):
-        kd = (k0 * x[0] + k1 * x[1] + k2 * x[2]) * (1.0 - cth)
-        y[0] = x[0] * cth + (k1 * x[2] - k2 * x[1]) * sth + k0 * kd
-        y[1] = x[1] * cth + (k2 * x[0] - k0 * x[2]) * sth + k1 * kd
-        y[2] = x[2] * cth + (k0 * x[1] - k1 * x[0]) * sth + k2 * kd
-    nrm = np.sqrt(an[0] * an[0] + an[1] * an[1] + an[2] * an[2])
-    an[0] /= nrm
-    an[1] /= nrm
-    an[2] /= nrm
-    d = un[0] * an[0] + un[1] * an[1] + un[2] * an[2]
-    un[0] -= d * an[0]
-    un[1] -= d * an[1]
-    un[2] -= d * an[2]
-    nrm = np.sqrt(un[0] * un[0] + un[1] * un[1] + un[2] * un[2])
-    un[0] /= nrm
-    un[1] /= nrm
-    un[2] /= nrm
-    wn[0] = an[1] * un[2] - an[2] * un[1]
-    wn[1] = an[2] * un[0] - an[0] * un[2]
-    wn[2] = an[0] * un[1] - an[1] * un[0]
-
-
-
 # ------------------------------------------------- variable projection (the fit's core)
 
 
