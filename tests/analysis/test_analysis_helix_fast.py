@@ -190,17 +190,23 @@ def test_fast_fit_is_a_true_minimum():
 # ------------------------------------------------------------------ kernels
 
 
+def _noisy_helix(seed, n, dt, helix, axis, noise):
+    """n points of a helix (radius um, pitch um, frequency Hz) every dt s with white noise (um), and the
+    centred sums the kernels take: t, pos, tc, X, sum |X|^2, sum t X, sum t^2."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) * dt
+    pos = synthetic.helix_positions(t, *helix, axis=axis) + rng.normal(0, noise, (n, 3))
+    tc = t - t.mean()
+    X = pos - pos.mean(axis=0)
+    return t, pos, tc, X, np.sum(X * X), tc @ X, tc @ tc
+
+
 def test_projected_cost_gradient_and_hessian_are_exact():
     """_vp_cost (closed form from the sums of _vp_sums) against the lstsq projected cost, and its
     gradient and Hessian in the local parameters (e1, e2, omega; the axis rotated by e1 u + e2 w)
     against central differences of it; the regular-grid recurrence gives the same sums."""
-    rng = np.random.default_rng(0)
     n = 60
-    t = np.arange(n) * 0.02
-    pos = synthetic.helix_positions(t, 1.0, 4.0, 2.5, axis=(1, 0.3, 0)) + rng.normal(0, 0.2, (n, 3))
-    tc = t - t.mean()
-    X = pos - pos.mean(axis=0)
-    Sxx, mt, Stt = np.sum(X * X), tc @ X, tc @ tc
+    t, pos, tc, X, Sxx, mt, Stt = _noisy_helix(0, n, 0.02, (1.0, 4.0, 2.5), (1, 0.3, 0), 0.2)
     s, P, g, H = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3))
     for a, om in [(np.array([0.9, 0.4, 0.1]), 14.0), (np.array([0.2, 0.3, -0.9]), -7.0),
                   (np.array([1.0, 0.0, 0.0]), 40.0)]:
@@ -260,13 +266,8 @@ def test_sphere_minimum_is_global_and_the_reference():
 def test_profile_is_the_reference_and_its_derivatives_exact():
     """The compiled profile f(omega), f'(omega) and the axis = the reference's; f' and f'' against
     central differences of f."""
-    rng = np.random.default_rng(5)
     n = 90
-    t = np.arange(n) * 0.01
-    pos = synthetic.helix_positions(t, 0.7, 3.0, 4.0, axis=(0, 0.2, 1)) + rng.normal(0, 0.1, (n, 3))
-    tc = t - t.mean()
-    X = pos - pos.mean(axis=0)
-    Sxx, mt, Stt = np.sum(X * X), tc @ X, tc @ tc
+    t, pos, tc, X, Sxx, mt, Stt = _noisy_helix(5, n, 0.01, (0.7, 3.0, 4.0), (0, 0.2, 1), 0.1)
     s, P, g, H, work = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3)), np.zeros((3, 3, 3))
     a, u, w = np.empty(3), np.empty(3), np.empty(3)
     XT, cs = np.ascontiguousarray(X.T), np.empty((2, n))
