@@ -170,11 +170,6 @@ def _load(folder: Path, fig: str) -> dict | None:
     return json.loads(p.read_text()) if p.exists() else None
 
 
-def _exponent(n, v):
-    n, v = np.asarray(n, float), np.asarray(v, float)
-    return float(np.polyfit(np.log(n), np.log(v), 1)[0])
-
-
 def figure_tables(printed: Path, calibrated: Path) -> list[str]:
     out = []
     a3, c3 = _load(printed, "fig3"), _load(calibrated, "fig3")
@@ -221,10 +216,9 @@ def figure_tables(printed: Path, calibrated: Path) -> list[str]:
                 f"{g(c['plateau_from_mM_mm'])} mM/mm."
             )
         if fig == "fig7c":
-            out.append(
-                f"\nSpeed ~ n^k: k = {_exponent(a[key], a['speed_um_s']):.2f} as printed, "
-                f"{_exponent(c[key], c['speed_um_s']):.2f} calibrated (10 ms chords); travel speed "
-                f"{_exponent(a[key], a['travel_speed_um_s']):.2f} and {_exponent(c[key], c['travel_speed_um_s']):.2f}."
+            out.append(  # the exponents fig7c records (its log-log fits)
+                f"\nSpeed ~ n^k: k = {a['speed_exponent']:.2f} as printed, {c['speed_exponent']:.2f} calibrated "
+                f"(10 ms chords); travel speed {a['travel_speed_exponent']:.2f} and {c['travel_speed_exponent']:.2f}."
             )
         out.append("")
     return out

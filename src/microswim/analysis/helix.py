@@ -186,13 +186,11 @@ def _algebraic(t, pos, axis):
     return radius, centre, phi0, omega, v_par
 
 
-#: Profile search (shared with the compiled twin, checked equal in the tests): march steps of
+#: Profile search, defined once in the compiled twin (the same rules here): march steps of
 #: MARCH pi / max|t - mean t| in omega; the root of f' to NEWTON_RTOL (relative); at most
 #: MAX_HOPS hops to a lower side lobe; at most VP_MAXEV profile evaluations per descent.
-MARCH = 0.1
-NEWTON_RTOL = 1e-14
-MAX_HOPS = 4
-VP_MAXEV = 200
+MARCH, NEWTON_RTOL = helix_fast.MARCH, helix_fast.NEWTON_RTOL
+MAX_HOPS, VP_MAXEV = helix_fast.MAX_HOPS, helix_fast.VP_MAXEV
 
 
 def _sphere_min(M, b):

@@ -56,7 +56,7 @@ FIT_FIELDS = ("axis_x", "axis_y", "axis_z", "radius_um", "pitch_um", "omega_rad_
 
 STRAIGHT_RTOL = 1e-9  # the reference's helix.STRAIGHT_RTOL (checked equal in the tests)
 _DEG = 180.0 / np.pi
-#: Profile search (the reference's helix.MARCH, ... ; checked equal in the tests): march steps of
+#: Profile search (used by the reference too, as helix.MARCH, ...): march steps of
 #: MARCH pi / max|t - mean t| in omega, Newton until a step is below NEWTON_RTOL omega, at most
 #: MAX_HOPS hops to a lower side lobe, at most VP_MAXEV profile evaluations per descent.
 MARCH = 0.1

@@ -390,9 +390,9 @@ def _summarise(
     best_runs, pred_runs = results[: len(best_seeds)], results[len(best_seeds) :]
     labels = cal.plan.labels()
     B = np.array([r["stats"] for r in best_runs])
-    with warnings.catch_warnings():  # a statistic no replicate gave: NaN, reported as such
+    fit = _mean_statistics(best_runs)  # a statistic no replicate gave: NaN, reported as such
+    with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        fit = np.nanmean(B, axis=0)
         fit_sd = np.nanstd(B, axis=0, ddof=1) if len(B) > 1 else np.full(len(labels), np.nan)
     z = z_scores(fit, cal.target, cal.sigma)
     units = cal.units()
