@@ -59,6 +59,10 @@ class LazyGroup(click.Group):
             "Fit the model's free parameters to measured tracks or target statistics (CALIB.toml); write "
             "DIR/posterior.parquet, DIR/summary.json, DIR/best.toml and plots.",
         ),
+        "observe": (
+            "microswim.observation.cli:observe",
+            "See RESULT.nc as a microscope does (view, frames, blur, noise, cut tracks); write a track table.",
+        ),
     }
 
     def list_commands(self, ctx):

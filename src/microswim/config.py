@@ -256,7 +256,35 @@ class Propulsion(_Model):
         return self
 
 
-PositionSpec = Union[Literal["random"], Vec3, list[Vec3]]
+class StartRegion(_Model):
+    """A region where bodies start uniformly at random, in the lab frame, with or without a box: a box
+    ``{low = [x, y, z], high = [x, y, z]}`` or a ball ``{center = [x, y, z], radius = R}``, um. In open
+    fluid this seeds a population around a microscope's view (``microswim.observation``), so that bodies
+    enter and leave it as in an experiment."""
+
+    low: Vec3 | None = Field(None, description="box region: low corner, um")
+    high: Vec3 | None = Field(None, description="box region: high corner, um")
+    center: Vec3 | None = Field(None, description="ball region: centre, um")
+    radius: float | None = Field(None, gt=0, description="ball region: radius, um")
+
+    @model_validator(mode="after")
+    def _shape(self) -> "StartRegion":
+        box, ball = (self.low is not None, self.high is not None), (self.center is not None, self.radius is not None)
+        if not (all(box) and not any(ball)) and not (all(ball) and not any(box)):
+            raise ValueError("a start region is either {low, high} (a box, um) or {center, radius} (a ball, um)")
+        if all(box) and not all(hi > lo for lo, hi in zip(self.low, self.high)):
+            raise ValueError(f"every component of high {list(self.high)} must exceed low {list(self.low)}")
+        return self
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The region's bounding box (low, high), um."""
+        if self.low is not None:
+            return np.asarray(self.low, float), np.asarray(self.high, float)
+        c = np.asarray(self.center, float)
+        return c - self.radius, c + self.radius
+
+
+PositionSpec = Union[Literal["random"], Vec3, list[Vec3], StartRegion]
 
 
 class Microswimmers(_Model):
@@ -288,8 +316,8 @@ class Microswimmers(_Model):
     )
     position: PositionSpec | None = Field(
         None,
-        description="'random' (uniform in the box), one [x,y,z] for all, or one per swimmer, um; default random "
-        "in a box, origin without one",
+        description="'random' (uniform in the box), one [x,y,z] for all, one per swimmer, or a start region "
+        "({low, high} or {center, radius}, um; open fluid too); default random in a box, origin without one",
     )
     orientation: Literal["random", "identity"] = Field("random", description="initial body orientation")
     initial_motor: InitialMotor = Field(
@@ -398,7 +426,7 @@ class FreeBacteria(_Model):
     tumble_angle_mean_deg: float = Field(68.0, ge=0, le=180, description="mean turn angle of a tumble, degrees")
     tumble_angle_sd_deg: float = Field(36.0, ge=0, description="s.d. of the turn angle, degrees")
     position: PositionSpec | None = Field(
-        None, description="as for microswimmers: random, one [x,y,z] for all or one per cell, um"
+        None, description="as for microswimmers: random, one [x,y,z] for all, one per cell, or a start region, um"
     )
     initial_motor: InitialMotor = Field("stationary", description="initial motor state")
     # ---- extensions (docs/extensions.md); the defaults are the paper's model ----
@@ -708,7 +736,18 @@ class Scenario(_Model):
         for kind, groups in (("microswimmers", self.microswimmers), ("free_bacteria", self.free_bacteria)):
             for i, g in enumerate(groups):
                 if g.position == "random" and box is None:
-                    raise ValueError(f"{kind}[{i}].position = 'random' needs an [environment.box]")
+                    raise ValueError(
+                        f"{kind}[{i}].position = 'random' needs an [environment.box]; in open fluid give a start "
+                        "region instead: position = {low = [x, y, z], high = [x, y, z]} or {center = [x, y, z], "
+                        "radius = R} (um)"
+                    )
+                if isinstance(g.position, StartRegion) and box is not None:
+                    lo, hi = g.position.bounds()
+                    if (lo < np.asarray(box.low)).any() or (hi > np.asarray(box.high)).any():
+                        raise ValueError(
+                            f"{kind}[{i}].position: the start region {lo.tolist()} .. {hi.tolist()} um is not "
+                            f"inside the box {list(box.low)} .. {list(box.high)} um"
+                        )
                 if box is not None and kind == "microswimmers":
                     span = min(hi - lo for lo, hi in zip(box.low, box.high))
                     if 2 * g.radius >= span:

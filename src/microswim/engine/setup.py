@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from ..config import FreeBacteria, Microswimmers, Scenario
+from ..config import FreeBacteria, Microswimmers, Scenario, StartRegion
 from ..config import Walls as WallsConfig
 from ..model import pathway as pw
 from ..model.bodies import axis_basis, explicit_attachment, random_attachment
@@ -88,6 +88,13 @@ def _free_group(g: FreeBacteria, dt: float, kT: float, eta: float) -> list[float
 def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
     if spec is None:
         spec = "random" if np.isfinite(low).all() else (0.0, 0.0, 0.0)
+    if isinstance(spec, StartRegion):  # uniform in a box, or in a ball (radius R u^(1/3), isotropic direction)
+        if spec.low is not None:
+            return rng.uniform(np.asarray(spec.low, float), np.asarray(spec.high, float), size=(n, 3))
+        u = rng.normal(size=(n, 3))
+        u /= np.linalg.norm(u, axis=1, keepdims=True)
+        r = spec.radius * rng.random(n) ** (1.0 / 3.0)
+        return np.asarray(spec.center, float) + r[:, None] * u
     if spec == "random":
         return rng.uniform(low + margin, high - margin, size=(n, 3))
     arr = np.asarray(spec, float)
