@@ -64,7 +64,9 @@ def cpu_name() -> str:
 
 
 def simulator_of(cal: Calibration) -> Simulator:
-    return Simulator(cal.base.to_dict(), tuple(cal.names), cal.plan, cal.target, cal.sigma, cal.source)
+    return Simulator(
+        cal.base.to_dict(), tuple(cal.names), cal.plan, cal.target, cal.sigma, cal.source, cal.observation
+    )
 
 
 def weighted_quantile(x, w, q):
@@ -136,6 +138,8 @@ def _simulate_task(task):
     for plots, the full ensemble MSD curve (lag s, um^2) and the reorientation angles (deg)."""
     sim, values, seed, full = task
     ts = sim.pieces(values, seed)
+    if ts is None:  # the observation saw no track
+        return {"values": list(values), "seed": seed, "stats": np.full(len(sim.target), np.nan)}
     stats = sim.plan.vector(sim.plan.evaluate(ts))
     out = {"values": list(values), "seed": seed, "stats": stats}
     if full and ts.S is not None:
@@ -426,6 +430,8 @@ def _summarise(
         "cpu": cpu_name(),
         "cores": os.cpu_count(),
         "generations": gens,
+        "observation": None if cal.observation is None else cal.observation.model_dump(mode="json"),
+        "population": cal.population,
         "parameters": params,
         "best": {
             "params": dict(zip(cal.names, best_values)),

@@ -20,6 +20,7 @@ import numba
 import numpy as np
 
 from ..engine import advance, init
+from ..observation import Observation, observe
 from ..sweep.spec import point_scenario
 from .statistics import SummaryPlan, TrackSet
 
@@ -65,6 +66,8 @@ class Simulator:
 
     base : the base scenario as a dict.  paths : free parameters (dotted paths) in order.
     plan : the statistics.  target, sigma : the targets, for the FAR replacement.
+    observation : how the data were seen (None: every body's complete track); its noise and random
+    choice are seeded by the simulation's seed, so one (values, seed) gives one set of tracks.
     """
 
     base: dict
@@ -73,18 +76,33 @@ class Simulator:
     target: np.ndarray
     sigma: np.ndarray
     source: str = "calibration"
+    observation: Observation | None = None
 
     def scenario(self, values, seed: int):
         params = {p: float(v) for p, v in zip(self.paths, values)}
         return point_scenario(self.base, params, seed, self.source, what="parameter")
 
-    def pieces(self, values, seed: int) -> TrackSet:
-        """The per-track pieces of one simulation at ``values`` with ``seed``."""
-        return self.plan.pieces_from_arrays(*simulate_positions(self.scenario(values, seed)))
+    def pieces(self, values, seed: int) -> TrackSet | None:
+        """The per-track pieces of one simulation at ``values`` with ``seed`` (seen through the
+        observation, if any; None when it sees no track)."""
+        t, pos = simulate_positions(self.scenario(values, seed))
+        if self.observation is None:
+            return self.plan.pieces_from_arrays(t, pos)
+        obs = self.observation.model_copy(update={"seed": int(seed) % 2**63})
+        seen = observe(t, pos, obs, allow_empty=True)
+        if not len(seen.tracks):
+            return None
+        tr = seen.tracks  # sorted by track and frame, each track gap-free
+        lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
+        hi = np.r_[lo[1:], len(tr)]
+        return self.plan.pieces_from_ragged(tr["t"].to_numpy(), tr[list(obs.dims)].to_numpy(), lo, hi)
 
     def statistics(self, values, seed: int) -> np.ndarray:
         """The raw statistics vector of one simulation (NaN where none)."""
-        return self.plan.vector(self.plan.evaluate(self.pieces(values, seed)))
+        ts = self.pieces(values, seed)
+        if ts is None:
+            return np.full(len(self.target), np.nan)
+        return self.plan.vector(self.plan.evaluate(ts))
 
     def __call__(self, values, seed: int) -> np.ndarray:
         try:

@@ -57,9 +57,12 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from ..analysis.measures import THREE_D, scenario_errors, tracks_errors
 from ..analysis.tracks import AnalysisInputError, as_tracks
-from ..config import Scenario
+from ..config import Scenario, StartRegion
+from ..observation import Observation, ObservationError, observation_from_dict, observe
+from ..observation.microscope import view_overlaps
 from ..sweep.paths import canonical_keys, field_unit, parse_path
 from ..sweep.spec import SweepError, error_text, point_scenario, read_toml, resolve_base
+from .model import simulate_positions
 from .statistics import FAST, SLOW, VECTORS, SummaryPlan, TrackSet, known_statistics
 
 __all__ = [
@@ -229,6 +232,11 @@ class CalibrationSpec(_Model):
     statistics: list[str] = Field(min_length=1, description="statistics entering the distance")
     statistics_options: StatisticsOptions = Field(default_factory=StatisticsOptions)
     inference: Inference = Field(default_factory=Inference)
+    observation: dict[str, Any] | None = Field(
+        None,
+        description="how the data were seen ([observation] table, microswim.observation): every simulated "
+        "experiment is seen the same way before its statistics are taken",
+    )
 
     @field_validator("parameters")
     @classmethod
@@ -273,6 +281,9 @@ class Calibration:
     target_values: dict
     data: TrackSet | None
     source: str
+    observation: Observation | None = None
+    #: how the simulated population was sized to the data's number of tracks (None: as in the base)
+    population: dict | None = None
 
     @property
     def names(self) -> list[str]:
@@ -418,12 +429,121 @@ def _bootstrap_sigma(plan: SummaryPlan, ts: TrackSet, n_boot: int, rng) -> np.nd
     return sigma
 
 
-def _plan(spec: CalibrationSpec, base: Scenario, default_max_lag_s: float) -> SummaryPlan:
+def _observation(spec: CalibrationSpec, base: Scenario, source: str) -> Observation | None:
+    """The [observation] table, validated, and checked against the base scenario before anything runs:
+    the view must meet the region the bodies are in (the box, or where they start in open fluid)."""
+    if spec.observation is None:
+        return None
+    try:
+        obs = observation_from_dict(spec.observation, f"{source} [observation]")
+    except ObservationError as e:
+        raise CalibrationError(str(e)) from None
+    box = base.environment.box
+    regions = []
+    if box is not None:
+        regions.append(("the box", box.low, box.high))
+    else:
+        for kind, groups in (("microswimmers", base.microswimmers), ("free_bacteria", base.free_bacteria)):
+            for i, g in enumerate(groups):
+                if isinstance(g.position, StartRegion):
+                    regions.append((f"{kind}[{i}]'s start region", *g.position.bounds()))
+                else:
+                    p = np.atleast_2d(np.asarray((0.0, 0.0, 0.0) if g.position is None else g.position, float))
+                    regions.append((f"{kind}[{i}]'s start position(s)", p.min(axis=0), p.max(axis=0)))
+    for what, lo, hi in regions:
+        if not view_overlaps(obs, lo, hi):
+            vlo, vhi = obs.view.bounds()
+            raise CalibrationError(
+                f"{source}: observation.view {list(vlo)} .. {list(vhi)} um does not overlap {what} "
+                f"{np.asarray(lo).tolist()} .. {np.asarray(hi).tolist()} um; start the bodies around the view "
+                "(position = {low, high}) or move the view"
+            )
+    if obs.duration is not None and obs.start + obs.duration > base.simulation.duration * (1 + 1e-9):
+        raise CalibrationError(
+            f"{source}: observation: the recording [{obs.start:g}, {obs.start + obs.duration:g}] s ends after "
+            f"the base simulation ({base.simulation.duration:g} s)"
+        )
+    return obs
+
+
+def _whole_frames(obs: Observation, base: Scenario, source: str) -> None:
+    """The frame interval and exposure must be whole numbers of record intervals."""
+    h = base.simulation.record_interval
+    for name in ("frame_interval", "exposure"):
+        v = getattr(obs, name)
+        k = v / h
+        if v and abs(k - round(k)) > 1e-6 * max(1.0, k) or (name == "frame_interval" and round(k) < 1):
+            raise CalibrationError(
+                f"{source}: observation.{name} = {v:g} s is not a whole multiple of the base scenario's "
+                f"record interval ({h:g} s, simulation.record_interval)"
+            )
+
+
+def _longest_seen(obs: Observation | None, base: Scenario) -> float:
+    """The longest track the observation can give, s (the run's duration without one)."""
+    if obs is None:
+        return base.simulation.duration
+    rec = (obs.duration if obs.duration is not None else base.simulation.duration - obs.start)
+    return min(rec, obs.max_duration) if obs.max_duration is not None else rec
+
+
+def _prior_median(prior: Prior) -> float:
+    if prior.prior == "uniform":
+        return 0.5 * (prior.low + prior.high)
+    if prior.prior == "loguniform":
+        return math.sqrt(prior.low * prior.high)
+    lo, hi = prior.support()
+    return min(max(prior.mean, lo), hi)
+
+
+def _size_population(spec, base: Scenario, obs, plan, n_tracks: int | None, source: str):
+    """The base scenario with its groups' counts scaled so that a pilot simulation (the base at the
+    priors' medians, seed ``inference.seed``) sees ``n_tracks`` tracks that pass the selection (before
+    ``max_tracks``), in expectation: count_g -> ceil(count_g n_tracks / seen). Returns (base, record)."""
+    if obs is None or n_tracks is None:
+        return base, None
+    medians = {p: _prior_median(pr) for p, pr in spec.parameters.items()}
+    try:
+        pilot = point_scenario(base.to_dict(), medians, spec.inference.seed, source, what="parameter")
+    except SweepError as e:
+        raise CalibrationError(str(e)) from None
+    seen = observe(*simulate_positions(pilot), obs.model_copy(update={"max_tracks": None}), allow_empty=True)
+    passed = seen.counts["kept"]
+    bodies = seen.counts["bodies"]
+    if passed == 0:
+        raise CalibrationError(
+            f"{source}: a pilot simulation at the priors' medians sees no track that passes the observation's "
+            f"selection ({seen.describe()}); widen the view, lengthen the run or relax min_duration"
+        )
+    factor = n_tracks / passed
+    data = base.to_dict()
+    counts = {}
+    for kind in ("microswimmers", "free_bacteria"):
+        for i, g in enumerate(data.get(kind, [])):
+            new = max(1, math.ceil(g["count"] * factor))
+            counts[f"{kind}.{i}.count"] = {"pilot": g["count"], "sized": new}
+            g["count"] = new
+    try:
+        sized = Scenario.model_validate(data)
+    except ValidationError as e:
+        raise CalibrationError(f"{source}: the population sized to {n_tracks} tracks is invalid: {e}") from None
+    record = {
+        "target_tracks": int(n_tracks),
+        "pilot_bodies": int(bodies),
+        "pilot_tracks_passing": int(passed),
+        "pilot_parameters": medians,
+        "counts": counts,
+        "rule": "count_g -> ceil(count_g * target_tracks / pilot_tracks_passing); at most target_tracks are kept "
+        "per simulation (a random subset)",
+    }
+    return sized, record
+
+
+def _plan(spec: CalibrationSpec, base: Scenario, default_max_lag_s: float, dt: float) -> SummaryPlan:
     """The statistics plan: the options of the file, the largest MSD lag (``msd_max_lag_s`` or the
-    default, s) in frames of the base's record interval, and, when the base has a box, its walls
+    default, s) in frames of ``dt`` (the frame interval, s), and, when the base has a box, its walls
     along the gradient axis (the ligand's direction); the axis is x otherwise."""
     opts = spec.statistics_options
-    dt = base.simulation.record_interval
     axis, box = "x", None
     if base.environment.box is not None:
         d = getattr(base.environment.ligand, "direction", "x")
@@ -469,7 +589,14 @@ def calibration_from_dict(
     for path, prior in spec.parameters.items():
         _check_parameter(base, path, prior, source)
     _check_statistics(spec, base, source)
+    obs = _observation(spec, base, source)
     dt = base.simulation.record_interval
+    if obs is not None:
+        if obs.frame_interval is not None:
+            _whole_frames(obs, base, source)
+            dt = obs.frame_interval
+        if obs.frame_interval is None or math.isclose(dt, base.simulation.record_interval, rel_tol=1e-9):
+            dt = base.simulation.record_interval
     if spec.targets.table is not None:
         vec = [s for s in spec.statistics if s in VECTORS]
         if vec:
@@ -486,10 +613,11 @@ def calibration_from_dict(
                 f"{source}: [targets.table] gives {extra}, which are not in 'statistics' "
                 f"({spec.statistics}); add them there or remove them"
             )
-        plan = _plan(spec, base, base.simulation.duration / 2)
+        plan = _plan(spec, base, _longest_seen(obs, base) / 2, dt)
         values = {s: spec.targets.table[s].value for s in spec.statistics}
         sigma = np.array([spec.targets.table[s].error for s in spec.statistics])
-        return Calibration(spec, base, plan, plan.vector(values), sigma, values, None, source)
+        base, population = _size_population(spec, base, obs, plan, obs.max_tracks if obs else None, source)
+        return Calibration(spec, base, plan, plan.vector(values), sigma, values, None, source, obs, population)
     tt = spec.targets.tracks
     path = Path(tt.file)
     if not path.is_absolute() and folder is not None:
@@ -498,8 +626,18 @@ def calibration_from_dict(
     data_dt = float(tracks.attrs["frame_interval_s"])
     if not math.isclose(data_dt, dt, rel_tol=1e-6):
         raise CalibrationError(
-            f"{source}: the target tracks' frame interval is {data_dt:g} s but the base scenario "
-            f"records every {dt:g} s (simulation.record_interval); make them equal"
+            f"{source}: the target tracks' frame interval is {data_dt:g} s but the "
+            + (
+                f"observation's is {dt:g} s (observation.frame_interval); make them equal"
+                if obs is not None and obs.frame_interval is not None
+                else f"base scenario records every {dt:g} s (simulation.record_interval); make them equal"
+                + (" or give observation.frame_interval" if obs is not None else "")
+            )
+        )
+    if obs is not None and len(tracks.attrs["dims"]) != len(obs.dims):
+        raise CalibrationError(
+            f"{source}: the target tracks are {len(tracks.attrs['dims'])}D but the observation's "
+            f"{obs.view.kind} view gives {len(obs.dims)}D tracks ({', '.join(obs.dims)})"
         )
     n_tracks = tracks["particle"].nunique()
     if n_tracks < 5:
@@ -521,7 +659,7 @@ def calibration_from_dict(
     lacking = tracks_errors("statistic", {s: FAST.get(s) or SLOW[s] for s in spec.statistics}, has, among=(THREE_D,))
     if lacking:  # the channel comes from the base scenario (checked above), the dimensions from the tracks
         raise CalibrationError(f"{source}: the target tracks are {len(tracks.attrs['dims'])}D: {'; '.join(lacking)}")
-    plan = _plan(spec, base, longest / 2)
+    plan = _plan(spec, base, longest / 2, dt)
     ts = plan.pieces(tracks)
     values = plan.evaluate(ts)
     vec = plan.vector(values)
@@ -532,7 +670,10 @@ def calibration_from_dict(
             f"({n_tracks} tracks, longest {longest:g} s): too short or too few for them"
         )
     sigma = _bootstrap_sigma(plan, ts, tt.bootstrap, np.random.default_rng(spec.inference.seed))
-    return Calibration(spec, base, plan, vec, sigma, values, ts, source)
+    base, population = _size_population(spec, base, obs, plan, (obs.max_tracks or n_tracks) if obs else None, source)
+    if obs is not None and obs.max_tracks is None:  # as many simulated tracks as the data have
+        obs = obs.model_copy(update={"max_tracks": n_tracks})
+    return Calibration(spec, base, plan, vec, sigma, values, ts, source, obs, population)
 
 
 def load_calibration(path: str | Path, *, budget: int | None = None, method: str | None = None) -> Calibration:

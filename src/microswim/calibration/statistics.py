@@ -225,6 +225,37 @@ class SummaryPlan:
             )
         return ts
 
+    def pieces_from_ragged(self, t: np.ndarray, pos: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> TrackSet:
+        """The pieces of n gap-free tracks of different lengths, stored back to back: track i is rows
+        lo[i] .. hi[i] - 1 of ``t`` (R,) s and ``pos`` (R, d) um, on one frame interval (an
+        observation's tracks, :func:`microswim.observation.observe`); the same numbers as
+        :meth:`pieces` of their table, without the table (tested)."""
+        lo, hi = np.asarray(lo, dtype=np.int64), np.asarray(hi, dtype=np.int64)
+        n, d = len(lo), pos.shape[1]
+        lengths = hi - lo
+        dt = float(t[lo[np.argmax(lengths)] + 1] - t[lo[np.argmax(lengths)]]) if lengths.max() > 1 else self.dt
+        ts = TrackSet(np.arange(n), dt, d, duration_s=t[hi - 1] - t[lo])
+        self._check_tracks(d)
+        if "msd" in self.measures:
+            ts.S, ts.N = msd_sums_ragged(pos, lo, hi, self.max_lag_frames)
+        if "speed" in self.measures:
+            v = np.linalg.norm(np.diff(pos, axis=0), axis=1) / np.where(np.diff(t) > 0, np.diff(t), np.nan)
+            ts.speeds = [v[a : b - 1] for a, b in zip(lo, hi)]
+        if self.measures & {"helix", "tumbles"}:
+            res = segment_pieces(t, pos, lo, hi, period_s=self.period_s, min_angle_deg=self.min_angle_deg)
+            self._store_segments(ts, res)
+        if self.measures & set(SLOW.values()):
+            ts.table = as_tracks(
+                pd.DataFrame(
+                    {
+                        "particle": np.repeat(np.arange(n), lengths),
+                        "t": t,
+                        **{c: pos[:, i] for i, c in enumerate("xyz"[:d])},
+                    }
+                )
+            )
+        return ts
+
     @staticmethod
     def _store_segments(ts: TrackSet, res: dict) -> None:
         """Per-track helix rows and reorientation angles from :func:`segment_pieces` (piece j =
@@ -420,4 +451,39 @@ def msd_sums_batched(pos: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndar
     # sum_{j=0}^{T-k-1} sq[j + k] = total - c[k];  sum_{j=0}^{T-k-1} sq[j] = c[T - k]
     S[:, : K + 1] = np.maximum((total - c[k]) + c[T - k] - 2.0 * C, 0.0).T
     N[:, : K + 1] = (T - k)[None, :]
+    return S, N
+
+
+def msd_sums_ragged(pos: np.ndarray, lo: np.ndarray, hi: np.ndarray, max_lag: int) -> tuple[np.ndarray, np.ndarray]:
+    """MSD sums of n gap-free tracks of different lengths at once: track i is rows lo[i] .. hi[i] - 1
+    of ``pos`` (R, d) um -> S, N (n, K + 1), S[i, k] = sum_j |r_{j+k} - r_j|^2 (um^2) over the pairs
+    of track i and N[i, k] = max(n_i - k, 0), K = max_lag.
+
+    :func:`msd_sums_batched`'s identity on the tracks zero-padded to the longest: each track is
+    shifted to its own mean and padded with zeros after its end, so that its autocorrelation sums
+    only its own pairs, and its partial sums of |r|^2 stop at its length."""
+    lo, hi = np.asarray(lo, dtype=np.int64), np.asarray(hi, dtype=np.int64)
+    n, d = len(lo), pos.shape[1]
+    m = hi - lo
+    S, N = np.zeros((n, max_lag + 1)), np.zeros((n, max_lag + 1))
+    if n == 0 or m.max() < 2:
+        return S, N
+    T = int(m.max())
+    K = int(min(max_lag, T - 1))
+    frame = np.arange(len(pos)) - np.repeat(lo, m)  # each row's frame within its track
+    track = np.repeat(np.arange(n), m)
+    mean = np.add.reduceat(pos, lo, axis=0) / m[:, None] if np.all(m > 0) else None
+    r = np.zeros((n, d, T))
+    r[track, :, frame] = pos - mean[track]
+    fft_n = sp_fft.next_fast_len(T + K, real=True)
+    f = sp_fft.rfft(r, n=fft_n, axis=-1)
+    C = sp_fft.irfft(f.real**2 + f.imag**2, n=fft_n, axis=-1)[:, :, : K + 1].sum(axis=1)  # (n, K + 1)
+    sq = np.sum(r * r, axis=1)  # (n, T), zero past each track's end
+    c = np.concatenate([np.zeros((n, 1)), np.cumsum(sq, axis=1)], axis=1)  # c[:, i] = sum_{j < i} sq[:, j]
+    k = np.arange(K + 1)
+    total = c[np.arange(n), m][:, None]
+    tail = c[np.arange(n)[:, None], np.clip(m[:, None] - k[None, :], 0, T)]  # sum_{j < m - k} sq[j]
+    valid = k[None, :] < m[:, None]
+    S[:, : K + 1] = np.where(valid, np.maximum((total - c[:, k]) + tail - 2.0 * C, 0.0), 0.0)
+    N[:, : K + 1] = np.maximum(m[:, None] - k[None, :], 0)
     return S, N
