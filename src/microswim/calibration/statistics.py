@@ -485,5 +485,5 @@ def msd_sums_ragged(pos: np.ndarray, lo: np.ndarray, hi: np.ndarray, max_lag: in
     tail = c[np.arange(n)[:, None], np.clip(m[:, None] - k[None, :], 0, T)]  # sum_{j < m - k} sq[j]
     valid = k[None, :] < m[:, None]
     S[:, : K + 1] = np.where(valid, np.maximum((total - c[:, k]) + tail - 2.0 * C, 0.0), 0.0)
-    N[:, : K + 1] = np.maximum(m[:, None] - k[None, :], 0)
+    N[:, : K + 1] = np.where(m[:, None] >= 2, np.maximum(m[:, None] - k[None, :], 0), 0)  # a 1-frame track: no pair
     return S, N
