@@ -5,6 +5,8 @@ Registered in the main CLI with ``main.add_command(analyze)``.
 
 from __future__ import annotations
 
+import math
+import warnings
 from pathlib import Path
 
 import click
@@ -12,7 +14,8 @@ import pandas as pd
 
 from .measures import NAMES, REGISTRY, unknown
 from .summary import analyze as run
-from .tracks import LENGTH_UNITS, TIME_UNITS, AnalysisInputError
+from .trackmate import TRACK_FILE_SUFFIXES, read_track_file
+from .tracks import LENGTH_UNITS, TIME_UNITS, AnalysisInputError, TrackFileError
 
 #: ``--what``'s help: every measure of the registry, its description and what it needs
 WHAT_HELP = ("Comma-separated measures (default: all the input supports): " + "; ".join(
@@ -21,7 +24,7 @@ WHAT_HELP = ("Comma-separated measures (default: all the input supports): " + ";
 
 
 def _unit(value, table, name):
-    if value in table:
+    if value is None or value in table:
         return value
     try:
         return float(value)
@@ -54,15 +57,21 @@ def _read(path, length_unit, time_unit, frame_interval):
             msg = _one_line(err)
             raise _BadInputFile(msg if msg.startswith(("cannot open", "result file not found"))
                                 else f"cannot open result file {path}: {msg}") from None
-    try:
-        if suffix == ".csv":
-            return pd.read_csv(path)
-        if suffix in (".parquet", ".pq"):
-            return pd.read_parquet(path)
-    except Exception as err:
-        raise _BadInputFile(f"cannot read track table {path}: {_one_line(err)}") from None
-    raise click.UsageError(f"INPUT {path.name}: expected a result file (.nc, .h5) or a track "
-                           f"table (.csv, .parquet)")
+    if suffix not in TRACK_FILE_SUFFIXES:
+        raise click.UsageError(f"INPUT {path.name}: expected a result file (.nc, .h5), a track table "
+                               f"(.csv, .parquet) or a TrackMate file (.xml, or its spots .csv)")
+    with warnings.catch_warnings(record=True) as caught:  # dropped spots, assumed units: one line each
+        warnings.simplefilter("always")
+        try:
+            tracks = read_track_file(path, length_unit=length_unit, time_unit=time_unit,
+                                     frame_interval=frame_interval)
+        except TrackFileError as err:
+            raise _BadInputFile(_one_line(err)) from None
+        except AnalysisInputError as err:
+            raise click.ClickException(str(err)) from None
+    for w in caught:
+        click.echo(f"warning: {w.message}", err=True)
+    return tracks
 
 
 @click.command("analyze")
@@ -72,10 +81,12 @@ def _read(path, length_unit, time_unit, frame_interval):
               help=WHAT_HELP)
 @click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
               default=Path("analysis"), show_default=True, help="Output directory.")
-@click.option("--length-unit", default="um", show_default=True,
-              help="Unit of x, y, z in a track table: um, nm, mm, m, or um per unit.")
-@click.option("--time-unit", default="s", show_default=True,
-              help="Unit of t and --frame-interval: s, ms, min, h, or s per unit.")
+@click.option("--length-unit", default=None,
+              help="Unit of x, y, z in a track table: um, nm, mm, m, or um per unit "
+                   "[default: a TrackMate file's own, else um].")
+@click.option("--time-unit", default=None,
+              help="Unit of t and --frame-interval: s, ms, min, h, or s per unit "
+                   "[default: a TrackMate file's own, else s].")
 @click.option("--frame-interval", type=float, default=None,
               help="Time between frames (time unit); needed for tables with 'frame' but no 't'.")
 @click.option("--box-low", type=float, default=None, help="Channel wall at low AXIS, um.")
@@ -88,8 +99,8 @@ def _read(path, length_unit, time_unit, frame_interval):
 @click.option("--no-plots", is_flag=True, help="Write summary.json and tables only.")
 def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, box_low,
             box_high, axis, down, smoothing, no_plots):
-    """Measure trajectories in INPUT (result file or CSV/Parquet track table);
-    write DIR/summary.json, tables and plots."""
+    """Measure trajectories in INPUT (result file, CSV/Parquet track table, or TrackMate XML or
+    spots CSV); write DIR/summary.json, tables and plots."""
     if what is not None:
         bad = unknown(w.strip() for w in what.split(","))
         if bad:
@@ -98,6 +109,9 @@ def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, b
     lu = _unit(length_unit, LENGTH_UNITS, "--length-unit")
     tu = _unit(time_unit, TIME_UNITS, "--time-unit")
     data = _read(input_path, lu, tu, frame_interval)
+    if isinstance(data, pd.DataFrame):  # a canonical tracks table: already in um and s
+        dt = data.attrs["frame_interval_s"]
+        lu, tu, frame_interval = "um", "s", dt if math.isfinite(dt) else None
     try:
         res = run(data, what, out_dir, length_unit=lu, time_unit=tu,
                   frame_interval=frame_interval, box_low=box_low, box_high=box_high,

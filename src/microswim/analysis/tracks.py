@@ -42,6 +42,7 @@ __all__ = [
     "LENGTH_UNITS",
     "TIME_UNITS",
     "Track",
+    "TrackFileError",
     "as_tracks",
     "infer_frame_interval",
     "iter_tracks",
@@ -65,6 +66,12 @@ def _pid(p):
 class AnalysisInputError(ValueError):
     """Input that the analysis cannot use; the message names the column or
     particle and what is wrong."""
+
+
+class TrackFileError(AnalysisInputError):
+    """A track file that cannot be read at all: damaged, of an unknown kind, or not
+    what its suffix claims (the command line exits with status 2 for it, as for a
+    damaged result file)."""
 
 
 def _scale(unit, table, kind):

@@ -18,7 +18,7 @@ setup cannot give, tracks too short or too few: each one named error before anyt
     # normal: mean = ..., sd = ... (and optionally low / high to truncate it)
 
     [targets.tracks]         # measured tracks, read as `microswim analyze` reads them ...
-    file = "tracks.csv"      # CSV or Parquet: particle, t (or frame), x, y, z
+    file = "tracks.csv"      # CSV or Parquet: particle, t (or frame), x, y, z; or TrackMate .xml / spots .csv
     length_unit = "um"
     time_unit = "s"
     # frame_interval = 10    # needed for a table with 'frame' and no 't' (time_unit)
@@ -56,7 +56,8 @@ import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..analysis.measures import THREE_D, scenario_errors, tracks_errors
-from ..analysis.tracks import AnalysisInputError, as_tracks
+from ..analysis.trackmate import read_track_file
+from ..analysis.tracks import AnalysisInputError, TrackFileError
 from ..config import Scenario
 from ..sweep.paths import canonical_keys, field_unit, parse_path
 from ..sweep.spec import SweepError, error_text, point_scenario, read_toml, resolve_base
@@ -147,10 +148,16 @@ class Prior(_Model):
 
 class TracksTarget(_Model):
     file: str = Field(
-        description="CSV or Parquet track table (particle, t or frame, x, y, z), relative to the calibration file"
+        description="CSV or Parquet track table (particle, t or frame, x, y, z), or a TrackMate XML or spots CSV "
+        "file, relative to the calibration file"
     )
-    length_unit: Union[str, float] = Field("um", description="unit of x, y, z: um, nm, mm, m or um per unit")
-    time_unit: Union[str, float] = Field("s", description="unit of t and frame_interval: s, ms, min, h or s per unit")
+    length_unit: Union[str, float] = Field(
+        "um", description="unit of x, y, z: um, nm, mm, m or um per unit (unset: a TrackMate file's own, else um)"
+    )
+    time_unit: Union[str, float] = Field(
+        "s",
+        description="unit of t and frame_interval: s, ms, min, h or s per unit (unset: a TrackMate file's own, else s)",
+    )
     frame_interval: float | None = Field(
         None, gt=0, description="time between frames (time_unit), for a table without t"
     )
@@ -291,25 +298,21 @@ class Calibration:
 
 
 def read_tracks(path: Path, target: TracksTarget) -> pd.DataFrame:
-    """The target tracks, in canonical form (um, s), read as ``microswim analyze`` reads them."""
-    suffix = path.suffix.lower()
+    """The target tracks, in canonical form (um, s), read as ``microswim analyze`` reads them
+    (:func:`microswim.analysis.trackmate.read_track_file`); units written in the file override a
+    TrackMate file's own."""
     if not path.is_file():
         raise CalibrationError(f"targets.tracks.file: no such file {path}")
+    given = target.model_fields_set  # the units written in the calibration file
     try:
-        if suffix == ".csv":
-            df = pd.read_csv(path)
-        elif suffix in (".parquet", ".pq"):
-            df = pd.read_parquet(path)
-        else:
-            raise CalibrationError(f"targets.tracks.file: {path.name} is not a track table (.csv or .parquet)")
-    except CalibrationError:
-        raise
-    except Exception as e:  # noqa: BLE001 - a damaged or foreign file: one line, no traceback
-        raise CalibrationError(f"targets.tracks.file: cannot read {path}: {e}") from None
-    try:
-        return as_tracks(
-            df, length_unit=target.length_unit, time_unit=target.time_unit, frame_interval=target.frame_interval
+        return read_track_file(
+            path,
+            length_unit=target.length_unit if "length_unit" in given else None,
+            time_unit=target.time_unit if "time_unit" in given else None,
+            frame_interval=target.frame_interval,
         )
+    except TrackFileError as e:
+        raise CalibrationError(f"targets.tracks.file: {e}") from None
     except AnalysisInputError as e:
         raise CalibrationError(f"targets.tracks.file {path}: {e}") from None
 
