@@ -274,6 +274,7 @@ def test_cli_trackmate_errors_are_one_clean_line(known, tmp_path):
     res = runner.invoke(analyze_cli, [str(bad), "-o", str(tmp_path / "o")])
     assert res.exit_code == 1 and "lacks column(s) ['POSITION_Y']" in res.output, res.output  # as for a trackpy table
     assert "Traceback" not in res.output and isinstance(res.exception, SystemExit)
+    assert not (tmp_path / "o").exists()  # before anything runs
     cut = tmp_path / "cut.xml"
     cut.write_text(write_xml(tmp_path / "t.xml", known).read_text()[:300])
     res = runner.invoke(analyze_cli, [str(cut), "-o", str(tmp_path / "o")])

@@ -14,7 +14,7 @@ import pandas as pd
 
 from .measures import NAMES, REGISTRY, unknown
 from .summary import analyze as run
-from .trackmate import TRACK_FILE_SUFFIXES, read_track_file
+from .trackmate import TRACK_FILE_SUFFIXES, TrackFileWarning, read_track_file
 from .tracks import LENGTH_UNITS, TIME_UNITS, AnalysisInputError, TrackFileError
 
 #: ``--what``'s help: every measure of the registry, its description and what it needs
@@ -61,7 +61,7 @@ def _read(path, length_unit, time_unit, frame_interval):
         raise click.UsageError(f"INPUT {path.name}: expected a result file (.nc, .h5), a track table "
                                f"(.csv, .parquet) or a TrackMate file (.xml, or its spots .csv)")
     with warnings.catch_warnings(record=True) as caught:  # dropped spots, assumed units: one line each
-        warnings.simplefilter("always")
+        warnings.simplefilter("always", TrackFileWarning)
         try:
             tracks = read_track_file(path, length_unit=length_unit, time_unit=time_unit,
                                      frame_interval=frame_interval)
@@ -70,7 +70,10 @@ def _read(path, length_unit, time_unit, frame_interval):
         except AnalysisInputError as err:
             raise click.ClickException(str(err)) from None
     for w in caught:
-        click.echo(f"warning: {w.message}", err=True)
+        if issubclass(w.category, TrackFileWarning):
+            click.echo(f"warning: {w.message}", err=True)
+        else:  # not ours: as Python would have shown it
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     return tracks
 
 

@@ -257,7 +257,9 @@ def read_trackmate_xml(path, *, length_unit=None, time_unit=None, frame_interval
     ids, feats = [], {k: [] for k in COLUMNS}
     track_of = {}  # spot ID -> TRACK_ID of an edge naming it
     filtered = None  # TRACK_IDs of FilteredTracks, when the element is there
-    model, track, in_spots, seen_spots, root = None, None, False, False, None
+    model, track, root = None, None, None
+    inside = {"AllSpots": False, "AllTracks": False, "FilteredTracks": False}
+    seen_spots = False
     try:
         for event, elem in ET.iterparse(str(path), events=("start", "end")):
             tag = elem.tag
@@ -269,14 +271,15 @@ def read_trackmate_xml(path, *, length_unit=None, time_unit=None, frame_interval
                                              f"not <TrackMate>")
                 elif tag == "Model":
                     model = dict(elem.attrib)
-                elif tag == "AllSpots":
-                    in_spots = seen_spots = True
-                elif tag == "Track":
+                elif tag in inside:
+                    inside[tag] = True
+                    seen_spots |= tag == "AllSpots"
+                    if tag == "FilteredTracks":
+                        filtered = set()
+                elif tag == "Track" and inside["AllTracks"]:
                     track = elem.get("TRACK_ID")
-                elif tag == "FilteredTracks":
-                    filtered = set()
                 continue
-            if tag == "Spot" and in_spots:
+            if tag == "Spot" and inside["AllSpots"]:
                 a = elem.attrib
                 ids.append(a.get("ID"))
                 for k, v in feats.items():
@@ -291,12 +294,12 @@ def read_trackmate_xml(path, *, length_unit=None, time_unit=None, frame_interval
             elif tag == "Track":
                 track = None
                 elem.clear()
-            elif tag == "TrackID" and filtered is not None and elem.get("TRACK_ID") is not None:
+            elif tag == "TrackID" and inside["FilteredTracks"] and elem.get("TRACK_ID") is not None:
                 filtered.add(elem.get("TRACK_ID"))
             elif tag == "SpotsInFrame":
                 elem.clear()
-            elif tag == "AllSpots":
-                in_spots = False
+            elif tag in inside:
+                inside[tag] = False
     except ET.ParseError as err:
         raise TrackFileError(f"cannot read {where}: {_one_line(err)}") from None
     except OSError as err:
