@@ -128,7 +128,11 @@ def main():
                 "measured": how,
                 "tracks_mean": float(np.mean([r[1] for r in runs])),
                 **{
-                    s: {"mean": float(np.nanmean(col)), "sd": float(np.nanstd(col, ddof=1)), "n": int(np.isfinite(col).sum())}
+                    s: {
+                        "mean": float(np.nanmean(col)),
+                        "sd": float(np.nanstd(col, ddof=1)),
+                        "n": int(np.isfinite(col).sum()),
+                    }
                     for s, col in zip(STATS, np.array([r[0] for r in runs]).T)
                 },
             }

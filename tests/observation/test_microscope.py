@@ -212,9 +212,7 @@ def test_widefield_view_gives_2d_tracks_of_the_slice():
     t = np.arange(0, 1.0001, 0.1)
     z = np.array([0.0, 1.4, 1.6, -3.0])
     pos = np.broadcast_to(np.stack([np.full(4, 5.0), np.full(4, 5.0), z], axis=1), (len(t), 4, 3))
-    obs = observation_from_dict(
-        {"view": {"low": [0, 0], "high": [10, 10], "focal_z": 0.0, "depth_of_field": 3.0}}
-    )
+    obs = observation_from_dict({"view": {"low": [0, 0], "high": [10, 10], "focal_z": 0.0, "depth_of_field": 3.0}})
     tr = observe(t, pos, obs).tracks
     assert obs.view.kind == "widefield" and "z" not in tr.columns
     assert sorted(tr["body"].unique()) == [0, 1]

@@ -24,11 +24,18 @@ class _Refused(click.ClickException):
 @click.command("observe")
 @click.argument("result", type=click.Path(exists=True, dir_okay=False, path_type=Path))
 @click.option(
-    "-o", "--out", "out", required=True, type=click.Path(dir_okay=False, path_type=Path),
+    "-o",
+    "--out",
+    "out",
+    required=True,
+    type=click.Path(dir_okay=False, path_type=Path),
     help="Track table to write: .csv or .parquet (particle, body, frame, t, x, y[, z]; um, s).",
 )
 @click.option(
-    "--observation", "obs_file", required=True, type=click.Path(exists=True, dir_okay=False, path_type=Path),
+    "--observation",
+    "obs_file",
+    required=True,
+    type=click.Path(exists=True, dir_okay=False, path_type=Path),
     help="TOML file with an [observation] table (view, frames, exposure, noise, selection).",
 )
 @click.option("--overwrite", is_flag=True, help="Replace an existing track table.")

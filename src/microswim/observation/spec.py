@@ -118,9 +118,13 @@ class Observation(_Model):
         description="exposure time, s (0 to frame_interval, a whole multiple of the record interval): each position "
         "is the average over [t, t + exposure] (motion blur)",
     )
-    noise_lateral: float = Field(0.0, ge=0, description="localisation noise in x and y, standard deviation, um (0.01-0.5)")
+    noise_lateral: float = Field(
+        0.0, ge=0, description="localisation noise in x and y, standard deviation, um (0.01-0.5)"
+    )
     noise_axial: float = Field(
-        0.0, ge=0, description="localisation noise in z (box views), standard deviation, um (0.05-2: holography's is worse)"
+        0.0,
+        ge=0,
+        description="localisation noise in z (box views), standard deviation, um (0.05-2: holography's is worse)",
     )
     min_duration: float = Field(0.0, ge=0, description="shortest track kept, s (tracks shorter are dropped)")
     max_duration: float | None = Field(None, gt=0, description="longest track kept, s (tracks longer are dropped)")
@@ -154,9 +158,11 @@ class Observation(_Model):
             if not all(v > 0 for v in self.spacing()):
                 raise ValueError(f"periodic spacing must be positive, um (got {self.periodic})")
             lo, hi = self.view.bounds()
-            side = [h - l for l, h in zip(lo, hi)]
+            side = [b - a for a, b in zip(lo, hi)]
             p = self.spacing()
-            short = [f"{a}: {pi:g} < {s:g}" for a, pi, s in zip("xyz", p, side) if math.isfinite(pi) and pi < s * (1 - 1e-12)]
+            short = [
+                f"{a}: {pi:g} < {s:g}" for a, pi, s in zip("xyz", p, side) if math.isfinite(pi) and pi < s * (1 - 1e-12)
+            ]
             if short:
                 raise ValueError(f"periodic spacing must be at least the view's side ({', '.join(short)} um)")
         return self
