@@ -41,9 +41,9 @@ BEADS = 112  # the calibration's sized population (its summary.json, "population
 #: the assumption each variant changes, relative to the calibration's [observation]
 VARIANTS = {
     "as assumed": {},
-    "no noise": {"noise_lateral": 0.0, "noise_axial": 0.0},
-    "noise x2 (0.1, 0.4 um)": {"noise_lateral": 0.1, "noise_axial": 0.4},
-    "noise x5 (0.25, 1 um)": {"noise_lateral": 0.25, "noise_axial": 1.0},
+    "noise 0.02, 0.05 um": {"noise_lateral": 0.02, "noise_axial": 0.05},
+    "noise 0.05, 0.2 um": {"noise_lateral": 0.05, "noise_axial": 0.2},
+    "noise 0.1, 0.4 um": {"noise_lateral": 0.1, "noise_axial": 0.4},
     "exposure 10 ms": {"exposure": 0.01},
     "50 frames/s": {"frame_interval": 0.02},
     "20 frames/s": {"frame_interval": 0.05},

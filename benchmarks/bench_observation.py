@@ -1,0 +1,72 @@
+"""What the observation model costs: one simulation of the observed Figure 3 calibration
+(examples/calibration/paper_fig3_fig4_observed.toml), its statistics from every bead's complete track
+against observing it (view, cut tracks, selection) and the statistics of the observed tracks.
+
+    .venv/bin/python benchmarks/bench_observation.py [--repeat 5]
+
+One thread, as the calibration's workers run. Columns: seconds per simulation (median over repeats,
+fresh seeds). Ratios to compare: observe / simulate (the observation against the simulation it sees)
+and (observe + observed statistics) / (complete statistics) (a calibration with the observation model
+against one without, on the same simulations). Prints a table with the CPU's name.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from microswim.calibration.inference import cpu_name, simulator_of
+from microswim.calibration.model import simulate_positions
+from microswim.calibration.spec import load_calibration
+from microswim.calibration.statistics import SummaryPlan
+from microswim.observation import observe
+
+ROOT = Path(__file__).resolve().parents[1]
+#: the calibrated preset's propulsion and drag (examples/presets/paper_calibrated.toml)
+VALUES = [0.3987, 0.3754, 1.829, 2.492, 2.275, 3.75]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    a = ap.parse_args()
+    cal = load_calibration(ROOT / "examples/calibration/paper_fig3_fig4_observed.toml")
+    sim = simulator_of(cal)
+    obs_plan = cal.plan
+    h = cal.base.simulation.record_interval
+    complete = SummaryPlan(obs_plan.statistics, int(round(obs_plan.max_lag_frames * obs_plan.dt / h)), dt=h)
+    sim.statistics(VALUES, 0)  # compile
+    rows = []
+    for seed in range(1, a.repeat + 1):
+        t0 = time.perf_counter()
+        t, pos = simulate_positions(sim.scenario(VALUES, seed))
+        t1 = time.perf_counter()
+        complete.vector(complete.evaluate(complete.pieces_from_arrays(t, pos)))
+        t2 = time.perf_counter()
+        seen = observe(t, pos, cal.observation.model_copy(update={"seed": seed}))
+        t3 = time.perf_counter()
+        tr = seen.tracks
+        lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
+        hi = np.r_[lo[1:], len(tr)]
+        ts = obs_plan.pieces_from_ragged(tr["t"].to_numpy(), tr[list(cal.observation.dims)].to_numpy(), lo, hi)
+        obs_plan.vector(obs_plan.evaluate(ts))
+        t4 = time.perf_counter()
+        rows.append((t1 - t0, t2 - t1, t3 - t2, t4 - t3, seen.counts["kept"]))
+    r = np.median(np.array(rows), axis=0)
+    B = cal.base.microswimmers[0].count
+    print(f"# observation cost, {cpu_name()}, one thread, median of {a.repeat} seeds")
+    print(f"# {B} beads x {cal.base.simulation.duration:g} s, observed: {r[4]:.0f} tracks of 4-40 s")
+    print("| simulate, s | complete statistics, s | observe, s | observed statistics, s | observe / simulate | "
+          "(observe + observed statistics) / complete statistics | per simulation, with / without observation |")
+    print("|---|---|---|---|---|---|---|")
+    print(
+        f"| {r[0]:.3f} | {r[1]:.3f} | {r[2]:.4f} | {r[3]:.3f} | {r[2] / r[0]:.3f} | {(r[2] + r[3]) / r[1]:.2f} | "
+        f"{(r[0] + r[2] + r[3]) / (r[0] + r[1]):.2f} |"
+    )
+
+
+if __name__ == "__main__":
+    main()
