@@ -41,6 +41,7 @@ nav:
       - Results: results.md
       - Looking at a run: viewing.md
       - Analysis: analysis.md
+      - Seeing as your microscope does: observation.md
       - Sweeps and optimisation: sweeps.md
       - Fitting to experiments: calibration.md
       - Extensions: extensions.md

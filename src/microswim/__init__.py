@@ -11,6 +11,7 @@ The public API, for ``import microswim as ms``::
 
 The packages under it: :mod:`microswim.model` (the physics), :mod:`microswim.engine` (the time
 stepper and its two backends), :mod:`microswim.io` (result files), :mod:`microswim.analysis`,
+:mod:`microswim.observation` (what a microscope sees of a run),
 :mod:`microswim.studies` (the paper's figures), :mod:`microswim.sweep` (sweeps and design
 optimisation), :mod:`microswim.calibration` (fitting the model to measured swimmers);
 ``docs/architecture.md`` says what each owns.
@@ -42,6 +43,8 @@ _API = {
     "tracks_table": "microswim.io:tracks_table",
     "export_tracks": "microswim.io:export_tracks",
     "analyze": "microswim.analysis:analyze",
+    "observe": "microswim.observation:observe",
+    "load_observation": "microswim.observation:load_observation",
 }
 
 __all__ = ["__version__", *_API]
