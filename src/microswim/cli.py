@@ -26,8 +26,8 @@ class LazyGroup(click.Group):
     lazy = {
         "analyze": (
             "microswim.analysis.cli:analyze",
-            "Measure trajectories in INPUT (result file or CSV/Parquet track table); write DIR/summary.json, "
-            "tables and plots.",
+            "Measure trajectories in INPUT (result file, CSV/Parquet track table, or TrackMate XML or spots CSV); "
+            "write DIR/summary.json, tables and plots.",
         ),
         "sweep": (
             "microswim.sweep.cli:sweep",
