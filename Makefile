@@ -1,7 +1,8 @@
 # Two commands do all set-up on a fresh machine:
 #   make demo   - create .venv, install microswim, run the default scenario, write out/demo.nc and out/demo.png
-#   make test   - create .venv, install microswim with its test tools, run the test suite
-#                 (the documentation site's strict build included: tests/test_docs.py)
+#   make test   - create .venv, install microswim with its test tools, install Debian's chromium for
+#                 the viewer's browser test where it can (tools/ensure_chromium.sh says what it did),
+#                 run the test suite (the documentation site's strict build included: tests/test_docs.py)
 #   make docs   - build the documentation site into site/ (warnings are errors)
 PYTHON ?= python3
 VENV   ?= .venv
@@ -24,6 +25,7 @@ demo: venv
 	$(BIN)/microswim info out/demo.nc
 
 test: venv
+	@tools/ensure_chromium.sh
 	$(BIN)/python -m pytest -n 2 tests
 
 docs: venv
