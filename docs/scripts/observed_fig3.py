@@ -127,6 +127,7 @@ def main():
                 "parameters": name,
                 "measured": how,
                 "tracks_mean": float(np.mean([r[1] for r in runs])),
+                "per_seed": [r[0] for r in runs],
                 **{
                     s: {
                         "mean": float(np.nanmean(col)),
