@@ -55,7 +55,7 @@ def dataset():
 
 
 def test_registry_declares_every_measure_once_with_units():
-    assert tuple(REGISTRY) == MEASURES == ("msd", "speed", "helix", "tumbles", "cmc", "reversal", "sync")
+    assert tuple(REGISTRY) == MEASURES == ("msd", "speed", "turning", "helix", "tumbles", "cmc", "reversal", "sync")
     seen = set(COMMON_KEYS)
     for m in REGISTRY.values():
         assert isinstance(m, Measure) and m.description and callable(m.compute)
@@ -70,7 +70,7 @@ def test_registry_declares_every_measure_once_with_units():
 def test_every_key_analyze_returns_is_declared_with_a_unit(helical, dataset):
     res = analyze(helical, box_low=BOX_UM[0], box_high=BOX_UM[1], plots_on=False)
     keys = [k for k in res if k not in ("units", "measures", "tables")]
-    assert res["measures"] == ["msd", "speed", "helix", "tumbles", "cmc", "reversal"]
+    assert res["measures"] == ["msd", "speed", "turning", "helix", "tumbles", "cmc", "reversal"]
     assert res["units"] == {k: UNITS[k] for k in keys}
     res = analyze(dataset, what="sync", plots_on=False)
     assert res["units"] == {k: UNITS[k] for k in res if k not in ("units", "measures", "tables")}
@@ -165,7 +165,7 @@ def test_sweep_cmc_without_a_box_is_named():
 def test_calibration_statistics_come_from_the_registry():
     assert FAST == {s: m.name for m in REGISTRY.values() if m.per_track for s in (*m.statistics, *m.vectors)}
     assert SLOW == {s: m.name for m in REGISTRY.values() if not m.per_track for s in m.statistics}
-    assert VECTORS == {"msd": "log10(um^2)", "angle_histogram": "1"}
+    assert VECTORS == {"msd": "log10(um^2)", "angle_histogram": "1", "turn_angle_histogram": "1"}
     assert set(known_statistics()) == {*FAST, *SLOW}
     for s in known_statistics():
         assert statistic_unit(s) == (VECTORS.get(s) or UNITS[s])

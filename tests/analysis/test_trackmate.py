@@ -285,7 +285,8 @@ def test_cli_trackmate_errors_are_one_clean_line(known, tmp_path):
     assert res.exit_code == 1 and "cannot compute tumbles: needs 3D tracks (x, y, z)" in res.output
     res = runner.invoke(analyze_cli, [str(flat), "-o", str(tmp_path / "o2"), "--no-plots"])
     assert res.exit_code == 0, res.output
-    assert json.loads((tmp_path / "o2" / "summary.json").read_text())["measures"] == ["msd", "speed", "reversal"]
+    summary = json.loads((tmp_path / "o2" / "summary.json").read_text())
+    assert summary["measures"] == ["msd", "speed", "turning", "reversal"]
 
 
 def test_cli_trackpy_tables_are_read_as_before(known, tmp_path):

@@ -18,7 +18,7 @@ from microswim.runner import simulate
 SCALARS = ("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s", "speed_ballistic_um_s", "diffusion_um2_s",
            "speed_mean_um_s", "speed_median_um_s", "speed_std_um_s", "helix_radius_um", "helix_pitch_um",
            "helix_frequency_hz", "angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz", "n_reorientations",
-           "n_helix_segments")
+           "n_helix_segments", "turn_angle_mean_deg", "turn_angle_median_deg")
 #: the MSD curve and its standard errors agree to rounding (tested below); the fits of them stop at
 #: curve_fit's tolerances (ftol = xtol = 1e-8 on the cost and the step), so a rounding-level change of
 #: their input moves the fitted values by up to ~1e-5 relative (6e-6 seen for tau_R)
@@ -36,7 +36,7 @@ def tracks():
     return as_tracks(tr[keep].reset_index(drop=True))
 
 
-def _plan(tr, stats=SCALARS + ("msd", "angle_histogram")):
+def _plan(tr, stats=SCALARS + ("msd", "angle_histogram", "turn_angle_histogram")):
     dt = tr.attrs["frame_interval_s"]
     dur = tr.groupby("particle")["t"].agg(np.ptp).max()
     return SummaryPlan(tuple(stats), int(np.floor(dur / 2 / dt + 1e-9))), dur / 2
@@ -45,7 +45,7 @@ def _plan(tr, stats=SCALARS + ("msd", "angle_histogram")):
 def test_equal_to_analyze(tracks):
     plan, max_lag = _plan(tracks)
     v = plan.evaluate(plan.pieces(tracks))
-    r = analyze(tracks, what="msd,speed,helix,tumbles", plots_on=False, msd_max_lag_s=max_lag)
+    r = analyze(tracks, what="msd,speed,turning,helix,tumbles", plots_on=False, msd_max_lag_s=max_lag)
     for s in SCALARS:
         assert np.isfinite(v[s]) or s == "diffusion_um2_s", s  # (no lag >= 3 tau_R in 8 s tracks: NaN in both)
         np.testing.assert_allclose(v[s], r[s], rtol=FIT_RTOL.get(s, 1e-12), err_msg=s)
@@ -58,6 +58,14 @@ def test_equal_to_analyze(tracks):
     np.testing.assert_allclose(sem, em["msd_sem_um2"].to_numpy(), rtol=1e-9)
     ang = np.asarray(r["reorientation_angles_deg"])
     np.testing.assert_allclose(v["angle_histogram"], np.histogram(ang, bins=9, range=(0, 180))[0] / len(ang))
+    turns = r["tables"]["turning_angles"]["angle_deg"].to_numpy()  # the gap (particle 2) cuts its pairs
+    assert len(turns) == r["n_turn_angles"] > 100
+    for s in ("turn_angle_mean_deg", "turn_angle_median_deg"):  # the same angles in the same order
+        assert v[s] == r[s], s
+    np.testing.assert_array_equal(np.concatenate(plan.pieces(tracks).turns), turns)  # one computation, bit for bit
+    hist = np.histogram(turns, bins=9, range=(0, 180))[0] / len(turns)
+    np.testing.assert_allclose(v["turn_angle_histogram"], hist, rtol=1e-15)
+    assert 0 < hist[1:].sum() < 1  # the helices' chords turn, tumbles more: more than one bin is used
 
 
 def test_weights_equal_a_resampled_table(tracks):
@@ -93,7 +101,8 @@ def test_arrays_equal_table(tracks):
     np.testing.assert_array_equal(pa.N, pb.N)
     # the array path (segment_pieces) keeps the same helix rows and angles per track as the table path
     assert sum(len(h) for h in pb.helix) > 0 and sum(len(x) for x in pb.angles) > 0
-    for x, y in zip(pa.helix + pa.angles, pb.helix + pb.angles):
+    assert sum(len(x) for x in pb.turns) > 0
+    for x, y in zip(pa.helix + pa.angles + pa.turns, pb.helix + pb.angles + pb.turns):
         np.testing.assert_array_equal(x, y)
     np.testing.assert_array_equal(pa.n_events, pb.n_events)
     a, b = plan.evaluate(pa), plan.evaluate(pb)

@@ -303,7 +303,8 @@ def test_same_seed_same_tracks_and_ragged_pieces_equal_table_pieces():
     a, b = observe(t, pos, obs), observe(t, pos, obs)
     assert a.tracks.equals(b.tracks)
     tr = a.tracks
-    plan = SummaryPlan(("speed_ballistic_um_s", "diffusion_um2_s", "speed_mean_um_s"), 100, dt=0.01)
+    stats = ("speed_ballistic_um_s", "diffusion_um2_s", "speed_mean_um_s", "turn_angle_mean_deg")
+    plan = SummaryPlan(stats, 100, dt=0.01)
     lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
     hi = np.r_[lo[1:], len(tr)]
     ragged = plan.pieces_from_ragged(tr["t"].to_numpy(), tr[["x", "y", "z"]].to_numpy(), lo, hi)
@@ -311,6 +312,9 @@ def test_same_seed_same_tracks_and_ragged_pieces_equal_table_pieces():
     np.testing.assert_allclose(ragged.S, table.S, rtol=1e-9, atol=1e-12)
     np.testing.assert_array_equal(ragged.N, table.N)
     np.testing.assert_allclose(np.concatenate(ragged.speeds), np.concatenate(table.speeds), rtol=1e-12)
+    assert sum(map(len, table.turns)) > 0
+    for x, y in zip(ragged.turns, table.turns):  # the turning angles, one computation
+        np.testing.assert_array_equal(x, y)
     em = ensemble_msd(msd(tr))  # the analysis toolkit's MSD of the same ragged tracks
     m, se = _ensemble_msd(tr, 300)
     k = em["lag"].to_numpy()

@@ -4,8 +4,8 @@ Input is a tidy tracks table (``particle, t, x, y, z`` or ``particle, frame, x,
 y, z`` plus a frame interval), validated and converted to um, s and float64 by
 :func:`as_tracks`; a result file's dataset converts with
 :func:`tracks_from_dataset`. Each measure lives in a module named for it:
-:mod:`.msd`, :mod:`.speed`, :mod:`.helix`, :mod:`.reorientation`,
-:mod:`.chemotaxis`, :mod:`.synchrony`; :func:`analyze` runs a selection and
+:mod:`.msd`, :mod:`.speed`, :mod:`.turning`, :mod:`.helix`,
+:mod:`.reorientation`, :mod:`.chemotaxis`, :mod:`.synchrony`; :func:`analyze` runs a selection and
 writes ``summary.json`` and plots; :mod:`.measures` declares every measure once
 (name, summary keys and units, what it needs, the function that computes it);
 :mod:`.synthetic` makes tracks with known answers. The forward and inverse helix
@@ -51,6 +51,7 @@ from .speed import instantaneous_speed, speed_distribution, track_speeds
 from .summary import MEASURES, analyze
 from .synchrony import kinase_synchrony, pairwise_correlation
 from .tracks import AnalysisInputError, as_tracks, iter_tracks, tracks_from_dataset
+from .turning import turning_angles
 
 __all__ = [
     "MEASURES",
@@ -96,4 +97,5 @@ __all__ = [
     "steady_state",
     "track_speeds",
     "tracks_from_dataset",
+    "turning_angles",
 ]

@@ -16,6 +16,7 @@ from .measures import NAMES, REGISTRY, unknown
 from .summary import analyze as run
 from .trackmate import TRACK_FILE_SUFFIXES, TrackFileWarning, read_track_file
 from .tracks import LENGTH_UNITS, TIME_UNITS, AnalysisInputError, TrackFileError
+from .turning import DEFAULT_STEP_S
 
 #: ``--what``'s help: every measure of the registry, its description and what it needs
 WHAT_HELP = ("Comma-separated measures (default: all the input supports): " + "; ".join(
@@ -99,9 +100,15 @@ def _read(path, length_unit, time_unit, frame_interval):
 @click.option("--down", is_flag=True, help="The attractant increases towards -AXIS.")
 @click.option("--smoothing", type=float, default=1.0, show_default=True,
               help="Smoothing time of the projected motion for the reversal bias, s.")
+@click.option("--turn-step", type=float, default=None,
+              help=f"Time step of the turning angles (rounded to whole frames), s [default: {DEFAULT_STEP_S:g}, "
+                   "at least one frame].")
+@click.option("--turn-min-displacement", type=float, default=0.0, show_default=True,
+              help="Noise floor of the turning angles: pairs with a displacement no longer than this are "
+                   "skipped, um.")
 @click.option("--no-plots", is_flag=True, help="Write summary.json and tables only.")
 def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, box_low,
-            box_high, axis, down, smoothing, no_plots):
+            box_high, axis, down, smoothing, turn_step, turn_min_displacement, no_plots):
     """Measure trajectories in INPUT (result file, CSV/Parquet track table, or TrackMate XML or
     spots CSV); write DIR/summary.json, tables and plots."""
     if what is not None:
@@ -119,6 +126,7 @@ def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, b
         res = run(data, what, out_dir, length_unit=lu, time_unit=tu,
                   frame_interval=frame_interval, box_low=box_low, box_high=box_high,
                   axis=axis, up=-1 if down else 1, smoothing_s=smoothing,
+                  turn_step_s=turn_step, turn_min_displacement_um=turn_min_displacement,
                   plots_on=not no_plots)
     except AnalysisInputError as err:
         raise click.ClickException(str(err)) from None

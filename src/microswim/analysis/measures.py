@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from . import chemotaxis, plots, reorientation, speed, synchrony
+from . import chemotaxis, plots, reorientation, speed, synchrony, turning
 from .helix import segment_tracks
 from .msd import bootstrap_over_tracks, ensemble_msd, fit_ballistic, fit_diffusive, fit_persistent_random_walk
 from .msd import msd as msd_table
@@ -96,6 +96,8 @@ class Run:
     period_s: float | None = None
     min_angle_deg: float = 20.0
     msd_max_lag_s: float | None = None
+    turn_step_s: float | None = None
+    turn_min_displacement_um: float = 0.0
     out: Path | None = None
     res: dict[str, Any] = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
@@ -159,6 +161,19 @@ def _speed(run: Run) -> None:
                    speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan)
     if run.out:
         run.figs.append(plots.plot_histogram(s, run.out / "speed_hist.png", xlabel="speed (um/s)", bins=30))
+
+
+def _turning(run: Run) -> None:
+    ta = turning.turning_angles(run.tracks, step_s=run.turn_step_s, min_displacement_um=run.turn_min_displacement_um)
+    run.tables["turning_angles"] = ta
+    a = ta["angle_deg"].to_numpy(np.float64)
+    run.res.update(turn_step_s=ta.attrs["step_s"], turn_min_displacement_um=float(run.turn_min_displacement_um),
+                   turn_angle_mean_deg=float(np.mean(a)) if len(a) else math.nan,
+                   turn_angle_median_deg=float(np.median(a)) if len(a) else math.nan,
+                   n_turn_angles=len(a))
+    if run.out:
+        run.figs.append(plots.plot_histogram(a, run.out / "turn_angles_hist.png", range_=(0, 180),
+                                             xlabel=f"turning angle over {ta.attrs['step_s']:.3g} s (deg)"))
 
 
 def _helix(run: Run) -> None:
@@ -283,6 +298,17 @@ _MEASURES = (
         compute=_speed,
         observables=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
         statistics=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
+        per_track=True,
+    ),
+    Measure(
+        "turning", "turning angles between successive displacements over turn_step_s (default 0.1 s) on "
+        "non-overlapping windows: mean, median, histogram; of the projected xy motion for 2D tracks",
+        keys={"turn_step_s": "s", "turn_min_displacement_um": "um", "turn_angle_mean_deg": "deg",
+              "turn_angle_median_deg": "deg", "n_turn_angles": "1"},
+        compute=_turning,
+        observables=("turn_angle_mean_deg", "turn_angle_median_deg"),
+        statistics=("turn_angle_mean_deg", "turn_angle_median_deg"),
+        vectors={"turn_angle_histogram": "1"},
         per_track=True,
     ),
     Measure(

@@ -10,6 +10,8 @@ key                           unit       meaning
 ``diffusion_um2_s``           um^2/s     MSD = 6 D t + c fit on lags >= 3 tau_R
 ``tau_R_s``                   s          persistent-random-walk fit
 ``speed_mean_um_s``           um/s       mean instantaneous speed
+``turn_angle_mean_deg``       deg        mean turning angle over turn_step_s (2D: projected)
+``turn_angle_median_deg``     deg        median turning angle over turn_step_s
 ``helix_radius_um``           um         median over helical segments
 ``helix_pitch_um``            um         median over helical segments
 ``helix_frequency_hz``        Hz         median over helical segments
@@ -38,7 +40,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import measures, plots
+from . import measures, plots, turning
 from .measures import NAMES, REGISTRY, UNITS, Run
 from .tracks import AnalysisInputError, as_tracks, tracks_from_dataset
 
@@ -69,7 +71,7 @@ def _from_dataset(ds, axis):
 def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
             frame_interval=None, box_low=None, box_high=None, axis=None, up=1,
             smoothing_s=1.0, period_s=None, min_angle_deg=20.0, msd_max_lag_s=None,
-            plots_on=True):
+            turn_step_s=None, turn_min_displacement_um=0.0, plots_on=True):
     """Run the selected measures and (with ``out_dir``) write the summary and plots.
 
     Parameters
@@ -91,6 +93,9 @@ def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
     period_s, min_angle_deg : helix segmentation (see
         :func:`microswim.analysis.helix.helical_segments`).
     msd_max_lag_s : largest MSD lag, s (default half the longest track).
+    turn_step_s, turn_min_displacement_um : the step (s, rounded to whole frames; default 0.1 s,
+        at least one frame) and the noise floor (um) of the turning angles (see
+        :mod:`microswim.analysis.turning`).
     plots_on : write PNGs (with ``out_dir``).
 
     Returns
@@ -119,13 +124,20 @@ def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
     run = Run(tr, axis=axis or info.get("axis", "x"), up=info.get("up", up) if axis is None else up,
               box=info.get("box"), activity=info.get("activity"), bacterium_body=info.get("bacterium_body"),
               time=info.get("time"), smoothing_s=smoothing_s, period_s=period_s, min_angle_deg=min_angle_deg,
-              msd_max_lag_s=msd_max_lag_s)
+              msd_max_lag_s=msd_max_lag_s, turn_step_s=turn_step_s,
+              turn_min_displacement_um=turn_min_displacement_um)
     has = run.has()
     if wanted is None:
         wanted = [m for m in NAMES if not measures.unmet([m], has)]
     missing = measures.unmet(wanted, has)
     if missing:
         raise AnalysisInputError(measures.input_error(missing))
+
+    runs = set(wanted) | {i for m in wanted for i in REGISTRY[m].includes}
+    if "turning" in runs:  # bad options stop before the output folder is made
+        turning.check_options(turn_step_s, turn_min_displacement_um)
+        if turn_step_s is not None and np.isfinite(tr.attrs["frame_interval_s"]):
+            turning.step_frames(turn_step_s, tr.attrs["frame_interval_s"])
 
     out = Path(out_dir) if out_dir is not None else None
     if out:
@@ -136,7 +148,6 @@ def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
                      "frame_interval_s": float(tr.attrs["frame_interval_s"])}
     if run.out:
         run.figs.append(plots.plot_trajectories(tr, out / "trajectories.png"))
-    runs = set(wanted) | {i for m in wanted for i in REGISTRY[m].includes}
     for m in NAMES:  # registry order, whatever the order asked
         if m in runs:
             REGISTRY[m].compute(run)

@@ -79,12 +79,21 @@ def weighted_quantile(x, w, q):
     return np.interp(q, c, x)
 
 
+#: options added later, left out of the identity at their defaults (a calibration run before them resumes)
+_LATER_DEFAULTS = {"statistics_options": {"turn_step_s": None, "turn_min_displacement_um": 0.0}}
+
+
 def _identity(cal: Calibration) -> str:
+    spec = cal.spec.model_dump(
+        mode="json",
+        exclude={"inference": {"budget", "generations", "predictive", "best_replicates", "best_candidates"}},
+    )
+    for table, defaults in _LATER_DEFAULTS.items():
+        for key, value in defaults.items():
+            if spec.get(table, {}).get(key, value) == value:
+                spec.get(table, {}).pop(key, None)
     doc = {
-        "spec": cal.spec.model_dump(
-            mode="json",
-            exclude={"inference": {"budget", "generations", "predictive", "best_replicates", "best_candidates"}},
-        ),
+        "spec": spec,
         "target": cal.target.tolist(),
         "sigma": cal.sigma.tolist(),
     }
@@ -135,7 +144,8 @@ def _check_dir(cal: Calibration, out: Path, restart: bool) -> None:
 # ---------------------------------------------------------------------------------- tasks in workers
 def _simulate_task(task):
     """Worker: one simulation of ``sim`` at ``values`` with ``seed``; the statistics vector and,
-    for plots, the full ensemble MSD curve (lag s, um^2) and the reorientation angles (deg)."""
+    for plots, the full ensemble MSD curve (lag s, um^2), the reorientation angles and the turning
+    angles (deg)."""
     sim, values, seed, full = task
     ts = sim.pieces(values, seed)
     if ts is None:  # the observation saw no track
@@ -146,6 +156,8 @@ def _simulate_task(task):
         out["msd"] = sim.plan.ensemble_msd(ts, np.ones(ts.n))[:2]
     if full and ts.angles:
         out["angles"] = np.concatenate(ts.angles)
+    if full and ts.turns:
+        out["turns"] = np.concatenate(ts.turns)
     return out
 
 

@@ -134,23 +134,27 @@ def plot_overlay(cal, best_runs, pred_runs, path):
     if ax1.get_legend_handles_labels()[0]:
         ax1.legend(fontsize=7)
     bins = np.linspace(0, 180, cal.plan.angle_bins + 1)
-    if ts is not None and ts.angles:
-        a = np.concatenate(ts.angles)
+    # the reorientation angles, or the turning angles when only they are fitted (e.g. 2D tracks)
+    only_turns = "turning" in cal.plan.measures and "tumbles" not in cal.plan.measures
+    key = "turns" if only_turns else "angles"
+    if ts is not None and getattr(ts, key, None):
+        a = np.concatenate(getattr(ts, key))
         ax2.hist(a, bins=bins, density=True, color="0.6", label=f"data ({len(a)})")
-    best = [r["angles"] for r in best_runs if "angles" in r and len(r["angles"])]
+    best = [r[key] for r in best_runs if key in r and len(r[key])]
     if best:
         a = np.concatenate(best)
         ax2.hist(a, bins=bins, density=True, histtype="step", color="C3", lw=2, label=f"best point ({len(a)})")
-    pred = [r["angles"] for r in pred_runs if "angles" in r and len(r["angles"])]
+    pred = [r[key] for r in pred_runs if key in r and len(r[key])]
     if pred:
         a = np.concatenate(pred)
         ax2.hist(a, bins=bins, density=True, histtype="step", color="C0", lw=1, label="posterior predictive")
-    ax2.set_xlabel("reorientation angle (deg)")
+    ax2.set_xlabel("turning angle (deg)" if only_turns else "reorientation angle (deg)")
     ax2.set_ylabel("density (1/deg)")
     if ax2.get_legend_handles_labels()[0]:
         ax2.legend(fontsize=7)
     else:
-        ax2.text(0.5, 0.5, "no reorientations detected", ha="center", transform=ax2.transAxes)
+        msg = "no turning angles" if only_turns else "no reorientations detected"
+        ax2.text(0.5, 0.5, msg, ha="center", transform=ax2.transAxes)
     fig.suptitle(f"{cal.spec.name}: data and fit", fontsize=10)
     return _save(fig, path)
 

@@ -30,7 +30,9 @@ setup cannot give, tracks too short or too few: each one named error before anyt
 
     [statistics_options]
     msd_lags = 10            # log-spaced lags of the msd vector
-    angle_bins = 9           # bins of the angle histogram on [0, 180] deg
+    angle_bins = 9           # bins of the angle histograms on [0, 180] deg
+    # turn_step_s = 0.1      # step of the turning angles, s (default 0.1 s, at least one frame)
+    # turn_min_displacement_um = 0.0   # their noise floor, um
 
     [inference]
     method = "abc"           # "abc" (ABC-SMC posterior, pyabc) or "optuna" (point estimate)
@@ -58,6 +60,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from ..analysis.measures import THREE_D, scenario_errors, tracks_errors
 from ..analysis.trackmate import read_track_file
 from ..analysis.tracks import AnalysisInputError, TrackFileError
+from ..analysis.turning import step_frames as turn_step_frames
 from ..config import Scenario, StartRegion
 from ..observation import Observation, ObservationError, observation_from_dict, observe
 from ..observation.microscope import view_overlaps
@@ -187,7 +190,21 @@ class Targets(_Model):
 
 class StatisticsOptions(_Model):
     msd_lags: int = Field(10, ge=2, le=60, description="log-spaced lags of the msd vector")
-    angle_bins: int = Field(9, ge=2, le=90, description="bins of the angle histogram on [0, 180] deg")
+    angle_bins: int = Field(
+        9, ge=2, le=90, description="bins of the angle histograms (reorientation, turning) on [0, 180] deg"
+    )
+    turn_step_s: float | None = Field(
+        None,
+        gt=0,
+        description="step of the turning angles, s, rounded to whole frames (default 0.1 s, at least one frame; "
+        "0.01-1 s for bacteria)",
+    )
+    turn_min_displacement_um: float = Field(
+        0.0,
+        ge=0,
+        description="noise floor of the turning angles, um: pairs with a displacement no longer than it are "
+        "skipped (0: only zero displacements; about 3 sqrt(2 d) times the localisation noise)",
+    )
     msd_max_lag_s: float | None = Field(
         None, gt=0, description="largest MSD lag, s (default: half the longest target track)"
     )
@@ -419,10 +436,11 @@ def _bootstrap_sigma(plan: SummaryPlan, ts: TrackSet, n_boot: int, rng) -> np.nd
     with np.errstate(invalid="ignore"):
         sigma = np.nanstd(boots, axis=0, ddof=1)
     labels = plan.labels()
-    if "angle_histogram" in plan.statistics:  # an empty bin has no spread: floor at one angle's share
-        n_ang = max(sum(len(a) for a in ts.angles), 1)
-        hist = np.array([lab.startswith("angle_histogram") for lab in labels])
-        sigma[hist] = np.maximum(sigma[hist], 1.0 / n_ang)
+    for name, angles in (("angle_histogram", ts.angles), ("turn_angle_histogram", ts.turns)):
+        if name in plan.statistics:  # an empty bin has no spread: floor at one angle's share
+            n_ang = max(sum(len(a) for a in angles), 1)
+            hist = np.array([lab.startswith(name + "[") for lab in labels])
+            sigma[hist] = np.maximum(sigma[hist], 1.0 / n_ang)
     bad = [lab for lab, s in zip(labels, sigma) if not (np.isfinite(s) and s > 0)]
     if bad:
         raise CalibrationError(
@@ -542,11 +560,16 @@ def _size_population(spec, base: Scenario, obs, plan, n_tracks: int | None, sour
     return sized, record
 
 
-def _plan(spec: CalibrationSpec, base: Scenario, default_max_lag_s: float, dt: float) -> SummaryPlan:
+def _plan(spec: CalibrationSpec, base: Scenario, default_max_lag_s: float, dt: float, source: str) -> SummaryPlan:
     """The statistics plan: the options of the file, the largest MSD lag (``msd_max_lag_s`` or the
     default, s) in frames of ``dt`` (the frame interval, s), and, when the base has a box, its walls
     along the gradient axis (the ligand's direction); the axis is x otherwise."""
     opts = spec.statistics_options
+    if opts.turn_step_s is not None and any(FAST.get(s) == "turning" for s in spec.statistics):
+        try:
+            turn_step_frames(opts.turn_step_s, dt)
+        except AnalysisInputError as e:
+            raise CalibrationError(f"{source}: statistics_options.turn_step_s: {e}") from None
     axis, box = "x", None
     if base.environment.box is not None:
         d = getattr(base.environment.ligand, "direction", "x")
@@ -564,6 +587,8 @@ def _plan(spec: CalibrationSpec, base: Scenario, default_max_lag_s: float, dt: f
         box,
         axis,
         dt=dt,
+        turn_step_s=opts.turn_step_s,
+        turn_min_displacement_um=opts.turn_min_displacement_um,
     )
 
 
@@ -616,7 +641,7 @@ def calibration_from_dict(
                 f"{source}: [targets.table] gives {extra}, which are not in 'statistics' "
                 f"({spec.statistics}); add them there or remove them"
             )
-        plan = _plan(spec, base, _longest_seen(obs, base) / 2, dt)
+        plan = _plan(spec, base, _longest_seen(obs, base) / 2, dt, source)
         values = {s: spec.targets.table[s].value for s in spec.statistics}
         sigma = np.array([spec.targets.table[s].error for s in spec.statistics])
         base, population = _size_population(spec, base, obs, plan, obs.max_tracks if obs else None, source)
@@ -662,7 +687,7 @@ def calibration_from_dict(
     lacking = tracks_errors("statistic", {s: FAST.get(s) or SLOW[s] for s in spec.statistics}, has, among=(THREE_D,))
     if lacking:  # the channel comes from the base scenario (checked above), the dimensions from the tracks
         raise CalibrationError(f"{source}: the target tracks are {len(tracks.attrs['dims'])}D: {'; '.join(lacking)}")
-    plan = _plan(spec, base, longest / 2, dt)
+    plan = _plan(spec, base, longest / 2, dt, source)
     ts = plan.pieces(tracks)
     values = plan.evaluate(ts)
     vec = plan.vector(values)

@@ -12,6 +12,10 @@ the set keeps (lags k = 0 .. K in frames, dt the frame interval):
   the weighted standard deviation of ``MSD_i`` over tracks with a pair, over sqrt(count), as in
   :func:`microswim.analysis.ensemble_msd`; the fits then run as in ``analyze``;
 - the instantaneous speeds (um/s) of consecutive frames;
+- the turning angles (deg) between successive displacements over ``turn_step_s`` on
+  non-overlapping windows of each gap-free piece (:mod:`microswim.analysis.turning`, whose
+  :func:`~microswim.analysis.turning.angles_of_pieces` computes them for ``analyze`` too; 2D
+  tracks give the angles of the projected motion);
 - the fitted helical segments (radius um, pitch um, frequency Hz, turns) and the reorientation
   angles between them (deg), from one call of :func:`microswim.analysis.segment_tracks` over all
   tracks; the track duration (s).
@@ -23,6 +27,8 @@ Vectors beside the scalar keys:
     largest lag (default half the longest target track, as ``analyze`` does).
 ``angle_histogram``
     the fraction of reorientation angles in each of ``angle_bins`` equal bins on [0, 180] deg.
+``turn_angle_histogram``
+    the fraction of turning angles in each of ``angle_bins`` equal bins on [0, 180] deg.
 
 Any other ``analyze`` summary key (e.g. ``cmc_steady``, ``reversal_bias``) is computed by
 ``analyze`` itself on the (resampled) tracks table: correct, but slower.
@@ -38,7 +44,7 @@ import numpy as np
 import pandas as pd
 from scipy import fft as sp_fft
 
-from ..analysis import reorientation
+from ..analysis import reorientation, turning
 from ..analysis.helix import segment_pieces, segment_tracks
 from ..analysis.helix_fast import FIT_FIELDS
 from ..analysis.measures import REGISTRY, THREE_D, UNITS, tracks_errors
@@ -82,7 +88,7 @@ class TrackSet:
     (m_i,) um/s; ``helix`` list of (s_i, 4) [radius um, pitch um, frequency Hz, turns];
     ``angles`` list of (a_i,) finite reorientation angles (deg); ``n_events`` (n,) interruptions
     (with or without an angle); ``duration_s`` (n,); ``table`` the canonical tracks table (for the
-    slow statistics).
+    slow statistics); ``turns`` list of (u_i,) turning angles (deg).
     """
 
     particles: np.ndarray
@@ -96,6 +102,7 @@ class TrackSet:
     n_events: np.ndarray | None = None
     duration_s: np.ndarray | None = None
     table: pd.DataFrame | None = None
+    turns: list = field(default_factory=list)
 
     @property
     def n(self) -> int:
@@ -106,12 +113,16 @@ class TrackSet:
 class SummaryPlan:
     """Which statistics to compute and how (fixed once from the targets, used on every simulation).
 
-    statistics : names (scalar ``analyze`` keys and the vectors ``msd``, ``angle_histogram``).
+    statistics : names (scalar ``analyze`` keys and the vectors ``msd``, ``angle_histogram``,
+    ``turn_angle_histogram``).
     max_lag_frames : K, the largest MSD lag in frames (analyze's default: half the longest track).
-    msd_lags : number of log-spaced lags of the ``msd`` vector.  angle_bins : bins on [0, 180] deg.
+    msd_lags : number of log-spaced lags of the ``msd`` vector.  angle_bins : bins on [0, 180] deg
+    (of both angle histograms).
     min_angle_deg, period_s : helix segmentation (``segment_tracks``).
     box, axis : channel walls (um) and gradient axis for ``cmc_*``; up: +1 / -1.
     dt : the frame interval, s (for the labels).
+    turn_step_s, turn_min_displacement_um : the turning angles' step (s; None: 0.1 s, at least one
+    frame) and noise floor (um), as ``analyze`` takes them.
     """
 
     statistics: tuple[str, ...]
@@ -124,6 +135,8 @@ class SummaryPlan:
     axis: str = "x"
     up: int = 1
     dt: float = math.nan
+    turn_step_s: float | None = None
+    turn_min_displacement_um: float = 0.0
 
     @property
     def measures(self) -> set[str]:
@@ -155,9 +168,9 @@ class SummaryPlan:
                 out += [
                     f"msd[{k * self.dt:.4g}s]" if math.isfinite(self.dt) else f"msd[{k}f]" for k in self.lag_indices()
                 ]
-            elif s == "angle_histogram":
+            elif s in ("angle_histogram", "turn_angle_histogram"):
                 e = np.linspace(0, 180, self.angle_bins + 1)
-                out += [f"angle_histogram[{a:g}-{b:g}deg]" for a, b in zip(e[:-1], e[1:])]
+                out += [f"{s}[{a:g}-{b:g}deg]" for a, b in zip(e[:-1], e[1:])]
             else:
                 out.append(s)
         return out
@@ -187,6 +200,10 @@ class SummaryPlan:
             for t in trks:
                 step = np.diff(t.frame) == 1
                 ts.speeds.append(np.linalg.norm(np.diff(t.pos, axis=0)[step], axis=1) / np.diff(t.t)[step])
+        if "turning" in self.measures:
+            track = pd.factorize(tr["particle"], sort=False)[0]  # iter_tracks' order
+            lo, hi = turning.gap_free_pieces(tr["particle"].to_numpy(), tr["frame"].to_numpy())
+            self._store_turns(ts, tr[list(tr.attrs["dims"])].to_numpy(np.float64), lo, hi, track[lo])
         self._segments(ts, tr)
         return ts
 
@@ -202,6 +219,9 @@ class SummaryPlan:
         if "speed" in self.measures:
             v = np.linalg.norm(np.diff(pos, axis=0), axis=2) / np.diff(t)[:, None]
             ts.speeds = [v[:, b] for b in range(B)]
+        if "turning" in self.measures:
+            lo = np.arange(B, dtype=np.int64) * T
+            self._store_turns(ts, pos.transpose(1, 0, 2).reshape(B * T, d), lo, lo + T, np.arange(B))
         if self.measures & {"helix", "tumbles"}:
             lo = np.arange(B, dtype=np.int64) * T
             res = segment_pieces(
@@ -241,6 +261,8 @@ class SummaryPlan:
         if "speed" in self.measures:
             v = np.linalg.norm(np.diff(pos, axis=0), axis=1) / np.where(np.diff(t) > 0, np.diff(t), np.nan)
             ts.speeds = [v[a : b - 1] for a, b in zip(lo, hi)]
+        if "turning" in self.measures:
+            self._store_turns(ts, pos, lo, hi, np.arange(n))
         if self.measures & {"helix", "tumbles"}:
             res = segment_pieces(t, pos, lo, hi, period_s=self.period_s, min_angle_deg=self.min_angle_deg)
             self._store_segments(ts, res)
@@ -255,6 +277,18 @@ class SummaryPlan:
                 )
             )
         return ts
+
+    def _store_turns(self, ts: TrackSet, pos: np.ndarray, lo: np.ndarray, hi: np.ndarray, track: np.ndarray) -> None:
+        """Per-track turning angles of the gap-free pieces ``lo[p] .. hi[p] - 1`` of ``pos`` (R, d) um,
+        piece p of track ``track[p]`` (non-decreasing), with the plan's step and noise floor."""
+        ts.turns = [np.empty(0) for _ in range(ts.n)]
+        if not (math.isfinite(ts.dt) and ts.dt > 0):  # one-frame tracks: no displacement
+            return
+        k = turning.step_frames(self.turn_step_s, ts.dt)
+        ang, piece, _ = turning.angles_of_pieces(pos, lo, hi, k, self.turn_min_displacement_um)
+        owner = np.asarray(track, dtype=np.int64)[piece]
+        cut = np.searchsorted(owner, np.arange(ts.n + 1))
+        ts.turns = [ang[cut[i] : cut[i + 1]] for i in range(ts.n)]
 
     @staticmethod
     def _store_segments(ts: TrackSet, res: dict) -> None:
@@ -331,6 +365,17 @@ class SummaryPlan:
                 speed_mean_um_s=float(np.mean(s)) if len(s) else math.nan,
                 speed_median_um_s=float(np.median(s)) if len(s) else math.nan,
                 speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan,
+            )
+        if "turning" in need:
+            u = np.concatenate([np.repeat(x, int(k)) for x, k in zip(ts.turns, w)]) if ts.n else np.empty(0)
+            out.update(
+                turn_angle_mean_deg=float(np.mean(u)) if len(u) else math.nan,
+                turn_angle_median_deg=float(np.median(u)) if len(u) else math.nan,
+                turn_angle_histogram=(
+                    np.histogram(u, bins=self.angle_bins, range=(0.0, 180.0))[0] / len(u)
+                    if len(u)
+                    else np.full(self.angle_bins, math.nan)
+                ),
             )
         if "helix" in need:
             h = np.concatenate([np.repeat(x, int(k), axis=0) for x, k in zip(ts.helix, w)])
