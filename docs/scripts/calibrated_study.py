@@ -101,8 +101,15 @@ def reachable_tables(fit: Path) -> list[str]:
     z = (S - target) / err
     ok = np.isfinite(z).all(axis=1)
     z, X, S = z[ok], X[ok], S[ok]
+    summary = json.loads((fit / "summary.json").read_text())
+    beads = json.loads((fit / "calibration.json").read_text())["base"]["microswimmers"][0]["count"]
+    seen = (
+        f"{beads} beads seen through the observation, at most {summary['population']['target_tracks']} tracks"
+        if summary.get("population")
+        else f"{beads} beads"
+    )
     out = [
-        f"{len(z)} accepted particles of all generations (each 90 beads, its own parameters and seed). "
+        f"{len(z)} accepted particles of all generations (each {seen}, its own parameters and seed). "
         "Fraction within 1 (2) errors of the targets:",
         "",
         "| targets | within 1 error | within 2 errors |",
@@ -297,6 +304,7 @@ def main():
     ap.add_argument("--calibrated", type=Path, default=Path("reproduction_calibrated"))
     ap.add_argument("--write-preset", type=Path, default=None, help="write the preset file from --fit, then stop")
     ap.add_argument("--also", type=Path, default=None, help="with --write-preset: the three-number fit's folder")
+    ap.add_argument("--no-figures", action="store_true", help="the posterior and reachable tables only")
     a = ap.parse_args()
     if a.write_preset:
         write_preset(a.fit, a.write_preset, a.also)
@@ -306,7 +314,8 @@ def main():
         warnings.simplefilter("ignore")
         lines = ["## Posterior", "", *posterior_tables(a.fit), "", "## Reachable region", ""]
         lines += reachable_tables(a.fit)
-        lines += ["", "## Figures, as printed and calibrated", "", *figure_tables(a.printed, a.calibrated)]
+        if not a.no_figures:
+            lines += ["", "## Figures, as printed and calibrated", "", *figure_tables(a.printed, a.calibrated)]
     print("\n".join(lines))
 
 
