@@ -241,12 +241,34 @@ def write_preset(fit: Path, path: Path, also: Path | None = None) -> None:
     body = (fit / "best.toml").read_text()
     body = "\n".join(line for line in body.splitlines() if not line.startswith("#"))
     table = spec["targets"]["table"]
+    name = path.stem
+    observed = s.get("observation") is not None
+    if observed:
+        o, pop = s["observation"], s["population"]
+        lo, hi = o["view"]["low"], o["view"]["high"]
+        side = " x ".join(f"{b - a:g}" for a, b in zip(lo, hi))
+        intro = [
+            f"# {name}: the model (with the tumble swivel and the attached-cell drag factors) calibrated against",
+            "# all three of the paper's experimental Figure 3-4 numbers (Zhuang, Park and Sitti 2017; REFERENCE.md),",
+            f"# every simulated experiment seen through the paper's microscope: a {side} um^3 view volume, tracks",
+            f"# cut where a bead leaves it, {o['min_duration']:g}-{o['max_duration']:g} s kept, at most "
+            f"{pop['target_tracks']} (microswim.observation; frame interval {o['frame_interval']:g} s, exposure "
+            f"{o['exposure']:g} s,",
+            f"# localisation noise {o['noise_lateral']:g} / {o['noise_axial']:g} um: assumptions, the paper gives "
+            "none).",
+        ]
+    else:
+        intro = [
+            f"# {name}: the model (with the tumble swivel and the attached-cell drag factors) calibrated",
+            "# against the paper's experimental Figure 3-4 numbers (Zhuang, Park and Sitti 2017; REFERENCE.md).",
+        ]
+    beads = json.loads((fit / "calibration.json").read_text())["base"]["microswimmers"][0]["count"]
     h = [
-        "# paper_calibrated: the model (with the tumble swivel and the attached-cell drag factors) calibrated",
-        "# against the paper's experimental Figure 3-4 numbers (Zhuang, Park and Sitti 2017; REFERENCE.md).",
-        "# A labelled preset, never a default: `microswim reproduce ... --preset paper_calibrated` gives every",
+        *intro,
+        f"# A labelled preset, never a default: `microswim reproduce ... --preset {name}` gives every",
         "# bead group of the figures this file's [microswimmers.propulsion] and drag factors; `microswim run`",
-        "# runs it as the Figure 3 motion study. Study and caveats: docs/calibration/REPORT.md, 'Calibrated study'.",
+        "# runs it as the Figure 3 motion study. Study and caveats: docs/calibration/REPORT.md, "
+        + ("'The paper's D through the paper's microscope'." if observed else "'Calibrated study'."),
         "#",
         "# Data (the paper gives no uncertainties; the errors are assumed):",
         *(f"#   {k} = {v['value']:g} +- {v['error']:g}" for k, v in table.items()),
@@ -259,7 +281,7 @@ def write_preset(fit: Path, path: Path, also: Path | None = None) -> None:
             else []
         ),
         f"# Method: `microswim calibrate examples/calibration/{spec['name']}.toml` (ABC-SMC, pyabc),",
-        f"#   {s['n_simulations']} simulations of 90 beads each, {len(s['generations'])} generations, "
+        f"#   {s['n_simulations']} simulations of {beads} beads each, {len(s['generations'])} generations, "
         f"last epsilon {s['generations'][-1]['epsilon']:.3g};",
         f"#   {s.get('wall_s_total', s['wall_s']) / 60:.0f} min on {s['cores']} cores ({s['cpu']}).",
         "# Posterior (median, 90% interval; prior) and the best point, which this file holds:",
@@ -288,12 +310,18 @@ def write_preset(fit: Path, path: Path, also: Path | None = None) -> None:
     )
     path.parent.mkdir(parents=True, exist_ok=True)
     text = "\n".join(h) + "\n" + body.lstrip("\n") + "\n"
-    text = text.replace('name = "motion_study_fig3"', 'name = "paper_calibrated"', 1)
-    text = text.replace(
-        'description = "2.2 um beads, 1-3 bacteria each, unbounded fluid, 20 C, 1 cP"',
-        'description = "calibrated against the paper\'s Fig. 3-4 experiments: 2.2 um beads, 1-3 bacteria, open fluid"',
-        1,
-    )
+    for base_name in ("motion_study_fig3", "population_fig3"):
+        text = text.replace(f'name = "{base_name}"', f'name = "{name}"', 1)
+    what = "seen through the paper's microscope" if observed else "experiments"
+    for base_desc in (
+        "2.2 um beads, 1-3 bacteria each, unbounded fluid, 20 C, 1 cP",
+        "2.2 um beads, 1-3 bacteria each, open fluid, uniform around a 110 um view; 40 s",
+    ):
+        text = text.replace(
+            f'description = "{base_desc}"',
+            f'description = "calibrated against the paper\'s Fig. 3-4 {what}: 2.2 um beads, 1-3 bacteria, open fluid"',
+            1,
+        )
     path.write_text(text)
 
 
