@@ -1,4 +1,4 @@
-"""Best-of-five time of one kernel call for one population: the A/B tool behind the README's
+"""Best-of-five time of one kernel call for one population: the A/B tool behind docs/performance.md's
 table of speed changes (run it on two checkouts, e.g. ``PYTHONPATH=old/src`` against this one,
 alternately, on the same machine).
 

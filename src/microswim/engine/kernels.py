@@ -15,7 +15,7 @@ Beads, Cells, FreeArrays, Events and options), built once per run by :func:`_swi
 :func:`_free_call`. The kernels read the records' fields by name into locals before the parallel
 loop; inside it, the block work arrays' rows are named constants (GEO_*, FT_*, PH_*, ...).
 
-What keeps them fast (each measured; see README, Performance): within a block every pass loops
+What keeps them fast (each measured; see docs/performance.md): within a block every pass loops
 from 0 over private arrays (component rows) so that LLVM vectorises it; a loop with many output
 rows does not vectorise and is split; helpers called in the step loops take scalars, never
 arrays (an array argument touches its reference count in every iteration, and the threads then
@@ -763,7 +763,7 @@ def block_target(n_bacteria: int) -> int:
     """Bacteria per block (whole beads, or free cells): BLOCK, or for a population under 4 BLOCK
     about a quarter of it (at least MIN_BLOCK), so that two threads have blocks to share (the
     motion study's 90 beads of 1-3 cells, 181 cells, ran as one block, on one thread whatever the
-    thread count; README Performance: 2 threads 9.2e6 -> 1.39e7 bacterium-steps/s, 1 thread 8%
+    thread count; docs/performance.md: 2 threads 9.2e6 -> 1.39e7 bacterium-steps/s, 1 thread 8%
     slower). A function of the population only, never of the thread count; results do not depend
     on it (every cell's arithmetic and draws are the same in any block)."""
     return int(min(BLOCK, max(MIN_BLOCK, -(-n_bacteria // SMALL_BLOCKS))))

@@ -10,7 +10,7 @@ per iteration lets their chains overlap. It changes no result: every cell's arit
 same operations in the same order (no floating-point reduction is vectorised without
 reassociation, which the kernels never allow), so the numbers are bit-identical
 (``tests/test_ext_default_unchanged.py``); only the schedule changes. Measured with
-``benchmarks/bench_interleave.py`` (README, Performance).
+``benchmarks/bench_interleave.py`` (docs/performance.md).
 
 LLVM takes the setting as a process-wide command-line option, read by every compilation after
 it is set: numba code of the user's in the same process is compiled with it too (it is a

@@ -133,7 +133,7 @@ def scenario(
     microswimmers=(),
     free_bacteria=(),
 ) -> dict:
-    """A scenario dict (README "Scenario files"); times in s."""
+    """A scenario dict (docs/scenarios.md); times in s."""
     d = {
         "name": name,
         "simulation": {

@@ -1,7 +1,7 @@
 """Figure 2: chemotaxis of free E. coli in the channel (paper 2.2, Figure 2b-d).
 
 Setup: free E. coli (run 20 um/s, no motion while tumbling, tumble angles 68 +- 36 deg,
-rotational diffusion 0.062 rad^2/s; README "Chosen values") in the 500 x 500 x 250 um
+rotational diffusion 0.062 rad^2/s; docs/model.md, "Chosen values") in the 500 x 500 x 250 um
 channel with L(x) = g x (L = 0 at x = 0), g from 0.001 to 10 mM/mm; x walls hold a cell for
 3 s while it swims along them; y, z walls reflect; dt = 10 ms (switching rates <= 3 /s, so
 k dt <= 0.03), positions every 1 s; cells start uniformly at random, adapted.

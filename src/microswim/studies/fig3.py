@@ -64,7 +64,7 @@ def stokes_speed_um_s(force_pN=0.3, radius_um=RADIUS_UM, viscosity=1e-3) -> floa
 
 
 def adapted_run_time_s() -> float:
-    """Mean run of an adapted cell, 1 / k_minus at Yp = beta a0 (README: 1.77 s), s."""
+    """Mean run of an adapted cell, 1 / k_minus at Yp = beta a0 (docs/model.md: 1.77 s), s."""
 
     p = Pathway()
     a0 = adapted_activity(p.K_R, p.K_B)
