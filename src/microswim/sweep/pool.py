@@ -9,6 +9,7 @@ result at once and can stop at any time, losing only the tasks in flight.
   the number of cores), started with the ``spawn`` method (numba's OpenMP threads do not
   survive ``fork``). Idle workers ignore SIGINT, so Ctrl-C reaches the parent, which drops
   the queued runs; the runs in flight stop at their next recording point and are not written.
+  Workers end with the parent, however it ends (SIGKILL too): :mod:`microswim.workers`.
 - ``scheduler``: a Dask scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
   Every worker needs ``microswim`` installed; nothing else is shared (results travel back to
   the client, which writes the files). Each point runs single-threaded, so start the
@@ -24,12 +25,16 @@ import signal
 from contextlib import contextmanager
 from typing import Any, Callable, Iterable, Iterator
 
+from ..workers import die_with_parent
+
 __all__ = ["Pool", "open_pool", "stream"]
 
 
-def _ignore_sigint() -> None:
-    """Worker initializer: an idle worker ignores Ctrl-C (the parent handles it); a running
-    simulation installs its own handler and stops at its next recording point."""
+def _init_worker(parent: int) -> None:
+    """Worker initializer: the worker ends with ``parent`` (:func:`microswim.workers.die_with_parent`);
+    an idle worker ignores Ctrl-C (the parent handles it); a running simulation installs its own
+    handler and stops at its next recording point."""
+    die_with_parent(parent)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
@@ -91,7 +96,7 @@ def open_pool(workers: int | None = None, scheduler: Any = None) -> Iterator[Poo
         return
     n = workers or os.cpu_count() or 1
     ex = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                                initializer=_ignore_sigint)
+                                initializer=_init_worker, initargs=(os.getpid(),))
     try:
         yield Pool("processes", ex, 2 * n, f"{n} local worker process(es)")
     finally:
