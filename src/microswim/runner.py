@@ -9,7 +9,9 @@ SIGTERM asks the loop to stop at the next recording point: it commits everything
 far, marks the file ``interrupted`` and raises :class:`RunInterrupted`. A full disk stops it
 with :class:`~microswim.io.ResultWriteError`, the file as of its last commit. ``resume_run``
 continues such a file to its end; because every random number is a function of (seed,
-bacterium, step), the result equals an uninterrupted run.
+bacterium, step), the result equals an uninterrupted run. Both hold the file's writer lock
+(:mod:`microswim.locking`) from before they look at it to their end: a second writer of the
+same file stops at once, naming the process that writes it.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from .config import Scenario, as_scenario, scenario_from_dict
 from .engine.setup import advance, init
 from .engine.state import EVENT_DTYPE
 from .io import ResultError, ResultWriter, _chunks, open_result
+from .locking import writer_lock
 
 
 class ResourceError(ResultError):
@@ -300,20 +303,24 @@ def run_scenario(
     sections or the path of a TOML file (:func:`microswim.config.as_scenario`)."""
     scenario = as_scenario(scenario)
     path = Path(path)
-    if path.exists() and not overwrite:
-        raise ResultError(f"{path} exists; pass overwrite (CLI: --overwrite) to replace it, or --resume to continue it")
-    if check:
-        check_resources(scenario, path, existing_bytes=path.stat().st_size if path.exists() else 0.0)
     path.parent.mkdir(parents=True, exist_ok=True)
-    set_threads(threads)
-    bar = _bar(scenario, progress)
-    try:
-        params, state = init(scenario)
-        writer = ResultWriter.create(path, scenario, state, flush_seconds)
-    except BaseException:
-        bar.close()
-        raise
-    _loop(writer, scenario, params, state, path, backend, bar)
+    # one writer at a time (microswim.locking): taken before anything here is read or changed
+    with writer_lock(path, ResultError, what="result file"):
+        if path.exists() and not overwrite:
+            raise ResultError(
+                f"{path} exists; pass overwrite (CLI: --overwrite) to replace it, or --resume to continue it"
+            )
+        if check:
+            check_resources(scenario, path, existing_bytes=path.stat().st_size if path.exists() else 0.0)
+        set_threads(threads)
+        bar = _bar(scenario, progress)
+        try:
+            params, state = init(scenario)
+            writer = ResultWriter.create(path, scenario, state, flush_seconds)
+        except BaseException:
+            bar.close()
+            raise
+        _loop(writer, scenario, params, state, path, backend, bar)
     return path
 
 
@@ -328,19 +335,22 @@ def resume_run(
 ) -> Path:
     """Continue an interrupted result file to the end of its scenario."""
     path = Path(path)
-    writer = ResultWriter.reopen(path, flush_seconds)
-    scenario = writer.scenario
-    if check:
-        check_resources(scenario, path, existing_bytes=path.stat().st_size)
-    set_threads(threads)
-    bar = _bar(scenario, progress)
-    try:
-        params, state = init(scenario)
-        writer.restore(state)
-    except BaseException:
-        bar.close()
-        raise
-    _loop(writer, scenario, params, state, path, backend, bar)
+    if not path.parent.is_dir():
+        raise ResultError(f"result file not found: {path}")
+    with writer_lock(path, ResultError, what="result file"):
+        writer = ResultWriter.reopen(path, flush_seconds)
+        scenario = writer.scenario
+        if check:
+            check_resources(scenario, path, existing_bytes=path.stat().st_size)
+        set_threads(threads)
+        bar = _bar(scenario, progress)
+        try:
+            params, state = init(scenario)
+            writer.restore(state)
+        except BaseException:
+            bar.close()
+            raise
+        _loop(writer, scenario, params, state, path, backend, bar)
     return path
 
 

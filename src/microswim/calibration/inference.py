@@ -12,6 +12,8 @@ Output directory::
                            point's statistics against the targets, each with its z
     DIR/best.toml          a runnable scenario at the best point
     DIR/*.png              marginals, pair plot, predictive check, MSD and angle overlays
+    DIR/.microswim.lock    held by the calibration writing DIR (microswim.locking): a second one
+                           there stops at once, naming the process that holds it
 
 Why pyabc: ABC-SMC (Toni et al. 2009; Beaumont et al. 2009) gives a weighted sample of the
 posterior from a simulator alone, with adaptive epsilon schedules and transition kernels;
@@ -42,6 +44,7 @@ import optuna
 import pandas as pd
 from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywidgets
 
+from ..locking import folder_writer
 from ..sweep.pool import open_pool, stream
 from ..sweep.runner import write_json
 from . import plots
@@ -472,6 +475,7 @@ def _summarise(
     return summary
 
 
+@folder_writer("out_dir", CalibrationError, "calibration folder")  # one at a time there (microswim.locking)
 def run_calibration(
     cal: Calibration,
     out_dir: str | Path,

@@ -55,6 +55,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywidgets
 
 from ..config import Scenario
+from ..locking import folder_writer
 from .observables import check_observables, units
 from .paths import PathError, canonical
 from .pool import open_pool
@@ -218,6 +219,7 @@ class StudyResult:
     total: int
 
 
+@folder_writer("out_dir", SweepError, "study folder")  # one study at a time in a folder (microswim.locking)
 def run_study(study: Study | str | Path, out_dir: str | Path, workers: int | None = None,
               scheduler: Any = None, progress: bool = True, *, n_trials: int | None = None,
               simulator: Callable | None = None) -> StudyResult:

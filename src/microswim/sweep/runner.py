@@ -13,6 +13,8 @@ finishes, so Ctrl-C, a crash or SIGKILL loses only the runs in flight and never 
 point file (nor half a results table: those are renamed into place too), and running the same
 sweep again computes only what is missing: a point counts as done when its file exists with
 status "ok" and every requested observable, or with status "failed" (unless ``retry_failed``).
+One sweep writes a folder at a time (``DIR/.microswim.lock``, :mod:`microswim.locking`); a
+second one there stops at once with :class:`SweepError` naming the process that holds it.
 A run that raises is recorded as failed with its error and the sweep goes on.
 """
 
@@ -34,6 +36,7 @@ from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywid
 
 from .. import __version__
 from ..config import scenario_from_dict
+from ..locking import folder_writer
 from ..runner import RunInterrupted, simulate
 from .observables import compute_observables
 from .pool import open_pool, stream
@@ -257,6 +260,7 @@ def _write_tables(df: pd.DataFrame, out: Path) -> None:
             raise
 
 
+@folder_writer("out_dir", SweepError, "sweep folder")  # one sweep at a time in a folder (microswim.locking)
 def run_sweep(sweep: Sweep | str | Path, out_dir: str | Path, workers: int | None = None,
               scheduler: Any = None, progress: bool = True, *, retry_failed: bool = False,
               simulator: Callable | None = None) -> SweepResult:
