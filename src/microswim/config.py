@@ -31,7 +31,9 @@ class ScenarioError(ValueError):
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    # allow_inf_nan=False: every float field (vectors and lists included) refuses inf and NaN
+    # ("Input should be a finite number"): a run on them would only give NaN
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, allow_inf_nan=False)
     # extension fields (docs/extensions.md): left out of to_dict() at their defaults, so that a
     # scenario without extensions writes the same TOML and has the same identity() as before them
     EXTENSIONS: ClassVar[tuple[str, ...]] = ()
@@ -70,6 +72,11 @@ AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 RecordName = Literal["position", "orientation", "motor_state", "activity", "methylation"]
 
 
+#: the most steps a run may take: its step counter stays exact in a float64 (time = step * dt) and
+#: far from the int64 limit of the kernels and the uint64 draw counters (step * SLOTS + slot)
+MAX_STEPS = 2**53
+
+
 class Simulation(_Model):
     duration: float = Field(gt=0, description="simulated time, s")
     dt: float = Field(1e-3, gt=0, le=0.1, description="time step, s")
@@ -83,6 +90,12 @@ class Simulation(_Model):
 
     @model_validator(mode="after")
     def _intervals(self) -> "Simulation":
+        steps = self.duration / self.dt
+        if not steps <= MAX_STEPS:
+            raise ValueError(
+                f"duration / dt = {self.duration:g} s / {self.dt:g} s = {steps:.3g} steps, more than a run can count: "
+                f"at most 2^53 = {MAX_STEPS:.3g} steps (raise dt or shorten duration)"
+            )
         ratio = self.record_interval / self.dt
         if abs(ratio - round(ratio)) > 1e-6 * max(1.0, ratio) or round(ratio) < 1:
             raise ValueError(f"record_interval ({self.record_interval} s) must be a whole multiple of dt ({self.dt} s)")
@@ -715,6 +728,7 @@ class Scenario(_Model):
                         raise ValueError(
                             f"{kind}[{i}].radius = {g.radius} um does not fit in the box (smallest side {span} um)"
                         )
+        self._representable()
         hyd = [i for i, g in enumerate(self.microswimmers) if g.wall_hydrodynamics]
         if hyd and box is None:
             raise ValueError(f"microswimmers[{hyd[0]}].wall_hydrodynamics needs an [environment.box] (its walls)")
@@ -724,6 +738,30 @@ class Scenario(_Model):
         if self.environment.magnetic_field is not None and not magnets:
             raise ValueError("environment.magnetic_field acts on nothing: no microswimmer group has a magnetic_moment")
         return self
+
+    def _representable(self) -> None:
+        """Refuse sizes whose drag or mobility overflows a float64 (the bead's rotational drag
+        grows as R^3: radius = 1e300 um) or vanishes, before anything runs."""
+        eta = self.fluid.viscosity
+        groups = [("microswimmers", i, g, g.radius, (("translational", 6.0, 1, g.drag_factor_translation),
+                                                     ("rotational", 8.0, 3, g.drag_factor_rotation)))
+                  for i, g in enumerate(self.microswimmers)]
+        groups += [("free_bacteria", i, g, g.brownian_radius, (("translational", 6.0, 1, 1.0),))
+                   for i, g in enumerate(self.free_bacteria) if g.brownian]
+        for kind, i, g, R, drags in groups:
+            field = "radius" if kind == "microswimmers" else "brownian_radius"
+            for what, c, power, factor in drags:
+                try:
+                    drag = c * math.pi * eta * R**power * factor
+                    ok = 0.0 < drag < math.inf and 0.0 < 1.0 / drag < math.inf
+                except (OverflowError, ZeroDivisionError):
+                    ok = False
+                if not ok:
+                    raise ValueError(
+                        f"{kind}[{i}].{field} = {R:g} um with fluid.viscosity = {eta:g} pN s/um^2: the {what} drag "
+                        f"{c:g} pi eta R^{power} is not a representable number (its mobility would be 0 or infinite); "
+                        "allowed: sizes and a viscosity whose drag and mobility are finite and non-zero"
+                    )
 
     def to_dict(self) -> dict[str, Any]:
         return _prune_extensions(self, self.model_dump(mode="json", exclude_none=True))

@@ -25,7 +25,8 @@ event_time/body/...    event                      wall events: trap (1) or relea
 
 Which of position ... methylation are present is set by ``simulation.record``. Attributes:
 ``scenario_toml`` (the full scenario), ``seed``, ``dt``, ``record_interval``, ``duration``,
-``microswim_version``, ``status`` (running / interrupted / complete), ``frames_committed``;
+``microswim_version``, ``status`` (running / interrupted / complete / failed: the state turned
+non-finite, ``failure`` says where; the checkpoint is then older than the last frame), ``frames_committed``;
 with a box ``box_low``/``box_high``; for a linear field ``ligand_direction``.
 
 The group ``checkpoint`` holds the full dynamic state at the last committed frame, so that
@@ -205,6 +206,7 @@ class ResultWriter:
         self._buffered = 0
         self._last_flush = _time.monotonic()
         self._last_cost = 0.0
+        self._failure = ""
         self.commits = 0
         self.committed_time = 0.0  # s, simulated time of the last committed frame
 
@@ -229,6 +231,11 @@ class ResultWriter:
                     f"cannot resume {path}: its scenario (written by microswim {version}) is not "
                     f"valid for this version: {' '.join(str(e).split())[:300]}"
                 ) from None
+            if _attr_text(f.attrs.get("status", "")) == "failed":
+                raise ResultError(
+                    f"cannot resume {path}: its run failed ({_attr_text(f.attrs.get('failure', ''))}); "
+                    "resuming would fail the same way: change the scenario and run it again"
+                )
             n = int(f.attrs["frames_committed"])
             ne = int(f.attrs["events_committed"])
             t = float(f.variables["time"][n - 1]) if n else 0.0
@@ -287,6 +294,13 @@ class ResultWriter:
         """Commit the buffered frames and events with the checkpoint of ``state`` (the last frame's)."""
         self._commit(state, status, None)
 
+    def fail(self, message: str) -> None:
+        """Commit the buffered frames and events (every frame before the state went bad) with
+        ``status = "failed"`` and ``failure = message``, leaving the checkpoint as it was: the
+        file cannot be resumed (it would fail the same way)."""
+        self._failure = message
+        self._commit(None, "failed", None)
+
     def _commit(self, state: State, status: str | None, layout) -> None:
         t0 = _time.monotonic()
         tmp = partial_path(self.path)
@@ -309,7 +323,8 @@ class ResultWriter:
                     self.events_committed,
                     ev,
                     state,
-                    {"frames_committed": n1, "events_committed": e1, **({"status": status} if status else {})},
+                    {"frames_committed": n1, "events_committed": e1, **({"status": status} if status else {}),
+                     **({"failure": self._failure} if state is None else {})},
                 )
             else:
                 # a new file: claim its space (to fail here, not in HDF5), give it back, write it
@@ -500,14 +515,15 @@ def _append_h5py(path: Path, record, n0: int, frames, e0: int, ev: np.ndarray, s
             for k in ("time", "body", "face", "code"):
                 f[f"event_{k}"][e0:e1] = ev[k]
         g = f["checkpoint"]
-        for kind, obj in (("Swimmers", state.swimmers), ("FreeCells", state.free)):
+        for kind, obj in (("Swimmers", state.swimmers), ("FreeCells", state.free)) if state is not None else ():
             for name in DYNAMIC[kind]:
                 key = f"{kind}_{name}"
                 data = getattr(obj, name)
                 if key not in g or g[key].shape != data.shape:
                     raise ResultError(f"{path}: checkpoint variable {key} missing or of another shape")
                 g[key][...] = data
-        g.attrs["step"] = np.array([state.step], np.int64)  # as h5netcdf writes an integer
+        if state is not None:
+            g.attrs["step"] = np.array([state.step], np.int64)  # as h5netcdf writes an integer
         for k, v in attrs.items():
             f.attrs[k] = np.array([v], np.int64) if isinstance(v, int) else v
 

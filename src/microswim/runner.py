@@ -7,7 +7,9 @@ and committing frames + events + a checkpoint every few seconds of wall time (at
 :class:`~microswim.io.ResultWriter`: a hard kill keeps the last commit). Ctrl-C (SIGINT) or
 SIGTERM asks the loop to stop at the next recording point: it commits everything recorded so
 far, marks the file ``interrupted`` and raises :class:`RunInterrupted`. A full disk stops it
-with :class:`~microswim.io.ResultWriteError`, the file as of its last commit. ``resume_run``
+with :class:`~microswim.io.ResultWriteError`, the file as of its last commit. A state that turns
+non-finite (inf, NaN) stops it with :class:`NonFiniteState`, naming the body and the recording
+interval, the file keeping every frame before it (status "failed"). ``resume_run``
 continues such a file to its end; because every random number is a function of (seed,
 bacterium, step), the result equals an uninterrupted run. Both hold the file's writer lock
 (:mod:`microswim.locking`) from before they look at it to their end: a second writer of the
@@ -26,6 +28,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numba
+import numpy as np
 from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywidgets
 
 from .config import Scenario, as_scenario, scenario_from_dict
@@ -241,6 +244,25 @@ def _stop_on_signals():
             signal.signal(sig, h)
 
 
+class NonFiniteState(ResultError):
+    """The state of a body turned non-finite (inf or NaN); the message says which body and when."""
+
+
+def _nonfinite(state) -> str | None:
+    """Which body of ``state`` first holds a non-finite position or orientation (a phrase), or None."""
+    sw, fr = state.swimmers, state.free
+    S = len(sw.pos)
+    for what, arrays, offset, label in (
+        ("microswimmer", (("position", sw.pos), ("orientation", sw.quat)), 0, "microswimmer"),
+        ("free bacterium", (("position", fr.pos), ("heading", fr.e)), S, "free bacterium"),
+    ):
+        for name, a in arrays:
+            if len(a) and not np.isfinite(a).all():
+                k = int(np.flatnonzero(~np.isfinite(a).all(axis=1))[0])
+                return f"body {offset + k} ({label} {k}) has a non-finite {name} {a[k].tolist()}"
+    return None
+
+
 def set_threads(threads: int | None) -> None:
     if threads:
         numba.set_num_threads(int(threads))
@@ -272,7 +294,17 @@ def _loop(writer: ResultWriter, scenario: Scenario, params, state, path: Path, b
         try:
             while state.step < total:
                 n = min(spr, total - state.step)
+                t0 = state.step * sim.dt
                 events = advance(params, state, n, backend)
+                bad = _nonfinite(state)  # reads the state only: the run's numbers are unchanged
+                if bad is not None:
+                    msg = (f"{scenario.name}: the state turned non-finite between t = {t0:g} s and "
+                           f"t = {state.step * sim.dt:g} s: {bad}")
+                    writer.fail(msg)
+                    raise NonFiniteState(
+                        f"{msg}; {path} keeps every frame up to t = {t0:g} s (status 'failed'); a smaller "
+                        f"simulation.dt or other parameters may keep it finite"
+                    )
                 writer.append(state, events)
                 bar.update(n)
                 if flag["stop"]:
@@ -316,6 +348,9 @@ def run_scenario(
         bar = _bar(scenario, progress)
         try:
             params, state = init(scenario)
+            bad = _nonfinite(state)
+            if bad is not None:  # before anything is written
+                raise NonFiniteState(f"{scenario.name}: the initial state is not finite: {bad}")
             writer = ResultWriter.create(path, scenario, state, flush_seconds)
         except BaseException:
             bar.close()
@@ -375,6 +410,7 @@ __all__ = [
     "resume_run",
     "simulate",
     "RunInterrupted",
+    "NonFiniteState",
     "ResourceError",
     "Resources",
     "estimate_resources",
