@@ -81,7 +81,7 @@ class Simulation(_Model):
     duration: float = Field(gt=0, description="simulated time, s")
     dt: float = Field(1e-3, gt=0, le=0.1, description="time step, s")
     record_interval: float = Field(0.1, gt=0, description="time between recorded frames, s; a multiple of dt")
-    seed: int = Field(0, ge=0, description="root seed of every random number of the run")
+    seed: int = Field(0, ge=0, le=2**63 - 1, description="root seed of every random number of the run (an int64)")
     record: tuple[RecordName, ...] = Field(
         ("position", "orientation", "motor_state"),
         description="state recorded every record_interval: position, orientation (bodies); "
