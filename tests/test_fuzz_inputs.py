@@ -29,8 +29,8 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 FILES = sorted([*EXAMPLES.glob("*.toml"), *(EXAMPLES / "extensions").glob("*.toml")])
 CASES = int(os.environ.get("MICROSWIM_FUZZ_CASES", "240"))
 SEED = int(os.environ.get("MICROSWIM_FUZZ_SEED", "0"))
-#: mutants at most this big are run (bodies, steps)
-RUN_BODIES, RUN_STEPS = 40, 400
+#: mutants at most this big are run (bodies, bacteria, steps)
+RUN_BODIES, RUN_BACTERIA, RUN_STEPS = 40, 400, 400
 
 NUMBERS = [math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, 0, 0.0, -1, -1.5, 2**63, 2**70, 1e15, 7]
 ODD = ["", "x", "random", True, None, [], [1], [[1, 2]], {}, {"k": 1}, "1e3", [math.nan, 0, 0], [1e300] * 3]
@@ -127,7 +127,7 @@ def test_fuzzed_scenarios_give_a_scenario_or_a_named_error(tmp_path):
         except Exception as e:  # noqa: BLE001
             pytest.fail(f"{name}, {what}: estimate_resources: {type(e).__name__}: {e}")
         steps = sc.simulation.duration / sc.simulation.dt
-        if res.bodies > RUN_BODIES or steps > RUN_STEPS:
+        if res.bodies > RUN_BODIES or res.bacteria > RUN_BACTERIA or steps > RUN_STEPS:
             continue
         try:
             run_scenario(sc, tmp_path / f"{case}.nc", progress=False, threads=1)
