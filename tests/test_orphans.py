@@ -74,7 +74,7 @@ def _alive(p: psutil.Process) -> bool:
 
 def _kill_parent_count_survivors(args: list[str], n_workers: int, seed: int, cwd: Path) -> tuple[int, list[str]]:
     """Start ``args``; once ``n_workers`` processes of it exist, wait a random moment, SIGKILL
-    the parent alone; return (how many processes it had started, those alive 10 s later)."""
+    the parent alone; return (how many processes it had started, those alive 60 s later)."""
     proc = subprocess.Popen(args, cwd=cwd, env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                             start_new_session=True)  # a group of its own: the clean-up below reaches survivors
     try:
@@ -91,7 +91,9 @@ def _kill_parent_count_survivors(args: list[str], n_workers: int, seed: int, cwd
         assert len(started) >= n_workers, [" ".join(p.cmdline()) for p in started]
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
-        deadline = time.monotonic() + 10.0  # a bound on how long the deaths may take, not a timing
+        # a bound on how long the deaths may take (a worker killed while it starts ends when its
+        # initializer runs), not a timing: the loop ends as soon as they are gone
+        deadline = time.monotonic() + 60.0
         while any(_alive(p) for p in started) and time.monotonic() < deadline:
             time.sleep(0.05)
         survivors = []

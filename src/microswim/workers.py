@@ -20,20 +20,25 @@ in each worker before anything else:
   the GIL), so the watch fires within a fraction of a second there too.
 
 Both start by checking that the parent is still there: one killed between starting the worker
-and the initializer has already handed it to init.
+and the initializer has already handed it to init. The pools' initializer is :func:`init_worker`
+of this light module (standard library only), which imports the pool's own initializer by name
+only afterwards: a spawned worker unpickles its initializer before running it, and the heavy
+imports (the engine, the analysis: seconds on a loaded machine) then come after the worker is
+tied to its parent, not before.
 """
 
 from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import importlib
 import os
 import signal
 import sys
 import threading
 import time
 
-__all__ = ["die_with_parent", "WATCH_SECONDS"]
+__all__ = ["die_with_parent", "init_worker", "WATCH_SECONDS"]
 
 #: how often the fallback watch checks the parent, s
 WATCH_SECONDS = 0.25
@@ -68,3 +73,12 @@ def die_with_parent(parent: int, means: str = "auto") -> str:
     if how == "watch":
         threading.Thread(target=_watch, args=(parent,), name="microswim-parent-watch", daemon=True).start()
     return how
+
+
+def init_worker(parent: int, then: str | None = None, *args) -> None:
+    """A pool worker's initializer: :func:`die_with_parent`, then ``then`` ("module:function",
+    imported only now) with ``args``."""
+    die_with_parent(parent)
+    if then:
+        module, name = then.split(":")
+        getattr(importlib.import_module(module), name)(*args)

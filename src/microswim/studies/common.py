@@ -36,7 +36,7 @@ from ..analysis import analyze, tracks_from_dataset
 from ..config import scenario_from_dict
 from ..model.walls import EVENT_TRAP
 from ..runner import simulate
-from ..workers import die_with_parent
+from ..workers import init_worker
 
 #: Channel size, um (paper: x * y * z = 500 * 500 * 250 um^3).
 CHANNEL_HIGH = (500.0, 500.0, 250.0)
@@ -69,10 +69,8 @@ def use_preset(preset: dict | None) -> None:
     _PRESET = preset
 
 
-def _init_worker(preset: dict | None = None, parent: int | None = None) -> None:
+def _init_worker(preset: dict | None = None) -> None:
     global _THREADS
-    if parent is not None:
-        die_with_parent(parent)  # a reproduction killed with SIGKILL leaves no worker behind
     _THREADS = 1
     use_preset(preset)
 
@@ -84,7 +82,9 @@ def make_pool(workers: int, preset: dict | None = None) -> Executor | None:
     if workers <= 1:
         return None
     return ProcessPoolExecutor(
-        max_workers=workers, mp_context=get_context("spawn"), initializer=_init_worker, initargs=(preset, os.getpid())
+        max_workers=workers, mp_context=get_context("spawn"), initializer=init_worker,
+        # tied to this process first (a reproduction killed with SIGKILL leaves no worker), then the preset
+        initargs=(os.getpid(), f"{__name__}:_init_worker", preset),
     )
 
 

@@ -25,16 +25,15 @@ import signal
 from contextlib import contextmanager
 from typing import Any, Callable, Iterable, Iterator
 
-from ..workers import die_with_parent
+from ..workers import init_worker
 
 __all__ = ["Pool", "open_pool", "stream"]
 
 
-def _init_worker(parent: int) -> None:
-    """Worker initializer: the worker ends with ``parent`` (:func:`microswim.workers.die_with_parent`);
-    an idle worker ignores Ctrl-C (the parent handles it); a running simulation installs its own
-    handler and stops at its next recording point."""
-    die_with_parent(parent)
+def _ignore_sigint() -> None:
+    """Worker initializer, after :func:`microswim.workers.init_worker` tied the worker to its
+    parent: an idle worker ignores Ctrl-C (the parent handles it); a running simulation installs
+    its own handler and stops at its next recording point."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
@@ -96,7 +95,7 @@ def open_pool(workers: int | None = None, scheduler: Any = None) -> Iterator[Poo
         return
     n = workers or os.cpu_count() or 1
     ex = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                                initializer=_init_worker, initargs=(os.getpid(),))
+                                initializer=init_worker, initargs=(os.getpid(), f"{__name__}:_ignore_sigint"))
     try:
         yield Pool("processes", ex, 2 * n, f"{n} local worker process(es)")
     finally:
