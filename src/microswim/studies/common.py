@@ -36,6 +36,7 @@ from ..analysis import analyze, tracks_from_dataset
 from ..config import scenario_from_dict
 from ..model.walls import EVENT_TRAP
 from ..runner import simulate
+from ..workers import init_worker
 
 #: Channel size, um (paper: x * y * z = 500 * 500 * 250 um^3).
 CHANNEL_HIGH = (500.0, 500.0, 250.0)
@@ -76,12 +77,14 @@ def _init_worker(preset: dict | None = None) -> None:
 
 def make_pool(workers: int, preset: dict | None = None) -> Executor | None:
     """A process pool of ``workers`` (spawned, so numba's threads are never forked; each worker
-    takes ``preset``), or None for ``workers <= 1`` (then simulations run here, numba using
-    every core)."""
+    takes ``preset`` and ends with this process, :mod:`microswim.workers`), or None for
+    ``workers <= 1`` (then simulations run here, numba using every core)."""
     if workers <= 1:
         return None
     return ProcessPoolExecutor(
-        max_workers=workers, mp_context=get_context("spawn"), initializer=_init_worker, initargs=(preset,)
+        max_workers=workers, mp_context=get_context("spawn"), initializer=init_worker,
+        # tied to this process first (a reproduction killed with SIGKILL leaves no worker), then the preset
+        initargs=(os.getpid(), f"{__name__}:_init_worker", preset),
     )
 
 
