@@ -37,7 +37,7 @@ class ObservationError(ValueError):
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class BoxView(_Model):
@@ -192,7 +192,10 @@ def observation_from_dict(data: dict, source: str = "observation") -> Observatio
     try:
         return Observation.model_validate(data)
     except ValidationError as err:
-        raise ObservationError(error_text(err, source, "observation table", _ALLOWED)) from None
+        text = error_text(err, source, "observation table", _ALLOWED)
+        for kind in ("box", "widefield"):  # the union's tag in pydantic's locations
+            text = text.replace(f"view.{kind}.", "view.")
+        raise ObservationError(text) from None
 
 
 def load_observation(path: str | Path) -> Observation:
