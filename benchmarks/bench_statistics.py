@@ -1,15 +1,15 @@
 """Track statistics on a simulated motion-study track set: the helix segmentation, helix fits
-and reorientation angles, compiled (``fast=True``, the default) against the NumPy/SciPy
-reference (``fast=False``), alone and inside ``analyze``. Prints a table: tracks per second
+and reorientation angles, compiled (``engine="numba"``, the default) against the NumPy/SciPy
+reference (``engine="numpy"``), alone and inside ``analyze``. Prints a table: tracks per second
 and ms per track, best of ``--repeats`` (CPU time of this process, one thread), after a
 warm-up call (numba compiles once and caches on disk).
 
     python benchmarks/bench_statistics.py            # examples/motion_study_fig3.toml: 90 tracks of 15 s
     python benchmarks/bench_statistics.py --quick    # 20 tracks of 5 s, the reference once
 
-``analyze`` has no ``fast`` switch of its own: for its reference row, the benchmark runs it
-with ``segment_tracks`` bound to ``fast=False`` (patched in ``microswim.analysis.measures``
-for that call only). It also checks that both give the same segments and events.
+``analyze`` has no ``engine`` switch of its own: the benchmark runs it with ``segment_tracks``
+bound to the engine of the row (patched in ``microswim.analysis.measures`` for that call only).
+It also checks that both give the same segments and events.
 """
 
 from __future__ import annotations
@@ -69,24 +69,22 @@ def main() -> None:
     n = int(tracks["particle"].nunique())
     duration = float(tracks.groupby("particle")["t"].agg(np.ptp).mean())
 
-    def seg(fast):
-        segs, ev = segment_tracks(tracks, fast=fast)
+    def seg(engine):
+        segs, ev = segment_tracks(tracks, engine=engine)
         return segs, ev, angles_between_segments(segs, ev)
 
-    def full(fast):
-        if fast:
-            return analyze(tracks, what="msd,speed,helix,tumbles", plots_on=False)
-        with mock.patch.object(measures, "segment_tracks", functools.partial(segment_tracks, fast=False)):
+    def full(engine):
+        with mock.patch.object(measures, "segment_tracks", functools.partial(segment_tracks, engine=engine)):
             return analyze(tracks, what="msd,speed,helix,tumbles", plots_on=False)
 
-    seg(True)  # compile or load the kernels
+    seg("numba")  # compile or load the kernels
     ref_repeats = 1
     rows = []
-    t_ref, (rs, re, ra) = best_of(lambda: seg(False), ref_repeats)
-    t_fast, (fs, fe, fa) = best_of(lambda: seg(True), args.repeats)
+    t_ref, (rs, re, ra) = best_of(lambda: seg("numpy"), ref_repeats)
+    t_fast, (fs, fe, fa) = best_of(lambda: seg("numba"), args.repeats)
     rows.append(("segment_tracks + angles", t_ref, t_fast))
-    a_ref, res_ref = best_of(lambda: full(False), ref_repeats)
-    a_fast, res_fast = best_of(lambda: full(True), args.repeats)
+    a_ref, res_ref = best_of(lambda: full("numpy"), ref_repeats)
+    a_fast, res_fast = best_of(lambda: full("numba"), args.repeats)
     rows.append(("analyze(msd,speed,helix,tumbles)", a_ref, a_fast))
 
     keys = ["particle", "piece", "segment", "n_points", "t_start_s", "t_end_s"]

@@ -1,5 +1,6 @@
-"""The compiled helix segmentation and fits (helix_fast, ``fast=True``) against the NumPy/SciPy
-reference (``fast=False``): the same segments and events, the same fitted helices.
+"""The compiled helix segmentation and fits (helix_fast, ``engine="numba"``) against the NumPy/SciPy
+reference (``engine="numpy"``): the same segments and events, the same fitted helices; the
+engine registry (one signature, chosen by name) and the constants defined once.
 
 Tolerances. Segment boundaries, event rows and times are identical; scores (degrees) agree to
 rounding. Fitted fields: both run the same variable-projection search on the same profile of the
@@ -8,6 +9,8 @@ they end at the same root: well-posed segments (a turn or more, radius above the
 rtol 1e-7 or better; ill-posed ones (less than a turn, radius below the noise: flat, multi-modal
 profiles) mostly too, and the fast path must never end at a higher cost.
 """
+
+import inspect
 
 import numpy as np
 import pandas as pd
@@ -24,7 +27,11 @@ from microswim.analysis import (
     segment_tracks,
     synthetic,
 )
+from microswim.analysis import helix_constants as hc
+from microswim.analysis.helix import HELIX_ENGINES, HelixEngine, helix_engine, segment_pieces
 from microswim.analysis.reorientation import angles_between_segments
+
+NUMBA, NUMPY = HELIX_ENGINES["numba"], HELIX_ENGINES["numpy"]
 
 FIELDS = ["radius_um", "pitch_um", "omega_rad_s", "frequency_hz", "axial_speed_um_s",
           "speed_um_s", "turns", "axis_x", "axis_y", "axis_z"]
@@ -34,8 +41,8 @@ KEYS = ["particle", "piece", "segment", "n_points", "t_start_s", "t_end_s"]
 def fast_fit(t, pos):
     t = np.ascontiguousarray(t, dtype=np.float64)
     pos = np.ascontiguousarray(pos, dtype=np.float64)
-    out, _ = helix_fast.fit_segments(t, pos, np.array([0]), np.array([len(t)]))
-    d = dict(zip(helix_fast.FIT_FIELDS, out[0]))
+    out = helix_fast.fit_segments(t, pos, np.array([0]), np.array([len(t)]))
+    d = dict(zip(hc.FIT_FIELDS, out[0]))
     d["axis"] = out[0, :3]
     return d
 
@@ -316,8 +323,8 @@ def test_window_scores_agree_with_reference():
         p = pos + rng.normal(0, noise, pos.shape) if noise else pos
         for L, W in ((6, 31), (1, 6), (3, 200)):
             ca = helix._chord_velocities(t, p, L)
-            s0, g0 = helix._window_scores(ca, W, L)
-            s1, g1 = helix_fast.window_scores(ca, W, L)
+            s0, g0 = NUMPY.window_scores(ca, W, L)
+            s1, g1 = NUMBA.window_scores(ca, W, L)
             # (angles near 0: arccos(1 - eps) ~ 1e-6 degrees of rounding)
             np.testing.assert_allclose(s1, s0, rtol=0, atol=1e-5)
             np.testing.assert_allclose(g1, g0, rtol=0, atol=1e-11 * np.abs(g0).max())
@@ -340,9 +347,11 @@ def test_find_peaks_distance_is_scipys():
             np.testing.assert_array_equal(helix_fast.find_peaks_distance(x, d), signal.find_peaks(x, distance=d)[0])
 
 
-def test_split_piece_is_the_reference():
-    """The compiled per-piece segmentation = helix._split_piece(fast=True): the same segments and
-    events (exactly), on tracks with pauses and reorientations, short pieces and no period."""
+def test_split_piece_is_the_reference(monkeypatch):
+    """The compiled per-piece segmentation = the reference's (helix._split_piece) run on the
+    compiled window scores: the same segments and events (exactly), on tracks with pauses and
+    reorientations, short pieces and no period; with the reference's own window scores, the
+    same segments and event times, the scores to rounding."""
     rng = np.random.default_rng(12)
     tracks, _ = synthetic.reorienting_helical_tracks(4, 12.0, 0.02, rng, noise_um=0.05, pause_s=0.2)
     pieces = [(g["t"].to_numpy(), g[["x", "y", "z"]].to_numpy()) for _, g in tracks.groupby("particle")]
@@ -353,24 +362,36 @@ def test_split_piece_is_the_reference():
         t, pos = np.ascontiguousarray(t), np.ascontiguousarray(pos)
         for n in (len(t), 300, 41, 13, 12, 11, 5, 3):
             a, b = t[:n], pos[:n]
-            for period in (helix._estimate_period_fast(a, b), np.nan, 0.37):
-                segs, rows = helix._split_piece(a, b, period, 20.0, 0.2, 1, True)
-                s2, r2 = helix_fast.split_piece(a, b, period, 20.0, 0.2, 1)
-                assert [tuple(x) for x in s2.tolist()] == [tuple(x) for x in segs]
-                np.testing.assert_array_equal(r2, np.array(rows, dtype=float).reshape(-1, 3))
-                n_events += len(rows)
+            lo, hi = np.array([0]), np.array([n])
+            for period in (NUMBA.estimate_periods(a, b, lo, hi)[0], np.nan, 0.37):
+                s2, r2 = NUMBA.split_piece(a, b, period, 20.0, 0.2, 1)
+                s0, r0 = NUMPY.split_piece(a, b, period, 20.0, 0.2, 1)
+                assert s0.dtype == s2.dtype == np.int64 and r0.shape[1] == r2.shape[1] == 3
+                np.testing.assert_array_equal(s2, s0)
+                np.testing.assert_array_equal(r2[:, :2], r0[:, :2])
+                np.testing.assert_allclose(r2[:, 2], r0[:, 2], rtol=0, atol=1e-9)
+                with monkeypatch.context() as m:
+                    m.setattr(helix, "_window_scores", helix_fast.window_scores)
+                    s1, r1 = NUMPY.split_piece(a, b, period, 20.0, 0.2, 1)
+                np.testing.assert_array_equal(s2, s1)
+                np.testing.assert_array_equal(r2, r1)
+                n_events += len(r1)
     assert n_events >= 30
 
 
 def test_period_estimate_is_the_reference():
+    """One period estimator in two engines: the compiled engine's batched FFT gives the
+    reference's numbers, bit for bit (also the NaN of short pieces)."""
     rng = np.random.default_rng(7)
     tracks, _ = synthetic.reorienting_helical_tracks(4, 12.0, 0.02, rng, noise_um=0.05)
     for _, g in tracks.groupby("particle"):
-        t, pos = g["t"].to_numpy(), g[["x", "y", "z"]].to_numpy()
-        for n in (len(t), 11, 12, 40):
+        t, pos = g["t"].to_numpy(), np.ascontiguousarray(g[["x", "y", "z"]].to_numpy())
+        for n in (len(t), 11, 12, 13, 14, 40):
             a = helix.estimate_period(t[:n], pos[:n])
-            b = helix._estimate_period_fast(t[:n], pos[:n])
-            assert a == b or (np.isnan(a) and np.isnan(b))
+            lo, hi = np.array([0]), np.array([n])
+            b = NUMBA.estimate_periods(t[:n], pos[:n], lo, hi)[0]
+            c = NUMPY.estimate_periods(t[:n], pos[:n], lo, hi)[0]
+            assert (a == b == c) or (np.isnan(a) and np.isnan(b) and np.isnan(c))
 
 
 def test_batched_period_estimates_are_the_single_ones():
@@ -382,23 +403,65 @@ def test_batched_period_estimates_are_the_single_ones():
     assert len(T) == 1803  # three tracks of 601 frames; pieces within them, two of length 300
     lo = np.array([0, 40, 51, 63, 300, 601, 901, 961, 1202], np.int64)
     hi = np.array([40, 51, 63, 300, 600, 901, 961, 1202, 1803], np.int64)
-    many = helix._estimate_periods_fast(T, POS, lo, hi)
-    one = np.array([helix._estimate_period_fast(T[a:b], POS[a:b]) for a, b in zip(lo, hi)])
+    many = NUMBA.estimate_periods(T, POS, lo, hi)
+    one = np.array([helix.estimate_period(T[a:b], POS[a:b]) for a, b in zip(lo, hi)])
     np.testing.assert_array_equal(many, one)
+    np.testing.assert_array_equal(NUMPY.estimate_periods(T, POS, lo, hi), one)
     assert np.isfinite(one).sum() >= 3
     # whole tracks, back to back (the path of pieces_from_arrays: views instead of gathered rows)
     lo, hi = np.array([0, 601, 1202], np.int64), np.array([601, 1202, 1803], np.int64)
-    many = helix._estimate_periods_fast(T, POS, lo, hi)
-    one = np.array([helix._estimate_period_fast(T[a:b], POS[a:b]) for a, b in zip(lo, hi)])
+    many = NUMBA.estimate_periods(T, POS, lo, hi)
+    one = np.array([helix.estimate_period(T[a:b], POS[a:b]) for a, b in zip(lo, hi)])
     np.testing.assert_array_equal(many, one)
     assert np.isfinite(one).all()
 
 
-def test_kernels_are_cached_and_constants_shared():
-    for f in (helix_fast.fit_segments, helix_fast.window_scores):
+def test_kernels_are_cached_and_constants_defined_once():
+    for f in (helix_fast.fit_segments_counted, helix_fast.window_scores, helix_fast.split_piece):
         assert type(f._cache).__name__ != "NullCache"
-    for name in ("STRAIGHT_RTOL", "MARCH", "NEWTON_RTOL", "MAX_HOPS", "VP_MAXEV"):
-        assert getattr(helix_fast, name) == getattr(helix, name), name
+    for name in ("STRAIGHT_RTOL", "MARCH", "NEWTON_RTOL", "MAX_HOPS", "VP_MAXEV", "FIT_FIELDS"):
+        value = getattr(hc, name)
+        for mod in (helix, helix_fast):  # imported from helix_constants, not defined again
+            assert getattr(mod, name, value) is value, (mod.__name__, name)
+            assert f"\n{name} =" not in inspect.getsource(mod), (mod.__name__, name)
+    fit = fit_helix(np.arange(10) * 0.1, np.outer(np.arange(10), [1.0, 0.0, 0.0]))
+    assert tuple(fit.as_dict()) == hc.FIT_COLUMNS
+    assert set(hc.FIT_FIELDS) == set(hc.FIT_COLUMNS) and len(hc.FIT_FIELDS) == 15
+
+
+def test_engines_share_one_signature():
+    """Every engine is a HelixEngine whose steps take the same arguments; segment_pieces gives
+    the same arrays (fits to the tolerances below) whichever runs it."""
+    steps = [f for f in HelixEngine.__dataclass_fields__ if f not in ("name", "description")]
+    assert steps == ["estimate_periods", "window_scores", "split_piece", "fit_segments"]
+    for name, eng in HELIX_ENGINES.items():
+        assert isinstance(eng, HelixEngine) and eng.name == name and helix_engine(name) is eng
+        assert helix_engine(eng) is eng
+    for step in steps:
+        sigs = {name: list(inspect.signature(getattr(getattr(e, step), "py_func", getattr(e, step))).parameters)
+                for name, e in HELIX_ENGINES.items()}
+        assert sigs["numba"] == sigs["numpy"], (step, sigs)
+    rng = np.random.default_rng(9)
+    tracks, _ = synthetic.reorienting_helical_tracks(3, 10.0, 0.02, rng, noise_um=0.05, pause_s=0.2)
+    T = tracks["t"].to_numpy(np.float64)
+    POS = np.ascontiguousarray(tracks[["x", "y", "z"]].to_numpy(np.float64))
+    n = len(T) // 3
+    lo, hi = np.array([0, n, 2 * n]), np.array([n, 2 * n, 3 * n])
+    a, b = (segment_pieces(T, POS, lo, hi, engine=e) for e in ("numba", "numpy"))
+    assert a.keys() == b.keys() and len(a["fits"]) >= 6
+    for k in ("seg_piece", "seg_index", "ev_piece", "ev_before"):
+        np.testing.assert_array_equal(a[k], b[k])
+    np.testing.assert_array_equal(a["events"][:, :2], b["events"][:, :2])
+    np.testing.assert_allclose(a["fits"], b["fits"], rtol=1e-7, atol=1e-9)
+
+
+def test_unknown_engine_is_one_named_error():
+    tracks = synthetic.table([np.zeros((20, 3))], 0.01)
+    for call in (lambda: segment_tracks(tracks, engine="scipy"), lambda: helices(tracks, engine="scipy"),
+                 lambda: reorientations(tracks, engine="scipy"),
+                 lambda: segment_pieces(np.zeros(4), np.zeros((4, 3)), [0], [4], engine="scipy")):
+        with pytest.raises(AnalysisInputError, match="unknown helix engine 'scipy': choose one of 'numba', 'numpy'"):
+            call()
 
 
 # ------------------------------------------------------------------ track sets
@@ -408,7 +471,7 @@ def test_noisy_synthetic_tumbles_same_as_reference():
     rng = np.random.default_rng(10)
     tracks, _truth = synthetic.reorienting_helical_tracks(3, 12.0, 0.02, rng, noise_um=0.05,
                                                          pause_s=0.2)
-    fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
+    fast, ref = segment_tracks(tracks), segment_tracks(tracks, engine="numpy")
     assert len(ref[0]) >= 10 and len(ref[1]) >= 7
     assert_same_segmentation(fast, ref)
     assert_fields_close(fast[0], ref[0], rtol=1e-7)
@@ -416,7 +479,7 @@ def test_noisy_synthetic_tumbles_same_as_reference():
     pd.testing.assert_frame_equal(af.drop(columns=["angle_deg", "score_deg"]),
                                   ar.drop(columns=["angle_deg", "score_deg"]), check_exact=True)
     np.testing.assert_allclose(af["angle_deg"], ar["angle_deg"], rtol=0, atol=1e-5)
-    fast_ev, ref_ev = reorientations(tracks), reorientations(tracks, fast=False)
+    fast_ev, ref_ev = reorientations(tracks), reorientations(tracks, engine="numpy")
     np.testing.assert_allclose(fast_ev["angle_deg"], ref_ev["angle_deg"], rtol=0, atol=1e-5)
 
 
@@ -436,7 +499,7 @@ def test_motion_study_same_as_reference():
     fluctuations): the same segments and events; well-posed segments to the reference's
     precision; no segment fitted to a higher cost than the reference's."""
     tracks = motion_study_tracks(6, 5.0, 1)
-    fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
+    fast, ref = segment_tracks(tracks), segment_tracks(tracks, engine="numpy")
     (fs, _fe), (rs, re) = fast, ref
     assert len(rs) >= 20 and len(re) >= 15
     assert_same_segmentation(fast, ref)
@@ -476,7 +539,7 @@ def test_gaps_short_straight_and_resting_tracks():
     circle = synthetic.helix_positions(t[:120], 1.5, 0.0, 1.0, axis=(0, 0, 1))
     add(22, circle + rng.normal(0, 0.02, circle.shape), np.arange(120))
     tracks = pd.concat(parts, ignore_index=True)
-    fast, ref = segment_tracks(tracks), segment_tracks(tracks, fast=False)
+    fast, ref = segment_tracks(tracks), segment_tracks(tracks, engine="numpy")
     assert_same_segmentation(fast, ref)
     (fs, _fe), (rs, re) = fast, ref
     assert set(rs["particle"]) >= {0, 5, 6, 9, 20, 21, 22} and fs["piece"].max() >= 3
@@ -493,14 +556,15 @@ def test_gaps_short_straight_and_resting_tracks():
 
 def test_empty_and_invalid_input_as_reference():
     tiny = synthetic.table([np.zeros((3, 3)), np.ones((2, 3))], 0.01)
-    (fs, fe), (rs, re) = segment_tracks(tiny), segment_tracks(tiny, fast=False)
-    assert fs.empty and fe.empty and list(fs.columns) == list(rs.columns)
-    assert list(fe.columns) == list(re.columns)
+    (fs, fe), (rs, re) = segment_tracks(tiny), segment_tracks(tiny, engine="numpy")
+    assert fs.empty and fe.empty and list(fs.columns) == list(rs.columns) == list(hc.SEGMENT_COLUMNS)
+    assert list(fe.columns) == list(re.columns) == list(hc.EVENT_COLUMNS)
     assert helices(tiny).empty
+    assert reorientations(tiny).empty  # no fitted segment: no axes, no angles
     flat = synthetic.table([np.zeros((20, 2))], 0.01)
-    for fast in (True, False):
+    for engine in HELIX_ENGINES:
         with pytest.raises(AnalysisInputError, match="particle 0: helix fits need 3D tracks"):
-            segment_tracks(flat, fast=fast)
+            segment_tracks(flat, engine=engine)
 
 
 def test_string_particles_and_units_as_reference():
@@ -509,7 +573,7 @@ def test_string_particles_and_units_as_reference():
     tracks["particle"] = tracks["particle"].map({0: "b", 1: "a"})
     tracks[["x", "y", "z"]] *= 1000.0
     fast = segment_tracks(tracks, length_unit="nm")
-    ref = segment_tracks(tracks, length_unit="nm", fast=False)
+    ref = segment_tracks(tracks, length_unit="nm", engine="numpy")
     assert_same_segmentation(fast, ref)
     assert list(fast[0]["particle"].unique()) == ["a", "b"]
     assert_fields_close(fast[0], ref[0], rtol=1e-7, mask=well_posed(ref[0]))

@@ -46,35 +46,54 @@ Helix fit of one segment (positions r_j at times t_j, um and s):
 All steps are exact for a noise-free helix sampled at any rate above two
 samples per turn.
 
-This module is the plain NumPy/SciPy reference; :mod:`.helix_fast` is its compiled twin
-(the same definitions, numba), used by :func:`segment_tracks` (and :func:`helices`,
-:func:`microswim.analysis.reorientations`) unless ``fast=False``.
+Engines. This module is the plain NumPy/SciPy reference; :mod:`.helix_fast` is its compiled
+twin (the same definitions, numba). Each is one :class:`HelixEngine` in :data:`HELIX_ENGINES`,
+``"numpy"`` and ``"numba"``: the same four steps with one signature (the periods of pieces, the
+window scores, the segmentation of one piece, the fits of many segments). The functions of
+track sets (:func:`segment_tracks`, :func:`segment_pieces`, :func:`helices`,
+:func:`microswim.analysis.reorientations`) take ``engine=`` by name, ``"numba"`` by default,
+and run one path whichever it is; the one-track functions (:func:`fit_helix`,
+:func:`helical_segments`, :func:`estimate_period`) are the reference's. The constants and
+columns of both engines are in :mod:`.helix_constants`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
 import pandas as pd
-from scipy import fft as sp_fft
 from scipy import optimize, signal
 
 from . import helix_fast
+from .helix_constants import (
+    EVENT_COLUMNS,
+    EVENT_FIELDS,
+    FIT_COLUMNS,
+    FIT_FIELDS,
+    MARCH,
+    MAX_HOPS,
+    NEWTON_RTOL,
+    SEGMENT_COLUMNS,
+    STRAIGHT_RTOL,
+    VP_MAXEV,
+)
 from .tracks import AnalysisInputError, as_tracks, iter_tracks
 
 __all__ = [
+    "DEFAULT_HELIX_ENGINE",
+    "HELIX_ENGINES",
+    "HelixEngine",
     "HelixFit",
     "estimate_period",
     "fit_helix",
     "helical_segments",
     "helices",
+    "helix_engine",
     "segment_pieces",
     "segment_tracks",
 ]
-
-#: Relative spread of chord velocities below which a segment counts as straight.
-STRAIGHT_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -184,13 +203,6 @@ def _algebraic(t, pos, axis):
     (omega, phi0), (v_par, z0) = np.polyfit(t, phi, 1), np.polyfit(t, z, 1)
     centre = pos.mean(axis=0) + cp * u + cq * w + z0 * axis
     return radius, centre, phi0, omega, v_par
-
-
-#: Profile search, defined once in the compiled twin (the same rules here): march steps of
-#: MARCH pi / max|t - mean t| in omega; the root of f' to NEWTON_RTOL (relative); at most
-#: MAX_HOPS hops to a lower side lobe; at most VP_MAXEV profile evaluations per descent.
-MARCH, NEWTON_RTOL = helix_fast.MARCH, helix_fast.NEWTON_RTOL
-MAX_HOPS, VP_MAXEV = helix_fast.MAX_HOPS, helix_fast.VP_MAXEV
 
 
 def _sphere_min(M, b):
@@ -351,42 +363,26 @@ def estimate_period(t, pos):
     For a helix the autocorrelation of the chord velocity (mean removed) is
     ``v_perp^2 cos(omega tau) + const``; white positional noise touches only
     lags 0 and 1 frame. The period is twice the first local minimum at a lag of
-    2 frames or more (NaN if there is none within a quarter of the track).
+    2 frames or more (NaN if there is none within a quarter of the track, or the track has
+    fewer than 13 frames).
+
+    The ``"numba"`` engine's :func:`microswim.analysis.helix_fast.estimate_periods` is this
+    estimator batched (one real FFT for all pieces of one length, the same numbers): a second
+    implementation because the calibration estimates the periods of thousands of pieces.
 
     t : (N,) regular times, s; pos : (N, d) um, no gaps.
     """
     c = _chord_velocities(t, pos, 1)
-    c = c - c.mean(axis=0)
     n = len(c)
     if n < 12:
         return np.nan
+    c = c - c.mean(axis=0)
     acf = sum(signal.correlate(c[:, k], c[:, k], mode="full", method="fft")[n - 1:]
               for k in range(c.shape[1])) / np.arange(n, 0, -1)
     lags = np.arange(2, n // 4)
     mins = signal.argrelmin(acf[: n // 4 + 1])[0]
     mins = mins[mins >= 2]
     if not len(mins) or not len(lags):
-        return np.nan
-    return 2.0 * mins[0] * float(np.median(np.diff(t)))
-
-
-def _estimate_period_fast(t, pos):
-    """:func:`estimate_period` with the three autocorrelations from one batched real FFT
-    (the transforms ``scipy.signal.correlate(method="fft")`` makes, same sizes: the same
-    numbers) and the first local minimum (``argrelmin``) found directly."""
-    c = _chord_velocities(t, pos, 1)
-    c = c - c.mean(axis=0)
-    n = len(c)
-    if n < 12:
-        return np.nan
-    m = n // 4 + 1
-    nfft = sp_fft.next_fast_len(2 * n - 1, True)
-    spec = sp_fft.rfft(c, nfft, axis=0) * sp_fft.rfft(c[::-1], nfft, axis=0)
-    corr = sp_fft.irfft(spec, nfft, axis=0)[n - 1: n - 1 + m]
-    acf = (corr[:, 0] + corr[:, 1] + corr[:, 2]) / np.arange(n, n - m, -1)
-    mins = np.flatnonzero((acf[1:-1] < acf[:-2]) & (acf[1:-1] < acf[2:])) + 1
-    mins = mins[mins >= 2]
-    if not len(mins) or n // 4 <= 2:
         return np.nan
     return 2.0 * mins[0] * float(np.median(np.diff(t)))
 
@@ -426,32 +422,29 @@ def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fractio
     """
     t = np.asarray(t, dtype=np.float64)
     pos = np.asarray(pos, dtype=np.float64)
-    segments, rows = _split_piece(t, pos, period_s, min_angle_deg, pause_fraction, trim, False)
-    events = pd.DataFrame(rows, columns=["t_s", "t_end_s", "score_deg"]) if rows else \
-        pd.DataFrame({"t_s": [], "t_end_s": [], "score_deg": []})
-    return segments, events
+    period = estimate_period(t, pos) if period_s is None else period_s
+    segs, rows = _split_piece(t, pos, period, min_angle_deg, pause_fraction, trim)
+    events = pd.DataFrame(rows, columns=list(EVENT_FIELDS)) if len(rows) else \
+        pd.DataFrame({c: [] for c in EVENT_FIELDS})
+    return [tuple(ab) for ab in segs.tolist()], events
 
 
-def _window_scores(ca, W, L):
-    """Change score (degrees) and gain at every boundary (see :func:`helical_segments`)."""
-    (left, _l), (right, rss_r), (_, rss_j) = _window_axes(ca, np.ones(len(ca), bool), W, L)
+def _window_scores(c, W, L):
+    """Change score (degrees) and gain at every boundary of the (n, 3) lag-L chord velocities c
+    in windows of W frames (see :func:`helical_segments`), the ``"numpy"`` engine's step."""
+    (left, _l), (right, rss_r), (_, rss_j) = _window_axes(c, np.ones(len(c), bool), W, L)
     score = np.nan_to_num(_angle(left, right), nan=0.0)
     gain = np.nan_to_num(rss_j - _l - rss_r, nan=0.0)
     return score, gain
 
 
-def _split_piece(t, pos, period_s, min_angle_deg, pause_fraction, trim, fast):
-    """:func:`helical_segments`, events as a list of (t_s, t_end_s, score_deg); ``fast``:
-    the period from :func:`_estimate_period_fast` and the window scores compiled
-    (:func:`microswim.analysis.helix_fast.window_scores`), else the reference's."""
-    window_scores = helix_fast.window_scores if fast else _window_scores
+def _split_piece(t, pos, period, min_angle_deg, pause_fraction, trim):
+    """:func:`helical_segments` of one piece with its period given (s; NaN: none), the
+    ``"numpy"`` engine's step: segments (K, 2) int64 (start, stop) and events (E, 3) float64
+    rows of :data:`.helix_constants.EVENT_FIELDS`."""
     if len(t) < 12:
-        return ([(0, len(t))] if len(t) >= 4 else []), []
+        return _as_pieces([(0, len(t))] if len(t) >= 4 else [], [])
     dt = float(np.median(np.diff(t)))
-    if period_s is None:
-        period = _estimate_period_fast(t, pos) if fast else estimate_period(t, pos)
-    else:
-        period = period_s
     P = int(round(period / dt)) if np.isfinite(period) else len(t) // 4
     L = max(1, int(round(P / 4)))
     W = P + L
@@ -462,11 +455,11 @@ def _split_piece(t, pos, period_s, min_angle_deg, pause_fraction, trim, fast):
     active = np.flatnonzero(~paused)  # pauses cut out: the track becomes a kinked helix
     n_active = len(active)
     if n_active < 2 * L + 8:
-        return [(0, len(t))], []
+        return _as_pieces([(0, len(t))], [])
     ta = t[0] + dt * np.arange(n_active)
     ca = _chord_velocities(ta, pos[active], L)
     W = int(np.clip(W, L + 4, max(L + 4, n_active // 2)))
-    score, gain = window_scores(ca, W, L)
+    score, gain = _window_scores(ca, W, L)
     peaks, _ = signal.find_peaks(gain, distance=W)
     peaks = peaks[(score[peaks] >= min_angle_deg) & (peaks > 0) & (peaks < n_active)]
     cuts = np.flatnonzero(np.diff(active) > 1) + 1  # where pauses were cut out
@@ -486,161 +479,135 @@ def _split_piece(t, pos, period_s, min_angle_deg, pause_fraction, trim, fast):
     for a, b in zip(edges[::2], edges[1::2]):
         a2, b2 = (a + trim if a > 0 else a), (b - trim if b < len(t) - 1 else b)
         segments.append((a2, b2 + 1))
-    return segments, rows
+    return _as_pieces(segments, rows)
 
 
-def _pieces(trk):
-    """Split a gridded track at gaps into contiguous (t, pos) pieces."""
-    cut = np.flatnonzero(np.diff(trk.frame) > 1) + 1
-    return zip(np.split(trk.t, cut), np.split(trk.pos, cut))
+def _as_pieces(segments, rows):
+    """The segments (K, 2) int64 and events (E, 3) float64 arrays of a piece, as the engines give them."""
+    return (np.array(segments, dtype=np.int64).reshape(-1, 2),
+            np.array(rows, dtype=np.float64).reshape(-1, len(EVENT_FIELDS)))
 
 
-def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, fast=True,
-                   **units):
+
+
+def _estimate_periods(T, POS, lo, hi):
+    """:func:`estimate_period` of the pieces T[lo[j]:hi[j]], POS[lo[j]:hi[j]], one by one (the
+    ``"numpy"`` engine's step). Returns (J,) periods, s (NaN where none)."""
+    return np.array([estimate_period(T[a:b], POS[a:b]) for a, b in zip(lo, hi)], dtype=np.float64)
+
+
+def _fit_segments(T, POS, starts, stops):
+    """:func:`fit_helix` of the segments T[starts[k]:stops[k]], POS[starts[k]:stops[k]], one by
+    one (the ``"numpy"`` engine's step). Returns (K, 15) rows of
+    :data:`.helix_constants.FIT_FIELDS`."""
+    out = np.empty((len(starts), len(FIT_FIELDS)))
+    for k, (a, b) in enumerate(zip(starts, stops)):
+        # column-major, as a track's positions from pandas are: NumPy's reductions over the
+        # points, and so the fits' last bits, follow the layout
+        fit = fit_helix(T[a:b], np.asfortranarray(POS[a:b])).as_dict()
+        out[k] = [fit[f] for f in FIT_FIELDS]
+    return out
+
+
+@dataclass(frozen=True)
+class HelixEngine:
+    """One implementation of the steps of the helix analysis, chosen by name
+    (:data:`HELIX_ENGINES`); every engine takes and gives the same arrays:
+
+    estimate_periods(T, POS, lo, hi) -> (J,) helix periods, s (NaN where none), of the pieces
+        T[lo[j]:hi[j]], POS[lo[j]:hi[j]] (:func:`estimate_period`);
+    window_scores(c, W, L) -> score (degrees), gain, each (n + L + 1,), of the (n, 3) lag-L
+        chord velocities c in windows of W frames (:func:`helical_segments`);
+    split_piece(t, pos, period, min_angle_deg, pause_fraction, trim) -> segments (K, 2) int64
+        (start, stop) and events (E, 3) rows of ``EVENT_FIELDS``: :func:`helical_segments` of
+        one piece with its period given (NaN: none);
+    fit_segments(T, POS, starts, stops) -> (K, 15) rows of ``FIT_FIELDS``: :func:`fit_helix`
+        of the segments T[starts[k]:stops[k]].
+
+    Arrays in: float64 T (N,), POS (N, 3) C-contiguous, int64 row ranges.
+    """
+
+    name: str
+    description: str
+    estimate_periods: Callable
+    window_scores: Callable
+    split_piece: Callable
+    fit_segments: Callable
+
+
+#: The helix engines by name: ``"numba"``, the compiled twin (:mod:`.helix_fast`; about 100
+#: times faster) and ``"numpy"``, the NumPy/SciPy reference (this module). Both give the same
+#: segments and events (scores to rounding) and the same fits (~1e-9 relative on well-posed
+#: segments; tests/analysis/test_analysis_helix_fast.py).
+HELIX_ENGINES = {
+    "numba": HelixEngine(
+        "numba",
+        "compiled twin (microswim.analysis.helix_fast)",
+        estimate_periods=helix_fast.estimate_periods,
+        window_scores=helix_fast.window_scores,
+        split_piece=helix_fast.split_piece,
+        fit_segments=helix_fast.fit_segments,
+    ),
+    "numpy": HelixEngine(
+        "numpy",
+        "NumPy/SciPy reference (microswim.analysis.helix)",
+        estimate_periods=_estimate_periods,
+        window_scores=_window_scores,
+        split_piece=_split_piece,
+        fit_segments=_fit_segments,
+    ),
+}
+#: The engine of the functions of track sets unless ``engine=`` names another.
+DEFAULT_HELIX_ENGINE = "numba"
+
+
+def helix_engine(engine=DEFAULT_HELIX_ENGINE):
+    """The :class:`HelixEngine` named ``engine`` (a :class:`HelixEngine` is returned as it is);
+    :class:`~microswim.analysis.AnalysisInputError` naming the known engines otherwise."""
+    if isinstance(engine, HelixEngine):
+        return engine
+    try:
+        return HELIX_ENGINES[engine]
+    except (KeyError, TypeError):
+        names = ", ".join(repr(k) for k in HELIX_ENGINES)
+        raise AnalysisInputError(f"unknown helix engine {engine!r}: choose one of {names}") from None
+
+
+def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6,
+                   engine=DEFAULT_HELIX_ENGINE, **units):
     """Find and fit the helical segments of every track, and the interruptions.
 
-    Each track is cut at gaps into contiguous pieces, each piece is split by
-    :func:`helical_segments`, and every segment of at least ``min_points``
-    frames is fitted with :func:`fit_helix`.
+    Each track is cut at gaps into contiguous pieces (on the canonical table's rows), each
+    piece is split by :func:`helical_segments`, and every segment of at least ``min_points``
+    frames is fitted with :func:`fit_helix` (:func:`segment_pieces`).
 
-    ``fast`` (default True) runs the compiled twin of the same method
-    (:mod:`microswim.analysis.helix_fast`: the window scores and all the fits of the
-    track set in numba, one fit call for all segments; ~100 times faster); ``fast=False``
-    runs this module's NumPy/SciPy reference. Both give the same segments and events
-    (boundaries, times; scores to rounding). The fits run the same variable-projection
-    search (march, bracket, side-lobe hops) on the same profile of the cost, the reference with
-    ``brentq`` on its derivative, the fast one with bracketed Newton steps: they agree to
-    ~1e-9 (relative) on well-posed segments (a turn or more, radius above the rms residual)
-    and, barring near-ties in the search's comparisons, on ill-posed ones too
+    ``engine`` names the :class:`HelixEngine` (:data:`HELIX_ENGINES`) that runs these steps:
+    ``"numba"`` (default), the compiled twin (:mod:`microswim.analysis.helix_fast`: the window
+    scores, the segmentation of a piece and all the fits of the track set in numba, one fit
+    call for all segments; ~100 times faster), or ``"numpy"``, this module's NumPy/SciPy
+    reference. Both give the same segments and events (boundaries, times; scores to
+    rounding). The fits run the same variable-projection search (march, bracket, side-lobe
+    hops) on the same profile of the cost, the reference with ``brentq`` on its derivative,
+    the compiled one with bracketed Newton steps: they agree to ~1e-9 (relative) on
+    well-posed segments (a turn or more, radius above the rms residual) and, barring
+    near-ties in the search's comparisons, on ill-posed ones too
     (tests/analysis/test_analysis_helix_fast.py).
 
     Returns
     -------
-    segments : DataFrame, one row per fitted segment: ``particle, piece``
-        (contiguous stretch between gaps), ``segment`` (index along the piece,
-        counting unfitted short segments too), and the :class:`HelixFit` fields
-        (axis as ``axis_x, axis_y, axis_z``; um, s, Hz, rad/s).
-    events : DataFrame, one row per interruption: ``particle, piece, t_s,
-        t_end_s, score_deg`` (see :func:`helical_segments`), ``before, after``
-        (the segment indices on either side).
+    segments : DataFrame, one row per fitted segment, columns
+        :data:`.helix_constants.SEGMENT_COLUMNS`: ``particle, piece`` (contiguous stretch
+        between gaps), ``segment`` (index along the piece, counting unfitted short segments
+        too), and the :class:`HelixFit` fields (axis as ``axis_x, axis_y, axis_z``; um, s, Hz,
+        rad/s).
+    events : DataFrame, one row per interruption, columns
+        :data:`.helix_constants.EVENT_COLUMNS`: ``particle, piece, t_s, t_end_s, score_deg``
+        (see :func:`helical_segments`), ``before, after`` (the segment indices on either side).
     """
-    seg_cols = ["particle", "piece", "segment", *HelixFit.__dataclass_fields__]
-    seg_cols[-1:] = []
-    ev_cols = ["particle", "piece", "t_s", "t_end_s", "score_deg", "before", "after"]
-    if fast:
-        return _segment_tracks_fast(tracks, period_s, min_angle_deg, min_points, units,
-                                    seg_cols, ev_cols)
-    seg_rows, ev_rows = [], []
-    for trk in iter_tracks(tracks, min_points=1, **units):
-        if trk.pos.shape[1] != 3:
-            raise AnalysisInputError(f"particle {trk.particle!r}: helix fits need 3D tracks")
-        for piece, (t, pos) in enumerate(_pieces(trk)):
-            segs, ev = helical_segments(t, pos, period_s=period_s, min_angle_deg=min_angle_deg)
-            for k, (a, b) in enumerate(segs):
-                if b - a >= min_points:
-                    fit = fit_helix(t[a:b], pos[a:b]).as_dict()
-                    seg_rows.append({"particle": trk.particle, "piece": piece, "segment": k, **fit})
-            for k, row in enumerate(ev.itertuples(index=False)):
-                ev_rows.append({"particle": trk.particle, "piece": piece, **row._asdict(),
-                                "before": k, "after": k + 1})
-    segments = pd.DataFrame(seg_rows) if seg_rows else pd.DataFrame(columns=seg_cols)
-    events = pd.DataFrame(ev_rows) if ev_rows else pd.DataFrame(columns=ev_cols)
-    return segments, events
-
-
-#: Column order of the fast path's segments table (that of the reference's rows).
-_FIT_COLUMNS = [f for f in HelixFit.__dataclass_fields__ if f != "axis"] + ["axis_x", "axis_y",
-                                                                             "axis_z"]
-
-
-def _estimate_periods_fast(T, POS, lo, hi):
-    """:func:`_estimate_period_fast` of the pieces T[lo[j]:hi[j]], POS[lo[j]:hi[j]] (regular
-    grids, no gaps): pieces of one length share one batched real FFT (the same 1-D
-    transforms, so the same numbers). Returns (J,) periods, s (NaN where none)."""
-    out = np.full(len(lo), np.nan)
-    n = hi - lo - 1  # chords per piece
-    for m in np.unique(n[n >= 12]):
-        idx = np.flatnonzero(n == m)
-        a0 = lo[idx[0]]
-        if np.array_equal(lo[idx], a0 + (m + 1) * np.arange(len(idx))):  # back to back: views
-            t = T[a0: a0 + len(idx) * (m + 1)].reshape(len(idx), m + 1)
-            pos = POS[a0: a0 + len(idx) * (m + 1)].reshape(len(idx), m + 1, POS.shape[1])
-        else:
-            rows = lo[idx, None] + np.arange(m + 1)[None, :]  # (G, m + 1)
-            t, pos = T[rows], POS[rows]
-        c = (pos[:, 1:] - pos[:, :-1]) / (t[:, 1:] - t[:, :-1])[:, :, None]
-        c = c - c.mean(axis=1, keepdims=True)
-        k = m // 4 + 1
-        if m // 4 <= 2:
-            continue
-        nfft = sp_fft.next_fast_len(2 * m - 1, True)
-        c = np.ascontiguousarray(c.transpose(0, 2, 1))  # (G, 3, m): transforms on the last axis
-        spec = sp_fft.rfft(c, nfft, axis=-1) * sp_fft.rfft(c[:, :, ::-1], nfft, axis=-1)
-        corr = sp_fft.irfft(spec, nfft, axis=-1)[:, :, m - 1: m - 1 + k]
-        acf = (corr[:, 0] + corr[:, 1] + corr[:, 2]) / np.arange(m, m - k, -1)
-        is_min = (acf[:, 1:-1] < acf[:, :-2]) & (acf[:, 1:-1] < acf[:, 2:])
-        is_min[:, :1] = False  # lags >= 2 frames
-        has = is_min.any(axis=1)
-        first = np.argmax(is_min, axis=1) + 1
-        dt = np.median(np.diff(t, axis=1), axis=1)
-        out[idx[has]] = 2.0 * first[has] * dt[has]
-    return out
-
-
-def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_points=6):
-    """:func:`segment_tracks` on arrays (compiled path): the helical segments of the
-    contiguous pieces T[lo[j]:hi[j]], POS[lo[j]:hi[j]] (:func:`helix_fast.split_piece`, the
-    compiled :func:`_split_piece`) and their fits (:func:`helix_fast.fit_segments`).
-
-    Parameters
-    ----------
-    T : (N,) times, s, a regular grid within each piece.  POS : (N, 3) um.
-    lo, hi : (J,) int row ranges of the pieces (hi exclusive).
-
-    Returns
-    -------
-    dict of arrays: ``fits`` (K, 15) rows of :data:`helix_fast.FIT_FIELDS`; ``seg_piece``,
-    ``seg_index`` (K,) the piece and the segment's index along it (short unfitted segments
-    counted); ``events`` (E, 3) ``t_s, t_end_s, score_deg``; ``ev_piece``, ``ev_before``
-    (E,) the piece and the index of the segment before the event (``ev_before + 1`` after).
-    """
-    T = np.ascontiguousarray(T, dtype=np.float64)
-    POS = np.ascontiguousarray(POS, dtype=np.float64)
-    lo, hi = np.asarray(lo, np.int64), np.asarray(hi, np.int64)
-    periods = _estimate_periods_fast(T, POS, lo, hi) if period_s is None else \
-        np.full(len(lo), float(period_s))
-    starts, stops, seg_piece, seg_k = [], [], [], []
-    ev_piece, ev_data = [], []
-    for j, (a0, b0) in enumerate(zip(lo.tolist(), hi.tolist())):
-        segs, rows = helix_fast.split_piece(T[a0:b0], POS[a0:b0], periods[j], min_angle_deg, 0.2, 1)
-        k = np.flatnonzero(segs[:, 1] - segs[:, 0] >= min_points)
-        starts.append(a0 + segs[k, 0])
-        stops.append(a0 + segs[k, 1])
-        seg_piece.append(np.full(len(k), j))
-        seg_k.append(k)
-        ev_piece.append(np.full(len(rows), j))
-        ev_data.append(np.column_stack([rows, np.arange(len(rows))]))
-    starts = np.concatenate(starts) if starts else np.empty(0, np.int64)
-    stops = np.concatenate(stops) if stops else np.empty(0, np.int64)
-    if len(starts):
-        fits, _ = helix_fast.fit_segments(T, POS, starts.astype(np.int64), stops.astype(np.int64))
-    else:
-        fits = np.empty((0, len(helix_fast.FIT_FIELDS)))
-    ev = np.concatenate(ev_data) if ev_data else np.empty((0, 4))
-    seg_piece = np.concatenate(seg_piece) if seg_piece else np.empty(0, np.int64)
-    seg_k = np.concatenate(seg_k) if seg_k else np.empty(0, np.int64)
-    ev_piece = np.concatenate(ev_piece) if ev_piece else np.empty(0, np.int64)
-    return {"fits": fits, "seg_piece": np.array(seg_piece, np.int64),
-            "seg_index": np.array(seg_k, np.int64), "events": ev[:, :3],
-            "ev_piece": np.array(ev_piece, np.int64), "ev_before": ev[:, 3].astype(np.int64)}
-
-
-def _segment_tracks_fast(tracks, period_s, min_angle_deg, min_points, units, seg_cols, ev_cols):
-    """:func:`segment_tracks` with the compiled window scores and fits: pieces found on the
-    canonical table's rows (no per-track pandas), then :func:`segment_pieces`."""
+    eng = helix_engine(engine)
     tr = as_tracks(tracks, **units)
     dims = list(tr.attrs["dims"])
-    if len(dims) != 3:  # the reference's message, for its first track
+    if len(dims) != 3:  # named by its first track
         trk = next(iter_tracks(tr))
         raise AnalysisInputError(f"particle {trk.particle!r}: helix fits need 3D tracks")
     part = tr["particle"].to_numpy()
@@ -658,28 +625,80 @@ def _segment_tracks_fast(tracks, period_s, min_angle_deg, min_points, units, seg
     own_start = track_starts[np.searchsorted(track_starts, piece_lo, side="right") - 1]
     piece_no = np.arange(len(piece_lo)) - np.searchsorted(piece_lo, own_start)
     res = segment_pieces(T, POS, piece_lo, piece_hi, period_s=period_s,
-                         min_angle_deg=min_angle_deg, min_points=min_points)
+                         min_angle_deg=min_angle_deg, min_points=min_points, engine=eng)
     if len(res["fits"]):
         sp = res["seg_piece"]
-        cols = dict(zip(helix_fast.FIT_FIELDS, res["fits"].T))
+        cols = dict(zip(FIT_FIELDS, res["fits"].T))
         cols["handedness"] = cols["handedness"].astype(np.int64)
         cols["n_points"] = cols["n_points"].astype(np.int64)
         segments = pd.DataFrame({"particle": part[piece_lo[sp]], "piece": piece_no[sp],
                                  "segment": res["seg_index"],
-                                 **{c: cols[c] for c in _FIT_COLUMNS}})
+                                 **{c: cols[c] for c in FIT_COLUMNS}})
     else:
-        segments = pd.DataFrame(columns=seg_cols)
+        segments = pd.DataFrame(columns=list(SEGMENT_COLUMNS))
     if len(res["events"]):
         ep, ev, k = res["ev_piece"], res["events"], res["ev_before"]
         events = pd.DataFrame({"particle": part[piece_lo[ep]], "piece": piece_no[ep],
-                               "t_s": ev[:, 0], "t_end_s": ev[:, 1], "score_deg": ev[:, 2],
-                               "before": k, "after": k + 1})
+                               **dict(zip(EVENT_FIELDS, ev.T)), "before": k, "after": k + 1})
     else:
-        events = pd.DataFrame(columns=ev_cols)
+        events = pd.DataFrame(columns=list(EVENT_COLUMNS))
     return segments, events
+
+
+def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_points=6,
+                   engine=DEFAULT_HELIX_ENGINE):
+    """:func:`segment_tracks` on arrays: the helical segments of the contiguous pieces
+    T[lo[j]:hi[j]], POS[lo[j]:hi[j]] and their fits, by the engine named ``engine``
+    (:data:`HELIX_ENGINES`): its ``estimate_periods`` (unless ``period_s`` is given),
+    ``split_piece`` of every piece and one ``fit_segments`` call for all segments of at least
+    ``min_points`` frames.
+
+    Parameters
+    ----------
+    T : (N,) times, s, a regular grid within each piece.  POS : (N, 3) um.
+    lo, hi : (J,) int row ranges of the pieces (hi exclusive).
+
+    Returns
+    -------
+    dict of arrays: ``fits`` (K, 15) rows of :data:`.helix_constants.FIT_FIELDS`;
+    ``seg_piece``, ``seg_index`` (K,) the piece and the segment's index along it (short
+    unfitted segments counted); ``events`` (E, 3) rows of :data:`.helix_constants.EVENT_FIELDS`;
+    ``ev_piece``, ``ev_before`` (E,) the piece and the index of the segment before the event
+    (``ev_before + 1`` after).
+    """
+    eng = helix_engine(engine)
+    T = np.ascontiguousarray(T, dtype=np.float64)
+    POS = np.ascontiguousarray(POS, dtype=np.float64)
+    lo, hi = np.asarray(lo, np.int64), np.asarray(hi, np.int64)
+    periods = eng.estimate_periods(T, POS, lo, hi) if period_s is None else \
+        np.full(len(lo), float(period_s))
+    starts, stops, seg_piece, seg_k = [], [], [], []
+    ev_piece, ev_data = [], []
+    for j, (a0, b0) in enumerate(zip(lo.tolist(), hi.tolist())):
+        segs, rows = eng.split_piece(T[a0:b0], POS[a0:b0], periods[j], min_angle_deg, 0.2, 1)
+        k = np.flatnonzero(segs[:, 1] - segs[:, 0] >= min_points)
+        starts.append(a0 + segs[k, 0])
+        stops.append(a0 + segs[k, 1])
+        seg_piece.append(np.full(len(k), j))
+        seg_k.append(k)
+        ev_piece.append(np.full(len(rows), j))
+        ev_data.append(np.column_stack([rows, np.arange(len(rows))]))
+    starts = np.concatenate(starts) if starts else np.empty(0, np.int64)
+    stops = np.concatenate(stops) if stops else np.empty(0, np.int64)
+    if len(starts):
+        fits = eng.fit_segments(T, POS, starts.astype(np.int64), stops.astype(np.int64))
+    else:
+        fits = np.empty((0, len(FIT_FIELDS)))
+    ev = np.concatenate(ev_data) if ev_data else np.empty((0, 4))
+    seg_piece = np.concatenate(seg_piece) if seg_piece else np.empty(0, np.int64)
+    seg_k = np.concatenate(seg_k) if seg_k else np.empty(0, np.int64)
+    ev_piece = np.concatenate(ev_piece) if ev_piece else np.empty(0, np.int64)
+    return {"fits": fits, "seg_piece": np.array(seg_piece, np.int64),
+            "seg_index": np.array(seg_k, np.int64), "events": ev[:, :3],
+            "ev_piece": np.array(ev_piece, np.int64), "ev_before": ev[:, 3].astype(np.int64)}
 
 
 def helices(tracks, **kwargs):
     """Fitted helical segments of every track: the ``segments`` table of
-    :func:`segment_tracks` (same parameters, ``fast`` included)."""
+    :func:`segment_tracks` (same parameters, ``engine`` included)."""
     return segment_tracks(tracks, **kwargs)[0]

@@ -1,8 +1,13 @@
-"""Compiled twin of the helix segmentation and helix fits of :mod:`.helix` (numba).
+"""Compiled twin of the helix segmentation and helix fits of :mod:`.helix` (numba): the steps
+of the ``"numba"`` engine (``HELIX_ENGINES["numba"]`` in :mod:`.helix`, the default of
+``segment_tracks``), with the signatures of the ``"numpy"`` reference's steps.
 
-The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled loops, for
-``segment_tracks(..., fast=True)`` (the default):
+The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled loops; the
+constants and columns of both are in :mod:`.helix_constants`:
 
+* :func:`estimate_periods`: the reference's :func:`.helix.estimate_period` of many pieces, those
+  of one length in one batched real FFT (SciPy, not numba: the transforms
+  ``scipy.signal.correlate(method="fft")`` makes, the same sizes, so the same numbers).
 * :func:`window_scores`: the change score (angle between the least-variance axes of the
   chords before and after every frame boundary, degrees) and the gain (residual sums of
   squares, joint window less the two halves) of :func:`.helix._window_axes`, from the same
@@ -12,14 +17,15 @@ The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled 
   ``np.linalg.eigh``: they agree to rounding, and the thresholded results (peaks of the
   gain, score >= min_angle_deg) are the same. A left window is the right window of the
   boundary W frames earlier (the same sums), so it is solved once.
-* :func:`split_piece`: :func:`.helix._split_piece` (the fast path's steps: the period given,
-  :func:`window_scores`) on one piece in one compiled call: median frame step, lags, chord
-  speeds and pauses, the active frames' chords, the window scores, the peaks of the gain at
-  least W frames apart (:func:`find_peaks_distance`, scipy's ``find_peaks(x, distance=W)``:
-  local maxima with plateaus, then the highest first, removing lower ones within W), the
-  score threshold, snapping to a pause within half a window, the segments less ``trim``
-  frames at each end: the same segments and events (tests).
-* :func:`fit_segments`: :func:`.helix.fit_helix` on many segments in one call: the straight
+* :func:`split_piece`: :func:`.helix._split_piece` on one piece in one compiled call (the
+  period given): median frame step, lags, chord speeds and pauses, the active frames' chords,
+  :func:`window_scores`, the peaks of the gain at least W frames apart
+  (:func:`find_peaks_distance`, scipy's ``find_peaks(x, distance=W)``: local maxima with
+  plateaus, then the highest first, removing lower ones within W), the score threshold,
+  snapping to a pause within half a window, the segments less ``trim`` frames at each end:
+  the same segments and events (tests).
+* :func:`fit_segments`: :func:`.helix.fit_helix` on many segments in one call (the kernel
+  :func:`fit_segments_counted`, which also counts the profile evaluations): the straight
   and at-rest branches, the axis start (chord covariances, the quarter-turn lag), the
   algebraic start's omega (Kasa circle fit, unwrapped phase, line fits; closed forms instead
   of ``lstsq``/``polyfit``) in the reference's frame (:func:`_frame`), and the
@@ -39,30 +45,64 @@ The same definitions as the NumPy/SciPy reference in :mod:`.helix`, in compiled 
   (``fastmath`` reassoc/contract: SIMD), which moves them by rounding only.
 
 Output rows of :func:`fit_segments` are the :class:`.helix.HelixFit` fields in
-:data:`FIT_FIELDS` order.
+:data:`.helix_constants.FIT_FIELDS` order.
 """
 
 from __future__ import annotations
 
 import numba
 import numpy as np
+from scipy import fft as sp_fft
 
-__all__ = ["FIT_FIELDS", "eig3_min", "find_peaks_distance", "fit_segments", "split_piece", "window_scores"]
+from .helix_constants import FIT_FIELDS, MARCH, MAX_HOPS, NEWTON_RTOL, STRAIGHT_RTOL, VP_MAXEV
 
-#: Columns of the array returned by :func:`fit_segments`.
-FIT_FIELDS = ("axis_x", "axis_y", "axis_z", "radius_um", "pitch_um", "omega_rad_s",
-              "frequency_hz", "handedness", "axial_speed_um_s", "speed_um_s", "turns",
-              "rms_um", "t_start_s", "t_end_s", "n_points")
+__all__ = [
+    "eig3_min",
+    "estimate_periods",
+    "find_peaks_distance",
+    "fit_segments",
+    "fit_segments_counted",
+    "split_piece",
+    "window_scores",
+]
 
-STRAIGHT_RTOL = 1e-9  # the reference's helix.STRAIGHT_RTOL (checked equal in the tests)
 _DEG = 180.0 / np.pi
-#: Profile search (used by the reference too, as helix.MARCH, ...): march steps of
-#: MARCH pi / max|t - mean t| in omega, Newton until a step is below NEWTON_RTOL omega, at most
-#: MAX_HOPS hops to a lower side lobe, at most VP_MAXEV profile evaluations per descent.
-MARCH = 0.1
-NEWTON_RTOL = 1e-14
-MAX_HOPS = 4
-VP_MAXEV = 200
+_NFIT = len(FIT_FIELDS)
+
+
+def estimate_periods(T, POS, lo, hi):
+    """:func:`.helix.estimate_period` of the pieces T[lo[j]:hi[j]], POS[lo[j]:hi[j]] (regular
+    grids, no gaps; POS (N, 3)): pieces of one length share one batched real FFT (the same 1-D
+    transforms as the reference's ``scipy.signal.correlate``, so the same numbers; tested).
+    Returns (J,) periods, s (NaN where none)."""
+    out = np.full(len(lo), np.nan)
+    n = hi - lo - 1  # chords per piece
+    for m in np.unique(n[n >= 12]):
+        idx = np.flatnonzero(n == m)
+        a0 = lo[idx[0]]
+        if np.array_equal(lo[idx], a0 + (m + 1) * np.arange(len(idx))):  # back to back: views
+            t = T[a0 : a0 + len(idx) * (m + 1)].reshape(len(idx), m + 1)
+            pos = POS[a0 : a0 + len(idx) * (m + 1)].reshape(len(idx), m + 1, POS.shape[1])
+        else:
+            rows = lo[idx, None] + np.arange(m + 1)[None, :]  # (G, m + 1)
+            t, pos = T[rows], POS[rows]
+        c = (pos[:, 1:] - pos[:, :-1]) / (t[:, 1:] - t[:, :-1])[:, :, None]
+        c = c - c.mean(axis=1, keepdims=True)
+        k = m // 4 + 1
+        if m // 4 <= 2:
+            continue
+        nfft = sp_fft.next_fast_len(2 * m - 1, True)
+        c = np.ascontiguousarray(c.transpose(0, 2, 1))  # (G, 3, m): transforms on the last axis
+        spec = sp_fft.rfft(c, nfft, axis=-1) * sp_fft.rfft(c[:, :, ::-1], nfft, axis=-1)
+        corr = sp_fft.irfft(spec, nfft, axis=-1)[:, :, m - 1 : m - 1 + k]
+        acf = (corr[:, 0] + corr[:, 1] + corr[:, 2]) / np.arange(m, m - k, -1)
+        is_min = (acf[:, 1:-1] < acf[:, :-2]) & (acf[:, 1:-1] < acf[:, 2:])
+        is_min[:, :1] = False  # lags >= 2 frames
+        has = is_min.any(axis=1)
+        first = np.argmax(is_min, axis=1) + 1
+        dt = np.median(np.diff(t, axis=1), axis=1)
+        out[idx[has]] = 2.0 * first[has] * dt[has]
+    return out
 
 
 @numba.njit(cache=True)
@@ -1018,19 +1058,27 @@ def fit_one(t, pos, out, work):
 
 
 @numba.njit(cache=True)
-def fit_segments(t, pos, starts, stops):
+def fit_segments_counted(t, pos, starts, stops):
     """:func:`.helix.fit_helix` of the segments t[starts[k]:stops[k]] (each >= 4 points).
 
-    Returns (K, 15) float64 rows of :data:`FIT_FIELDS` and (K,) numbers of function
-    evaluations of the profile search (0 for straight and resting segments)."""
+    Returns (K, 15) float64 rows of :data:`.helix_constants.FIT_FIELDS` and (K,) numbers of
+    function evaluations of the profile search (0 for straight and resting segments)."""
     K = starts.shape[0]
-    out = np.empty((K, 15))
+    out = np.empty((K, _NFIT))
     iters = np.zeros(K, dtype=np.int64)
     work = np.empty((2, 3, 3))
     for k in range(K):
         a, b = starts[k], stops[k]
         iters[k] = fit_one(t[a:b], pos[a:b], out[k], work)
     return out, iters
+
+
+def fit_segments(T, POS, starts, stops):
+    """The engine's step: :func:`.helix.fit_helix` of the segments T[starts[k]:stops[k]],
+    POS[starts[k]:stops[k]] (each >= 4 points; float64 T (N,), POS (N, 3), int64 starts,
+    stops), in one compiled call. Returns (K, 15) float64 rows of
+    :data:`.helix_constants.FIT_FIELDS` (:func:`fit_segments_counted` without the counts)."""
+    return fit_segments_counted(T, POS, starts, stops)[0]
 
 
 # ------------------------------------------------------------ segmentation of one piece
@@ -1094,7 +1142,7 @@ def _chords(t, pos, idx, lag, out):
 
 @numba.njit(cache=True)
 def split_piece(t, pos, period, min_angle_deg, pause_fraction, trim):
-    """:func:`.helix._split_piece` (``fast=True``, the period given) compiled: the same
+    """:func:`.helix._split_piece` compiled (the same signature): the same
     steps (median frame step, lags, chord speeds and pauses, the active frames' chords,
     :func:`window_scores`, :func:`find_peaks_distance`, the score threshold, snapping to a
     pause within half a window, segments less ``trim`` frames at each end). Returns

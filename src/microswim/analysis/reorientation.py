@@ -15,21 +15,21 @@ import numpy as np
 import pandas as pd
 from scipy import optimize, stats
 
-from .helix import segment_tracks
+from .helix import DEFAULT_HELIX_ENGINE, segment_tracks
 
 __all__ = ["angle_mode", "angles_between_axes", "angles_between_segments", "match_events", "reorientations"]
 
 
-def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, fast=True,
-                   **units):
+def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6,
+                   engine=DEFAULT_HELIX_ENGINE, **units):
     """Interruptions between helical segments and the angle between the helix axes.
 
     Parameters
     ----------
     tracks : 3D tracks table (see :func:`microswim.analysis.as_tracks`).
     period_s, min_angle_deg, min_points : see :func:`segment_tracks`.
-    fast : the compiled segmentation and fits (default) or the NumPy/SciPy reference
-        (``False``); see :func:`segment_tracks`.
+    engine : the helix engine by name, ``"numba"`` (compiled, default) or ``"numpy"`` (the
+        NumPy/SciPy reference); see :func:`segment_tracks`.
 
     Returns
     -------
@@ -39,7 +39,7 @@ def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, f
     ``min_points`` frames and so was not fitted), ``score_deg``.
     """
     segments, events = segment_tracks(tracks, period_s=period_s, min_angle_deg=min_angle_deg,
-                                      min_points=min_points, fast=fast, **units)
+                                      min_points=min_points, engine=engine, **units)
     return angles_between_segments(segments, events)
 
 

@@ -46,7 +46,7 @@ from scipy import fft as sp_fft
 
 from ..analysis import reorientation, turning
 from ..analysis.helix import segment_pieces, segment_tracks
-from ..analysis.helix_fast import FIT_FIELDS
+from ..analysis.helix_constants import FIT_FIELDS
 from ..analysis.measures import REGISTRY, THREE_D, UNITS, tracks_errors
 from ..analysis.msd import fit_ballistic, fit_diffusive, fit_persistent_random_walk, msd_fft
 from ..analysis.summary import analyze
