@@ -154,8 +154,7 @@ def fit_helix(t, pos):
     t = np.asarray(t, dtype=np.float64)
     pos = np.asarray(pos, dtype=np.float64)
     if pos.ndim != 2 or pos.shape[1] != 3 or len(t) != len(pos):
-        raise AnalysisInputError(f"fit_helix needs (N,) times and (N, 3) positions, got "
-                                 f"{t.shape} and {pos.shape}")
+        raise AnalysisInputError(f"fit_helix needs (N,) times and (N, 3) positions, got {t.shape} and {pos.shape}")
     if len(t) < 4:
         raise AnalysisInputError(f"fit_helix needs at least 4 points, got {len(t)}")
     c = _chord_velocities(t, pos)
@@ -170,8 +169,7 @@ def fit_helix(t, pos):
         z = (pos - pos[0]) @ axis
         v_par = np.polyfit(t, z, 1)[0]
         rms = np.sqrt(np.mean(np.sum((pos - pos[0] - np.outer(z, axis)) ** 2, axis=1)))
-        return HelixFit(axis, 0.0, np.inf, 0.0, 0.0, 0, v_par, abs(v_par), 0.0, rms,
-                        t[0], t[-1], len(t))
+        return HelixFit(axis, 0.0, np.inf, 0.0, 0.0, 0, v_par, abs(v_par), 0.0, rms, t[0], t[-1], len(t))
     axis = _oriented_axis(cov, mean)[0]
     omega0 = _algebraic(t, pos, axis)[3]
     dt = np.median(np.diff(t))
@@ -245,8 +243,9 @@ def _profile(tc, X, om, Sxx, mt, Stt):
     b = kap * np.cross(Pc, Ps)
     a = _sphere_min(M, b)
     gam = Pc @ Pc + Ps @ Ps - (a @ Pc) ** 2 - (a @ Ps) ** 2 + 2.0 * a @ np.cross(Pc, Ps)
-    gam1 = 2.0 * (Pc @ Pc1 - (a @ Pc) * (a @ Pc1) + Ps @ Ps1 - (a @ Ps) * (a @ Ps1)
-                  + a @ (np.cross(Pc1, Ps) + np.cross(Pc, Ps1)))
+    gam1 = 2.0 * (
+        Pc @ Pc1 - (a @ Pc) * (a @ Pc1) + Ps @ Ps1 - (a @ Ps) * (a @ Ps1) + a @ (np.cross(Pc1, Ps) + np.cross(Pc, Ps1))
+    )
     f = Sxx - (a @ mt) ** 2 / Stt - kap * gam
     return f, -kap1 * gam - kap * gam1, a
 
@@ -274,8 +273,7 @@ def _descend(tc, X, om0, Sxx, mt, Stt, dt):
             break
         cur, fcur, dcur = nxt, fn, dn
     if lo < hi and dlo < 0 < dhi:
-        cur = optimize.brentq(lambda x: _profile(tc, X, x, Sxx, mt, Stt)[1], lo, hi,
-                              xtol=1e-300, rtol=NEWTON_RTOL)
+        cur = optimize.brentq(lambda x: _profile(tc, X, x, Sxx, mt, Stt)[1], lo, hi, xtol=1e-300, rtol=NEWTON_RTOL)
     return _profile(tc, X, cur, Sxx, mt, Stt)[0], cur
 
 
@@ -291,8 +289,13 @@ def _refine(t, pos, axis, span):
     f, om = _descend(tc, X, omega0, Sxx, mt, Stt, dt)
     lobe = np.pi / max(abs(tc[0]), abs(tc[-1]))
     for _ in range(MAX_HOPS):
-        tries = [(fy, y) for y in (om + lobe, om - lobe) if 0.5 * MARCH * lobe < y < np.pi / dt
-                 for fy in [_profile(tc, X, y, Sxx, mt, Stt)[0]] if fy < f]
+        tries = [
+            (fy, y)
+            for y in (om + lobe, om - lobe)
+            if 0.5 * MARCH * lobe < y < np.pi / dt
+            for fy in [_profile(tc, X, y, Sxx, mt, Stt)[0]]
+            if fy < f
+        ]
         if not tries:
             break
         f, om = _descend(tc, X, min(tries)[1], Sxx, mt, Stt, dt)
@@ -300,8 +303,15 @@ def _refine(t, pos, axis, span):
     u, w = _frame(a)
     # the linear parameters: the 3N x 6 design of c (3), v_par, A, B (R cos(om t + phi) = A cos - B sin)
     C, S = np.cos(om * tc)[:, None], np.sin(om * tc)[:, None]
-    design = np.stack([*np.broadcast_to(np.eye(3), (len(tc), 3, 3)).transpose(2, 0, 1),
-                       tc[:, None] * a, C * u + S * w, -S * u + C * w], axis=-1).reshape(-1, 6)
+    design = np.stack(
+        [
+            *np.broadcast_to(np.eye(3), (len(tc), 3, 3)).transpose(2, 0, 1),
+            tc[:, None] * a,
+            C * u + S * w,
+            -S * u + C * w,
+        ],
+        axis=-1,
+    ).reshape(-1, 6)
     lin = np.linalg.lstsq(design, pos.ravel(), rcond=None)[0]
     model = (design @ lin).reshape(-1, 3)
     v_par, radius, omega = lin[3], float(np.hypot(lin[4], lin[5])), om
@@ -311,9 +321,19 @@ def _refine(t, pos, axis, span):
     rms = float(np.sqrt(np.mean(np.sum((model - pos) ** 2, axis=1))))
     is_circle = v_par <= 1e-9 * radius * W
     return HelixFit(
-        a, radius, 2 * np.pi * v_par / W if W else np.inf, W, W / (2 * np.pi),
-        0 if is_circle else int(np.sign(omega)), v_par, float(np.hypot(v_par, radius * W)),
-        W * span[0] / (2 * np.pi), rms, t[0], t[-1], span[1],
+        a,
+        radius,
+        2 * np.pi * v_par / W if W else np.inf,
+        W,
+        W / (2 * np.pi),
+        0 if is_circle else int(np.sign(omega)),
+        v_par,
+        float(np.hypot(v_par, radius * W)),
+        W * span[0] / (2 * np.pi),
+        rms,
+        t[0],
+        t[-1],
+        span[1],
     )
 
 
@@ -377,8 +397,9 @@ def estimate_period(t, pos):
     if n < 12:
         return np.nan
     c = c - c.mean(axis=0)
-    acf = sum(signal.correlate(c[:, k], c[:, k], mode="full", method="fft")[n - 1:]
-              for k in range(c.shape[1])) / np.arange(n, 0, -1)
+    acf = sum(
+        signal.correlate(c[:, k], c[:, k], mode="full", method="fft")[n - 1 :] for k in range(c.shape[1])
+    ) / np.arange(n, 0, -1)
     lags = np.arange(2, n // 4)
     mins = signal.argrelmin(acf[: n // 4 + 1])[0]
     mins = mins[mins >= 2]
@@ -387,8 +408,7 @@ def estimate_period(t, pos):
     return 2.0 * mins[0] * float(np.median(np.diff(t)))
 
 
-def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fraction=0.2,
-                     trim=1):
+def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fraction=0.2, trim=1):
     """Split one track into helical segments at abrupt changes of the helix axis.
 
     Method (this package's). Let P be the helix period (``period_s``, default
@@ -424,8 +444,9 @@ def helical_segments(t, pos, *, period_s=None, min_angle_deg=20.0, pause_fractio
     pos = np.asarray(pos, dtype=np.float64)
     period = estimate_period(t, pos) if period_s is None else period_s
     segs, rows = _split_piece(t, pos, period, min_angle_deg, pause_fraction, trim)
-    events = pd.DataFrame(rows, columns=list(EVENT_FIELDS)) if len(rows) else \
-        pd.DataFrame({c: [] for c in EVENT_FIELDS})
+    events = (
+        pd.DataFrame(rows, columns=list(EVENT_FIELDS)) if len(rows) else pd.DataFrame({c: [] for c in EVENT_FIELDS})
+    )
     return [tuple(ab) for ab in segs.tolist()], events
 
 
@@ -451,7 +472,7 @@ def _split_piece(t, pos, period, min_angle_deg, pause_fraction, trim):
     c = _chord_velocities(t, pos, L)
     speed = np.linalg.norm(c, axis=1)
     paused = np.zeros(len(t), dtype=bool)  # frames whose centred chord is slow
-    paused[L // 2: L // 2 + len(c)] = speed < pause_fraction * np.median(speed)
+    paused[L // 2 : L // 2 + len(c)] = speed < pause_fraction * np.median(speed)
     active = np.flatnonzero(~paused)  # pauses cut out: the track becomes a kinked helix
     n_active = len(active)
     if n_active < 2 * L + 8:
@@ -484,10 +505,10 @@ def _split_piece(t, pos, period, min_angle_deg, pause_fraction, trim):
 
 def _as_pieces(segments, rows):
     """The segments (K, 2) int64 and events (E, 3) float64 arrays of a piece, as the engines give them."""
-    return (np.array(segments, dtype=np.int64).reshape(-1, 2),
-            np.array(rows, dtype=np.float64).reshape(-1, len(EVENT_FIELDS)))
-
-
+    return (
+        np.array(segments, dtype=np.int64).reshape(-1, 2),
+        np.array(rows, dtype=np.float64).reshape(-1, len(EVENT_FIELDS)),
+    )
 
 
 def _estimate_periods(T, POS, lo, hi):
@@ -573,8 +594,7 @@ def helix_engine(engine=DEFAULT_HELIX_ENGINE):
         raise AnalysisInputError(f"unknown helix engine {engine!r}: choose one of {names}") from None
 
 
-def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6,
-                   engine=DEFAULT_HELIX_ENGINE, **units):
+def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, engine=DEFAULT_HELIX_ENGINE, **units):
     """Find and fit the helical segments of every track, and the interruptions.
 
     Each track is cut at gaps into contiguous pieces (on the canonical table's rows), each
@@ -624,29 +644,41 @@ def segment_tracks(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6,
     # piece index within its track: pieces since the one starting at the track's first row
     own_start = track_starts[np.searchsorted(track_starts, piece_lo, side="right") - 1]
     piece_no = np.arange(len(piece_lo)) - np.searchsorted(piece_lo, own_start)
-    res = segment_pieces(T, POS, piece_lo, piece_hi, period_s=period_s,
-                         min_angle_deg=min_angle_deg, min_points=min_points, engine=eng)
+    res = segment_pieces(
+        T, POS, piece_lo, piece_hi, period_s=period_s, min_angle_deg=min_angle_deg, min_points=min_points, engine=eng
+    )
     if len(res["fits"]):
         sp = res["seg_piece"]
         cols = dict(zip(FIT_FIELDS, res["fits"].T))
         cols["handedness"] = cols["handedness"].astype(np.int64)
         cols["n_points"] = cols["n_points"].astype(np.int64)
-        segments = pd.DataFrame({"particle": part[piece_lo[sp]], "piece": piece_no[sp],
-                                 "segment": res["seg_index"],
-                                 **{c: cols[c] for c in FIT_COLUMNS}})
+        segments = pd.DataFrame(
+            {
+                "particle": part[piece_lo[sp]],
+                "piece": piece_no[sp],
+                "segment": res["seg_index"],
+                **{c: cols[c] for c in FIT_COLUMNS},
+            }
+        )
     else:
         segments = pd.DataFrame(columns=list(SEGMENT_COLUMNS))
     if len(res["events"]):
         ep, ev, k = res["ev_piece"], res["events"], res["ev_before"]
-        events = pd.DataFrame({"particle": part[piece_lo[ep]], "piece": piece_no[ep],
-                               **dict(zip(EVENT_FIELDS, ev.T)), "before": k, "after": k + 1})
+        events = pd.DataFrame(
+            {
+                "particle": part[piece_lo[ep]],
+                "piece": piece_no[ep],
+                **dict(zip(EVENT_FIELDS, ev.T)),
+                "before": k,
+                "after": k + 1,
+            }
+        )
     else:
         events = pd.DataFrame(columns=list(EVENT_COLUMNS))
     return segments, events
 
 
-def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_points=6,
-                   engine=DEFAULT_HELIX_ENGINE):
+def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_points=6, engine=DEFAULT_HELIX_ENGINE):
     """:func:`segment_tracks` on arrays: the helical segments of the contiguous pieces
     T[lo[j]:hi[j]], POS[lo[j]:hi[j]] and their fits, by the engine named ``engine``
     (:data:`HELIX_ENGINES`): its ``estimate_periods`` (unless ``period_s`` is given),
@@ -670,8 +702,7 @@ def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_poi
     T = np.ascontiguousarray(T, dtype=np.float64)
     POS = np.ascontiguousarray(POS, dtype=np.float64)
     lo, hi = np.asarray(lo, np.int64), np.asarray(hi, np.int64)
-    periods = eng.estimate_periods(T, POS, lo, hi) if period_s is None else \
-        np.full(len(lo), float(period_s))
+    periods = eng.estimate_periods(T, POS, lo, hi) if period_s is None else np.full(len(lo), float(period_s))
     starts, stops, seg_piece, seg_k = [], [], [], []
     ev_piece, ev_data = [], []
     for j, (a0, b0) in enumerate(zip(lo.tolist(), hi.tolist())):
@@ -693,9 +724,14 @@ def segment_pieces(T, POS, lo, hi, *, period_s=None, min_angle_deg=20.0, min_poi
     seg_piece = np.concatenate(seg_piece) if seg_piece else np.empty(0, np.int64)
     seg_k = np.concatenate(seg_k) if seg_k else np.empty(0, np.int64)
     ev_piece = np.concatenate(ev_piece) if ev_piece else np.empty(0, np.int64)
-    return {"fits": fits, "seg_piece": np.array(seg_piece, np.int64),
-            "seg_index": np.array(seg_k, np.int64), "events": ev[:, :3],
-            "ev_piece": np.array(ev_piece, np.int64), "ev_before": ev[:, 3].astype(np.int64)}
+    return {
+        "fits": fits,
+        "seg_piece": np.array(seg_piece, np.int64),
+        "seg_index": np.array(seg_k, np.int64),
+        "events": ev[:, :3],
+        "ev_piece": np.array(ev_piece, np.int64),
+        "ev_before": ev[:, 3].astype(np.int64),
+    }
 
 
 def helices(tracks, **kwargs):

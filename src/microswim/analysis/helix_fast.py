@@ -374,8 +374,7 @@ def _chord_moments(t, pos, lag):
 
 @numba.njit(cache=True)
 def _oriented_axis(mean, cov, work):
-    _lam, a0, a1, a2 = eig3_min(cov[0, 0], cov[0, 1], cov[0, 2], cov[1, 1], cov[1, 2],
-                               cov[2, 2], work)
+    _lam, a0, a1, a2 = eig3_min(cov[0, 0], cov[0, 1], cov[0, 2], cov[1, 1], cov[1, 2], cov[2, 2], work)
     if a0 * mean[0] + a1 * mean[1] + a2 * mean[2] < 0.0:
         a0, a1, a2 = -a0, -a1, -a2
     return np.array([a0, a1, a2])
@@ -394,8 +393,7 @@ def _frame(a):
     d = a[k]
     u = e - d * a
     u /= np.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
-    w = np.array([a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2],
-                  a[0] * u[1] - a[1] * u[0]])
+    w = np.array([a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2], a[0] * u[1] - a[1] * u[0]])
     return u, w
 
 
@@ -610,8 +608,7 @@ def _dot(x, y):
 @numba.njit(cache=True)
 def _triple(a, x, y):
     """a . (x cross y)."""
-    return (a[0] * (x[1] * y[2] - x[2] * y[1]) + a[1] * (x[2] * y[0] - x[0] * y[2])
-            + a[2] * (x[0] * y[1] - x[1] * y[0]))
+    return a[0] * (x[1] * y[2] - x[2] * y[1]) + a[1] * (x[2] * y[0] - x[0] * y[2]) + a[2] * (x[0] * y[1] - x[1] * y[0])
 
 
 @numba.njit(cache=True)
@@ -656,8 +653,17 @@ def _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, want, g, H):
     aP2 = _dot(a, Pc2)
     aS2 = _dot(a, Ps2)
     h2 = _triple(a, Pc2, Ps) + 2.0 * _triple(a, Pc1, Ps1) + _triple(a, Pc, Ps2)
-    G2 = 2.0 * (_dot(Pc1, Pc1) - aP1 * aP1 + _dot(Pc, Pc2) - aP * aP2
-                + _dot(Ps1, Ps1) - aS1 * aS1 + _dot(Ps, Ps2) - aS * aS2 + h2)
+    G2 = 2.0 * (
+        _dot(Pc1, Pc1)
+        - aP1 * aP1
+        + _dot(Pc, Pc2)
+        - aP * aP2
+        + _dot(Ps1, Ps1)
+        - aS1 * aS1
+        + _dot(Ps, Ps2)
+        - aS * aS2
+        + h2
+    )
     # the axis: gradient ga and Hessian Ha of F in the ambient a (fixed omega); the local
     # directions d1 = -w (rotation about u), d2 = u (about w); second order of the rotation
     # -|e|^2 a / 2
@@ -690,15 +696,12 @@ def _vp_cost(n, Sxx, mt, Stt, a, u, w, s, P, want, g, H):
     y2 = Pc1[0] * Ps[1] - Pc1[1] * Ps[0] + Pc[0] * Ps1[1] - Pc[1] * Ps1[0]
     h1u = -(w[0] * y0 + w[1] * y1 + w[2] * y2)
     h1w = u[0] * y0 + u[1] * y1 + u[2] * y2
-    H[0, 2] = 2.0 * k1 * (aP * Pu + aS * Su - hu) + 2.0 * kap * (
-        aP1 * Pu + aP * P1u + aS1 * Su + aS * S1u - h1u)
-    H[1, 2] = 2.0 * k1 * (aP * Pw + aS * Sw - hw) + 2.0 * kap * (
-        aP1 * Pw + aP * P1w + aS1 * Sw + aS * S1w - h1w)
+    H[0, 2] = 2.0 * k1 * (aP * Pu + aS * Su - hu) + 2.0 * kap * (aP1 * Pu + aP * P1u + aS1 * Su + aS * S1u - h1u)
+    H[1, 2] = 2.0 * k1 * (aP * Pw + aS * Sw - hw) + 2.0 * kap * (aP1 * Pw + aP * P1w + aS1 * Sw + aS * S1w - h1w)
     H[2, 0] = H[0, 2]
     H[2, 1] = H[1, 2]
     H[2, 2] = -k2 * Gam - 2.0 * k1 * G1 - kap * G2
     return F
-
 
 
 @numba.njit(cache=True)
@@ -832,8 +835,7 @@ def _profile(tc, XT, cs, om, dt_reg, Sxx, mt, Stt, s, P, a, u, w, g, H, work, or
     det = H[0, 0] * H[1, 1] - H[0, 1] * H[0, 1]
     f2 = H[2, 2]
     if det > 0.0:
-        f2 -= (H[1, 1] * H[0, 2] * H[0, 2] - 2.0 * H[0, 1] * H[0, 2] * H[1, 2]
-               + H[0, 0] * H[1, 2] * H[1, 2]) / det
+        f2 -= (H[1, 1] * H[0, 2] * H[0, 2] - 2.0 * H[0, 1] * H[0, 2] * H[1, 2] + H[0, 0] * H[1, 2] * H[1, 2]) / det
     return F, g[2], f2
 
 
@@ -998,6 +1000,7 @@ def _refine_vp(t, pos, axis, dt_med, out):
     out[13] = t[n - 1]
     out[14] = n
     return nfev
+
 
 @numba.njit(cache=True)
 def fit_one(t, pos, out, work):
