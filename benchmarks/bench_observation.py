@@ -59,8 +59,10 @@ def main():
     B = cal.base.microswimmers[0].count
     print(f"# observation cost, {cpu_name()}, one thread, median of {a.repeat} seeds")
     print(f"# {B} beads x {cal.base.simulation.duration:g} s, observed: {r[4]:.0f} tracks of 4-40 s")
-    print("| simulate, s | complete statistics, s | observe, s | observed statistics, s | observe / simulate | "
-          "(observe + observed statistics) / complete statistics | per simulation, with / without observation |")
+    print(
+        "| simulate, s | complete statistics, s | observe, s | observed statistics, s | observe / simulate | "
+        "(observe + observed statistics) / complete statistics | per simulation, with / without observation |"
+    )
     print("|---|---|---|---|---|---|---|")
     print(
         f"| {r[0]:.3f} | {r[1]:.3f} | {r[2]:.4f} | {r[3]:.3f} | {r[2] / r[0]:.3f} | {(r[2] + r[3]) / r[1]:.2f} | "

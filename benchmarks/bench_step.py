@@ -18,8 +18,10 @@ from __future__ import annotations
 import argparse
 import time
 
-CHANNEL = {"box": {"high": [500.0, 500.0, 250.0], "walls": {"x_low": "trap", "x_high": "trap"}},
-           "ligand": {"kind": "linear", "gradient": 0.1}}
+CHANNEL = {
+    "box": {"high": [500.0, 500.0, 250.0], "walls": {"x_low": "trap", "x_high": "trap"}},
+    "ligand": {"kind": "linear", "gradient": 0.1},
+}
 SUITE = [("swarm", 1000, 36), ("swarm", 100, 5), ("single", 1, 3), ("motion", 90, 0), ("free", 1000000, 0)]
 QUICK = [("swarm", 300, 36), ("swarm", 100, 5), ("single", 1, 3), ("motion", 90, 0), ("free", 100000, 0)]
 
@@ -83,13 +85,18 @@ def main() -> None:
         if args.kind is None:
             ap.error("a kind, or --suite")
         ns = time_case(args.kind, args.count, args.bacteria, args.threads)
-        print(f"{label(args.kind, args.count, args.bacteria)}, {args.threads} thread(s): "
-              f"{ns:.1f} ns per bacterium-step, {1e9 / ns:.3e} bacterium-steps/s")
+        print(
+            f"{label(args.kind, args.count, args.bacteria)}, {args.threads} thread(s): "
+            f"{ns:.1f} ns per bacterium-step, {1e9 / ns:.3e} bacterium-steps/s"
+        )
         return
     for kind, count, bacteria in QUICK if args.quick else SUITE:
         one, two = (time_case(kind, count, bacteria, t) for t in (1, 2))
-        print(f"{label(kind, count, bacteria):16s} 1 thread {one:8.1f} ns  2 threads {two:8.1f} ns  "
-              f"scaling {one / two:.2f}", flush=True)
+        print(
+            f"{label(kind, count, bacteria):16s} 1 thread {one:8.1f} ns  2 threads {two:8.1f} ns  "
+            f"scaling {one / two:.2f}",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

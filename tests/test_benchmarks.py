@@ -73,11 +73,21 @@ def test_statistics_and_calibration_benchmarks_run():
     """bench_statistics --quick (compiled against the reference, the same segments) and
     bench_calibration on a few tracks print their tables (their numbers are not checked here)."""
     root = BENCH.parent
-    out = subprocess.run([sys.executable, str(BENCH / "bench_statistics.py"), "--quick", "--repeats", "1"],
-                         cwd=root, capture_output=True, text=True, timeout=600)
+    out = subprocess.run(
+        [sys.executable, str(BENCH / "bench_statistics.py"), "--quick", "--repeats", "1"],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr[-3000:]
     assert "same segments and events: True" in out.stdout
-    out = subprocess.run([sys.executable, str(BENCH / "bench_calibration.py"), "--repeat", "1", "--tracks", "10"],
-                         cwd=root, capture_output=True, text=True, timeout=600)
+    out = subprocess.run(
+        [sys.executable, str(BENCH / "bench_calibration.py"), "--repeat", "1", "--tracks", "10"],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr[-3000:]
     assert "statistics / simulation" in out.stdout

@@ -41,8 +41,14 @@ def test_unit_of_reads_the_description():
 
 
 def test_lint_passes():
+    """ruff's lint (pycodestyle, pyflakes, isort, complexity C901 <= 15 with the exceptions listed in
+    pyproject.toml) and its formatter's check, over the whole tree."""
     out = subprocess.run([sys.executable, "-m", "ruff", "check", "."], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-2000:]
+    fmt = subprocess.run(
+        [sys.executable, "-m", "ruff", "format", "--check", "."], cwd=ROOT, capture_output=True, text=True
+    )
+    assert fmt.returncode == 0, fmt.stdout[-3000:] + fmt.stderr[-2000:]
 
 
 @pytest.mark.slow
@@ -50,12 +56,22 @@ def test_site_builds_strict(tmp_path):
     env = {**os.environ, "NO_MKDOCS_2_WARNING": "1", "MPLBACKEND": "Agg"}
     out = subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
-        cwd=ROOT, capture_output=True, text=True, env=env,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env=env,
     )
     assert out.returncode == 0, out.stderr[-5000:]
     site = tmp_path / "site"
-    for page in ("index.html", "getting-started.html", "reference/scenario.html", "api.html",
-                 "tutorials/first_microswimmer.html", "reproduction/REPORT.html", "architecture.html"):
+    for page in (
+        "index.html",
+        "getting-started.html",
+        "reference/scenario.html",
+        "api.html",
+        "tutorials/first_microswimmer.html",
+        "reproduction/REPORT.html",
+        "architecture.html",
+    ):
         assert (site / page).is_file(), page
     tut = (site / "tutorials" / "swarm_channel.html").read_text()
     assert "reversal bias" in tut and "data:image/png;base64" in tut  # executed: its figures are in the page

@@ -9,14 +9,21 @@ from microswim.engine import advance, init
 FULL = dict(
     simulation={"duration": 1.0, "dt": 0.002, "seed": 21},
     environment={
-        "box": {"low": [0, 0, 0], "high": [40.0, 40.0, 25.0],
-                "walls": {"x_low": "trap", "x_high": {"rule": "sticky", "residence_time": 0.1}},
-                "free_bacteria_walls": {"x_low": {"rule": "sticky", "residence_time": 0.05,
-                                                  "residence_distribution": "exponential"}, "x_high": "trap"}},
+        "box": {
+            "low": [0, 0, 0],
+            "high": [40.0, 40.0, 25.0],
+            "walls": {"x_low": "trap", "x_high": {"rule": "sticky", "residence_time": 0.1}},
+            "free_bacteria_walls": {
+                "x_low": {"rule": "sticky", "residence_time": 0.05, "residence_distribution": "exponential"},
+                "x_high": "trap",
+            },
+        },
         "ligand": {"kind": "linear", "gradient": 5.0, "low": 0.02},
     },
-    microswimmers=[{"count": 25, "radius": 1.5, "bacteria": [1, 8], "tilt_max_deg": 10.0},
-                   {"count": 5, "radius": 2.5, "bacteria": 3, "propulsion": {"torque_oscillation": 0.0}}],
+    microswimmers=[
+        {"count": 25, "radius": 1.5, "bacteria": [1, 8], "tilt_max_deg": 10.0},
+        {"count": 5, "radius": 2.5, "bacteria": 3, "propulsion": {"torque_oscillation": 0.0}},
+    ],
     free_bacteria=[{"count": 60}, {"count": 20, "run_speed": 5.0, "tumble_speed": 1.0}],
 )
 
@@ -113,8 +120,10 @@ def test_microswimmer_statistics_converge_as_dt_shrinks():
     """
     msd, se = [], []
     for dt in (0.004, 0.002, 0.001):
-        sc = scenario(simulation={"duration": 3.0, "dt": dt, "seed": 3},
-                      microswimmers=[{"count": 600, "radius": 1.1, "bacteria": [1, 3], "position": (0.0, 0.0, 0.0)}])
+        sc = scenario(
+            simulation={"duration": 3.0, "dt": dt, "seed": 3},
+            microswimmers=[{"count": 600, "radius": 1.1, "bacteria": [1, 3], "position": (0.0, 0.0, 0.0)}],
+        )
         params, st = init(sc)
         x0 = st.swimmers.pos.copy()
         advance(params, st, int(round(3.0 / dt)))

@@ -67,6 +67,7 @@ def test_mixture_energy_and_dose_response():
     """N Tar + tsr_N Tsr: N_tot F = N f_Tar + tsr_N f_Tsr. With a Tsr that binds (K' = 0.05, 5 mM) the midpoint solves
     N ln r_Tar(L) + tsr_N ln r_Tsr(L) = ln 3 (bisection on the closed form)."""
     N, Ns, Ki2, Ka2 = 6.0, 13.0, 0.05, 5.0
+
     def f(L):
         return N * math.log((1 + L / KI) / (1 + L / KA)) + Ns * math.log((1 + L / Ki2) / (1 + L / Ka2)) - math.log(3.0)
 

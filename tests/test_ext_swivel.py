@@ -19,8 +19,16 @@ def _locked_tumblers(D, count=400, dt=1e-3, tilt_deg=40.0, seed=9):
     prop = {"tumble_force": 0.0, "tumble_torque": 0.0, "tumble_swivel_diffusion": D}
     return scenario(
         simulation={"duration": 1.0, "dt": dt, "seed": seed},
-        microswimmers=[{"count": count, "radius": 1.1, "bacteria": 1, "strain": "tumbly", "tilt_max_deg": tilt_deg,
-                        "propulsion": prop}],
+        microswimmers=[
+            {
+                "count": count,
+                "radius": 1.1,
+                "bacteria": 1,
+                "strain": "tumbly",
+                "tilt_max_deg": tilt_deg,
+                "propulsion": prop,
+            }
+        ],
     )
 
 
@@ -36,7 +44,7 @@ def test_swivel_frame_turns_about_the_normal_and_keeps_the_frame():
     f = np.stack(swivel_frame(*r.T, *e.T, *u.T, *w.T, phi), 1)
     n = r / np.linalg.norm(r, axis=1, keepdims=True)
     for k, v in enumerate((e, u, w)):
-        np.testing.assert_allclose(np.sum(f[:, 3 * k:3 * k + 3] * n, 1), np.sum(v * n, 1), atol=1e-12)
+        np.testing.assert_allclose(np.sum(f[:, 3 * k : 3 * k + 3] * n, 1), np.sum(v * n, 1), atol=1e-12)
     # the tangential part of e turns by phi about n
     et0 = e - np.sum(e * n, 1)[:, None] * n
     et1 = f[:, 0:3] - np.sum(f[:, 0:3] * n, 1)[:, None] * n
@@ -84,10 +92,19 @@ def _mixed(seed=6, D=8.0):
         },
         microswimmers=[
             {"count": 20, "radius": 1.1, "bacteria": [1, 4], "propulsion": prop, "tilt_max_deg": 20.0},
-            {"count": 6, "radius": 1.5, "bacteria": 3,
-             "propulsion": {**prop, "flagella": "soft", "bundle_length": 4.0}},
-            {"count": 4, "radius": 1.1, "bacteria": 2, "strain": "tumbly",
-             "propulsion": {"tumble_swivel_diffusion": 3.0}},
+            {
+                "count": 6,
+                "radius": 1.5,
+                "bacteria": 3,
+                "propulsion": {**prop, "flagella": "soft", "bundle_length": 4.0},
+            },
+            {
+                "count": 4,
+                "radius": 1.1,
+                "bacteria": 2,
+                "strain": "tumbly",
+                "propulsion": {"tumble_swivel_diffusion": 3.0},
+            },
             {"count": 5, "radius": 1.1, "bacteria": 2},  # the paper's fixed axes beside them
         ],
     )

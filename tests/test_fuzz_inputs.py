@@ -76,8 +76,11 @@ def _mutate(d: dict, rng: random.Random) -> tuple[dict, str]:
     elif op == "add" and isinstance(parent, dict):
         parent[rng.choice(["extra", "Radius", "dt ", "units", "um"])] = rng.choice(NUMBERS + ODD)
     elif op == "scale" and isinstance(value, (int, float)) and not isinstance(value, bool):
-        parent[last] = type(value)(value * rng.choice([-1, 1e6, 1e-6, 1e150])) if isinstance(value, float) \
+        parent[last] = (
+            type(value)(value * rng.choice([-1, 1e6, 1e-6, 1e150]))
+            if isinstance(value, float)
             else value * rng.choice([-1, 0, 10**6])
+        )
     elif op == "odd":
         parent[last] = rng.choice(ODD)
     else:

@@ -17,9 +17,19 @@ def single(R=1.1, propulsion=None, dt=1e-3, axis=(0.0, 1.0, 0.2), point=(1.0, 0.
     return scenario(
         simulation={"duration": 2.0, "dt": dt},
         pathway=FROZEN,
-        microswimmers=[{"count": 1, "radius": R, "bacteria": 1, "attachment": "explicit", "points": [point],
-                        "axes": [axis], "orientation": "random", "initial_motor": "run",
-                        "propulsion": {**QUIET, **(propulsion or {})}}],
+        microswimmers=[
+            {
+                "count": 1,
+                "radius": R,
+                "bacteria": 1,
+                "attachment": "explicit",
+                "points": [point],
+                "axes": [axis],
+                "orientation": "random",
+                "initial_motor": "run",
+                "propulsion": {**QUIET, **(propulsion or {})},
+            }
+        ],
     )
 
 
@@ -117,9 +127,19 @@ def test_stokes_speed_aligned_cells(n):
     sc = scenario(
         simulation={"duration": 1.0},
         pathway=FROZEN,
-        microswimmers=[{"count": 1, "radius": R, "bacteria": n, "attachment": "explicit", "points": pts,
-                        "axes": [(0.0, 0.0, 1.0)] * n, "orientation": "identity", "initial_motor": "run",
-                        "propulsion": QUIET}],
+        microswimmers=[
+            {
+                "count": 1,
+                "radius": R,
+                "bacteria": n,
+                "attachment": "explicit",
+                "points": pts,
+                "axes": [(0.0, 0.0, 1.0)] * n,
+                "orientation": "identity",
+                "initial_motor": "run",
+                "propulsion": QUIET,
+            }
+        ],
     )
     if n == 1:
         return  # one off-centre cell is a helix, tested above
@@ -138,9 +158,19 @@ def test_tumbling_cell_pushes_nothing():
     """A tumbling cell (force 0, torque -0.4 e) only spins the bead, about -e."""
     sc = scenario(
         pathway=FROZEN,
-        microswimmers=[{"count": 1, "radius": 1.1, "bacteria": 1, "attachment": "explicit", "points": [(1.0, 0, 0)],
-                        "axes": [(0, 1.0, 0)], "orientation": "identity", "initial_motor": "tumble",
-                        "propulsion": QUIET}],
+        microswimmers=[
+            {
+                "count": 1,
+                "radius": 1.1,
+                "bacteria": 1,
+                "attachment": "explicit",
+                "points": [(1.0, 0, 0)],
+                "axes": [(0, 1.0, 0)],
+                "orientation": "identity",
+                "initial_motor": "tumble",
+                "propulsion": QUIET,
+            }
+        ],
     )
     _, st, _, frames = run_steps(sc, 100, record_every=100)
     assert np.abs(frames[-1, 0] - frames[0, 0]).max() < 1e-12

@@ -91,10 +91,17 @@ def test_a_lost_worker_mid_calibration(tmp_path, cluster):
     from microswim.calibration import calibration_from_dict, run_calibration
 
     force = "microswimmers.0.propulsion.run_force"
-    synthetic_tracks({force: 0.35}, seed=5, **{"simulation.duration": 2.0}).to_csv(tmp_path / "tracks.csv",
-                                                                                  index=False)
-    d = calibration_dict(inference={"population_size": 10, "generations": 2, "budget": 80, "predictive": 0,
-                                    "best_replicates": 1, "seed": 2})
+    synthetic_tracks({force: 0.35}, seed=5, **{"simulation.duration": 2.0}).to_csv(tmp_path / "tracks.csv", index=False)
+    d = calibration_dict(
+        inference={
+            "population_size": 10,
+            "generations": 2,
+            "budget": 80,
+            "predictive": 0,
+            "best_replicates": 1,
+            "seed": 2,
+        }
+    )
     d["base"]["simulation"]["duration"] = 2.0
     d["base"]["microswimmers"][0]["count"] = 10
     cal = calibration_from_dict(d, source="lost-worker", folder=tmp_path)

@@ -18,15 +18,26 @@ from microswim.runner import NonFiniteState, resume_run, run_scenario
 
 
 def _sc(**sim):
-    return {"name": "nf", "simulation": {"duration": 2.0, "dt": 0.01, "record_interval": 0.1, "seed": 1, **sim},
-            "microswimmers": [{"count": 3, "radius": 1.0, "bacteria": 2}], "free_bacteria": [{"count": 2}]}
+    return {
+        "name": "nf",
+        "simulation": {"duration": 2.0, "dt": 0.01, "record_interval": 0.1, "seed": 1, **sim},
+        "microswimmers": [{"count": 3, "radius": 1.0, "bacteria": 2}],
+        "free_bacteria": [{"count": 2}],
+    }
 
 
-@pytest.mark.parametrize("path, value", [
-    ("simulation.duration", math.inf), ("simulation.dt", math.nan), ("microswimmers.0.radius", math.inf),
-    ("microswimmers.0.propulsion.run_force", math.nan), ("fluid.viscosity", -math.inf),
-    ("free_bacteria.0.run_speed", math.inf), ("microswimmers.0.position", [0.0, math.nan, 0.0]),
-])
+@pytest.mark.parametrize(
+    "path, value",
+    [
+        ("simulation.duration", math.inf),
+        ("simulation.dt", math.nan),
+        ("microswimmers.0.radius", math.inf),
+        ("microswimmers.0.propulsion.run_force", math.nan),
+        ("fluid.viscosity", -math.inf),
+        ("free_bacteria.0.run_speed", math.inf),
+        ("microswimmers.0.position", [0.0, math.nan, 0.0]),
+    ],
+)
 def test_inf_and_nan_are_refused(path, value):
     d = _sc()
     *head, last = path.split(".")

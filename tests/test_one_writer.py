@@ -38,8 +38,13 @@ from sweep_helpers import sweep_dict  # noqa: E402
 
 
 def _start(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "microswim", *args], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "microswim", *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
 
 
 def _freeze_when(proc: subprocess.Popen, *paths: Path) -> None:
@@ -131,8 +136,12 @@ def _sweep_file(tmp_path: Path) -> Path:
     axes["environment.ligand.gradient"] = [0.01, 1.0]
     base = doc.pop("base")
     spec = tmp_path / "sweep.toml"
-    spec.write_text(dumps_toml(doc) + "\n[axes]\n" + "".join(f'"{k}" = {json.dumps(v)}\n' for k, v in axes.items())
-                    + dumps_toml({"base": base}))
+    spec.write_text(
+        dumps_toml(doc)
+        + "\n[axes]\n"
+        + "".join(f'"{k}" = {json.dumps(v)}\n' for k, v in axes.items())
+        + dumps_toml({"base": base})
+    )
     return spec
 
 
@@ -145,8 +154,11 @@ def test_a_sweep_folder_has_one_writer(tmp_path, first_writer_cleanup):
     first_writer_cleanup.append(proc)
     _freeze_when(proc, out / "sweep.json")
     _refused(["sweep", str(spec), "-o", str(out), "--workers", "0", "--no-progress"], out, proc.pid)
-    _refused(["sweep", str(spec), "-o", str(out), "--replicates", "1", "--retry-failed", "--workers", "0",
-              "--no-progress"], out, proc.pid)
+    _refused(
+        ["sweep", str(spec), "-o", str(out), "--replicates", "1", "--retry-failed", "--workers", "0", "--no-progress"],
+        out,
+        proc.pid,
+    )
     with pytest.raises(SweepError, match=f"sweep folder {out} is being written by process {proc.pid}"):
         run_sweep(load_sweep(spec), out, workers=0, progress=False)
     _finish(proc)
@@ -161,9 +173,10 @@ def test_a_calibration_folder_has_one_writer(tmp_path, first_writer_cleanup):
     from microswim.calibration.spec import CalibrationError
 
     synthetic_tracks({"microswimmers.0.propulsion.run_force": 0.35}, seed=5, **{"simulation.duration": 2.0}).to_csv(
-        tmp_path / "tracks.csv", index=False)
+        tmp_path / "tracks.csv", index=False
+    )
     f = tmp_path / "cal.toml"
-    f.write_text('''name = "one_writer"
+    f.write_text("""name = "one_writer"
 statistics = ["speed_mean_um_s", "msd"]
 [base]
 simulation = { duration = 2.0, dt = 0.001, record_interval = 0.01, seed = 1, record = ["position"] }
@@ -180,7 +193,7 @@ generations = 2
 budget = 60
 predictive = 0
 best_replicates = 1
-''')
+""")
     out = tmp_path / "out"
     proc = _start(["calibrate", str(f), "-o", str(out), "--workers", "0", "--no-progress"])
     first_writer_cleanup.append(proc)

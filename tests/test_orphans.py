@@ -75,8 +75,9 @@ def _alive(p: psutil.Process) -> bool:
 def _kill_parent_count_survivors(args: list[str], n_workers: int, seed: int, cwd: Path) -> tuple[int, list[str]]:
     """Start ``args``; once ``n_workers`` processes of it exist, wait a random moment, SIGKILL
     the parent alone; return (how many processes it had started, those alive 60 s later)."""
-    proc = subprocess.Popen(args, cwd=cwd, env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            start_new_session=True)  # a group of its own: the clean-up below reaches survivors
+    proc = subprocess.Popen(
+        args, cwd=cwd, env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
+    )  # a group of its own: the clean-up below reaches survivors
     try:
         parent = psutil.Process(proc.pid)
         t0 = time.monotonic()
@@ -116,8 +117,9 @@ def _kill_parent_count_survivors(args: list[str], n_workers: int, seed: int, cwd
 def test_a_killed_parent_leaves_no_worker(tmp_path, pool):
     # -c: spawned workers have no main module to import again
     code = textwrap.dedent(PARENTS[pool])
-    n, survivors = _kill_parent_count_survivors([sys.executable, "-c", code], 2, seed=sorted(PARENTS).index(pool),
-                                                cwd=tmp_path)
+    n, survivors = _kill_parent_count_survivors(
+        [sys.executable, "-c", code], 2, seed=sorted(PARENTS).index(pool), cwd=tmp_path
+    )
     assert n >= 2
     assert survivors == [], f"{len(survivors)} of {n} processes outlived their parent: {survivors}"
 
@@ -129,10 +131,24 @@ def test_a_killed_sweep_leaves_no_worker(tmp_path):
     axes["environment.ligand.gradient"] = [0.01, 1.0]
     base = doc.pop("base")
     spec = tmp_path / "sweep.toml"
-    spec.write_text(dumps_toml(doc) + "\n[axes]\n" + "".join(f'"{k}" = {json.dumps(v)}\n' for k, v in axes.items())
-                    + dumps_toml({"base": base}))
-    args = [sys.executable, "-m", "microswim", "sweep", str(spec), "-o", str(tmp_path / "out"), "--workers", "2",
-            "--no-progress"]
+    spec.write_text(
+        dumps_toml(doc)
+        + "\n[axes]\n"
+        + "".join(f'"{k}" = {json.dumps(v)}\n' for k, v in axes.items())
+        + dumps_toml({"base": base})
+    )
+    args = [
+        sys.executable,
+        "-m",
+        "microswim",
+        "sweep",
+        str(spec),
+        "-o",
+        str(tmp_path / "out"),
+        "--workers",
+        "2",
+        "--no-progress",
+    ]
     n, survivors = _kill_parent_count_survivors(args, 2, seed=7, cwd=tmp_path)
     assert n >= 2
     assert survivors == [], f"{len(survivors)} of {n} processes outlived their parent: {survivors}"

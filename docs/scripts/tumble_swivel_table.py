@@ -51,8 +51,10 @@ def angle_bootstrap(table, n_tracks, n_boot=200, seed=0):
 def main():
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp())
     paths, taus, boots, tables = {}, {}, {}, {}
-    print("| D, rad^2/s | speed (PRW fit), um/s | tau_R, s | D (PRW fit), um^2/s | helix frequency, Hz "
-          "| reorientation mode, deg | mean, deg | reorientations |")
+    print(
+        "| D, rad^2/s | speed (PRW fit), um/s | tau_R, s | D (PRW fit), um^2/s | helix frequency, Hz "
+        "| reorientation mode, deg | mean, deg | reorientations |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for D in DIFFUSION:
         sc = with_diffusion(D)
@@ -80,9 +82,11 @@ def main():
     for D in DIFFUSION[1:]:
         d = boot_tau(paths[D]) - base
         dm, da = (boots[D][k] - boots[0.0][k] for k in (0, 1))
-        print(f"| D = {D:g} | {taus[D] - taus[0.0]:+.2f} +- {d.std(ddof=1):.2f} "
-              f"| {np.median(dm):+.1f} +- {dm.std(ddof=1):.1f} | {np.median(da):+.1f} +- {da.std(ddof=1):.1f} |",
-              flush=True)
+        print(
+            f"| D = {D:g} | {taus[D] - taus[0.0]:+.2f} +- {d.std(ddof=1):.2f} "
+            f"| {np.median(dm):+.1f} +- {dm.std(ddof=1):.1f} | {np.median(da):+.1f} +- {da.std(ddof=1):.1f} |",
+            flush=True,
+        )
 
     # by the number of cells on the bead (the same designs in every run: same seed)
     cells_on = np.diff(init(with_diffusion(0.0))[1].swimmers.offsets)
@@ -91,8 +95,10 @@ def main():
     for D in DIFFUSION:
         t = tables[D][np.isfinite(tables[D]["angle_deg"])]
         k = cells_on[t["particle"].to_numpy()]
-        row = [f"{(k == c).sum()}, {t['angle_deg'][k == c].mean():.0f} ({angle_mode(t['angle_deg'][k == c]):.1f})"
-               for c in (1, 2, 3)]
+        row = [
+            f"{(k == c).sum()}, {t['angle_deg'][k == c].mean():.0f} ({angle_mode(t['angle_deg'][k == c]):.1f})"
+            for c in (1, 2, 3)
+        ]
         print(f"| {D:g} | " + " | ".join(row) + " |", flush=True)
 
 

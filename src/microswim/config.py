@@ -782,11 +782,21 @@ class Scenario(_Model):
         """Refuse sizes whose drag or mobility overflows a float64 (the bead's rotational drag
         grows as R^3: radius = 1e300 um) or vanishes, before anything runs."""
         eta = self.fluid.viscosity
-        groups = [("microswimmers", i, g, g.radius, (("translational", 6.0, 1, g.drag_factor_translation),
-                                                     ("rotational", 8.0, 3, g.drag_factor_rotation)))
-                  for i, g in enumerate(self.microswimmers)]
-        groups += [("free_bacteria", i, g, g.brownian_radius, (("translational", 6.0, 1, 1.0),))
-                   for i, g in enumerate(self.free_bacteria) if g.brownian]
+        groups = [
+            (
+                "microswimmers",
+                i,
+                g,
+                g.radius,
+                (("translational", 6.0, 1, g.drag_factor_translation), ("rotational", 8.0, 3, g.drag_factor_rotation)),
+            )
+            for i, g in enumerate(self.microswimmers)
+        ]
+        groups += [
+            ("free_bacteria", i, g, g.brownian_radius, (("translational", 6.0, 1, 1.0),))
+            for i, g in enumerate(self.free_bacteria)
+            if g.brownian
+        ]
         for kind, i, g, R, drags in groups:
             field = "radius" if kind == "microswimmers" else "brownian_radius"
             for what, c, power, factor in drags:

@@ -323,8 +323,12 @@ class ResultWriter:
                     self.events_committed,
                     ev,
                     state,
-                    {"frames_committed": n1, "events_committed": e1, **({"status": status} if status else {}),
-                     **({"failure": self._failure} if state is None else {})},
+                    {
+                        "frames_committed": n1,
+                        "events_committed": e1,
+                        **({"status": status} if status else {}),
+                        **({"failure": self._failure} if state is None else {}),
+                    },
                 )
             else:
                 # a new file: claim its space (to fail here, not in HDF5), give it back, write it

@@ -91,8 +91,7 @@ def _same_file(path: Path, fd: int) -> bool:
     return (a.st_dev, a.st_ino) == (b.st_dev, b.st_ino)
 
 
-def writer_lock(target: str | Path, error: type[Exception], *, directory: bool = False,
-                what: str = "") -> WriterLock:
+def writer_lock(target: str | Path, error: type[Exception], *, directory: bool = False, what: str = "") -> WriterLock:
     """Take the writer's lock of ``target`` (a result file, or with ``directory`` a folder, which
     must exist), or raise ``error`` with one line naming ``target`` and the process holding it.
 

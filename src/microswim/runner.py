@@ -298,8 +298,10 @@ def _loop(writer: ResultWriter, scenario: Scenario, params, state, path: Path, b
                 events = advance(params, state, n, backend)
                 bad = _nonfinite(state)  # reads the state only: the run's numbers are unchanged
                 if bad is not None:
-                    msg = (f"{scenario.name}: the state turned non-finite between t = {t0:g} s and "
-                           f"t = {state.step * sim.dt:g} s: {bad}")
+                    msg = (
+                        f"{scenario.name}: the state turned non-finite between t = {t0:g} s and "
+                        f"t = {state.step * sim.dt:g} s: {bad}"
+                    )
                     writer.fail(msg)
                     raise NonFiniteState(
                         f"{msg}; {path} keeps every frame up to t = {t0:g} s (status 'failed'); a smaller "

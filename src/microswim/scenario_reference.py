@@ -22,8 +22,31 @@ from . import config
 
 #: units as descriptions write them (longest first when matched), and "1" for dimensionless
 UNITS = (
-    "pN s/um^2", "mM um^3 / s", "mM/um", "mM/mm", "um^2/s", "rad^2/s", "rad/s", "um/s", "pN um", "1/s", "1/um",
-    "A m^2", "mT", "pN", "um", "uM", "mM", "Hz", "s", "K", "rad", "degrees", "deg", "kT", "1",
+    "pN s/um^2",
+    "mM um^3 / s",
+    "mM/um",
+    "mM/mm",
+    "um^2/s",
+    "rad^2/s",
+    "rad/s",
+    "um/s",
+    "pN um",
+    "1/s",
+    "1/um",
+    "A m^2",
+    "mT",
+    "pN",
+    "um",
+    "uM",
+    "mM",
+    "Hz",
+    "s",
+    "K",
+    "rad",
+    "degrees",
+    "deg",
+    "kT",
+    "1",
 )
 _UNIT_RE = re.compile(
     r"(?:^|[\s,;(])(" + "|".join(re.escape(u) for u in sorted(UNITS, key=len, reverse=True)) + r")(?=$|[\s,;):.])"
@@ -106,12 +129,19 @@ def models(root: type[BaseModel] = config.Scenario) -> list[type[BaseModel]]:
 
 def rows(model: type[BaseModel]) -> list[dict[str, str]]:
     """One dict per field of ``model``: name, type, default, bounds, unit, description."""
+
     def text(d):  # table-safe Markdown: no column breaks, no reference links
         return (d or "").replace("|", "\\|").replace("[", "\\[")
 
     return [
-        {"name": name, "type": _type_name(info.annotation), "default": _default(info), "bounds": _bounds(info),
-         "unit": unit_of(info.description), "description": text(info.description)}
+        {
+            "name": name,
+            "type": _type_name(info.annotation),
+            "default": _default(info),
+            "bounds": _bounds(info),
+            "unit": unit_of(info.description),
+            "description": text(info.description),
+        }
         for name, info in model.model_fields.items()
     ]
 

@@ -35,8 +35,9 @@ def test_cmc_limits_and_uniform():
 
 
 def test_drift_and_centre_of_mass():
-    tr = synthetic.table([np.column_stack([1.5 * np.arange(20.0) + k, np.zeros(20), np.zeros(20)])
-                          for k in range(3)], 0.5)
+    tr = synthetic.table(
+        [np.column_stack([1.5 * np.arange(20.0) + k, np.zeros(20), np.zeros(20)]) for k in range(3)], 0.5
+    )
     com = center_of_mass(tr)
     np.testing.assert_allclose(com["com_um"], 1.0 + 1.5 * np.arange(20.0))
     assert drift_velocity(tr)["drift_um_s"] == pytest.approx(3.0)

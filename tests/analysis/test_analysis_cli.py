@@ -17,8 +17,9 @@ def test_cli_csv_with_units(tmp_path):
     tr = synthetic.straight_tracks(3, 40, 0.05, 10.0, np.random.default_rng(0))
     path = _csv(tmp_path, tr.assign(t=tr.t * 1e3).drop(columns="frame"))
     out = tmp_path / "out"
-    res = CliRunner().invoke(analyze, [str(path), "--what", "msd,speed", "-o", str(out),
-                                       "--time-unit", "ms", "--no-plots"])
+    res = CliRunner().invoke(
+        analyze, [str(path), "--what", "msd,speed", "-o", str(out), "--time-unit", "ms", "--no-plots"]
+    )
     assert res.exit_code == 0, res.output
     doc = json.loads((out / "summary.json").read_text())
     assert abs(doc["speed_mean_um_s"] - 10.0) < 1e-9
@@ -28,9 +29,22 @@ def test_cli_parquet_frames_and_channel(tmp_path):
     tr = synthetic.straight_tracks(4, 30, 0.1, 1.0, np.random.default_rng(1))
     path = tmp_path / "tracks.parquet"
     tr.drop(columns="t").to_parquet(path)
-    res = CliRunner().invoke(analyze, [str(path), "--what", "cmc,reversal", "-o",
-                                       str(tmp_path / "o"), "--frame-interval", "0.1",
-                                       "--box-low", "-200", "--box-high", "200"])
+    res = CliRunner().invoke(
+        analyze,
+        [
+            str(path),
+            "--what",
+            "cmc,reversal",
+            "-o",
+            str(tmp_path / "o"),
+            "--frame-interval",
+            "0.1",
+            "--box-low",
+            "-200",
+            "--box-high",
+            "200",
+        ],
+    )
     assert res.exit_code == 0, res.output
     assert (tmp_path / "o" / "cmc.png").exists()
 

@@ -15,15 +15,17 @@ from microswim.model import helix_kinematics
 
 
 @pytest.mark.parametrize("handedness", [1, -1])
-@pytest.mark.parametrize("radius, pitch, freq, dt", [(1.0, 6.0, 2.0, 0.02), (0.3, 3.5, 3.7, 0.08),
-                                                     (2.0, 0.5, 0.5, 0.3)])
+@pytest.mark.parametrize(
+    "radius, pitch, freq, dt", [(1.0, 6.0, 2.0, 0.02), (0.3, 3.5, 3.7, 0.08), (2.0, 0.5, 0.5, 0.3)]
+)
 def test_exact_helix(radius, pitch, freq, dt, handedness):
     rng = np.random.default_rng(0)
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)
     t = 3.0 + np.arange(80) * dt
-    pos = synthetic.helix_positions(t, radius, pitch, freq, axis=axis, handedness=handedness,
-                                    phase=1.0, origin=(5, -3, 2))
+    pos = synthetic.helix_positions(
+        t, radius, pitch, freq, axis=axis, handedness=handedness, phase=1.0, origin=(5, -3, 2)
+    )
     fit = fit_helix(t, pos)
     assert fit.radius_um == pytest.approx(radius, rel=1e-9)
     assert fit.pitch_um == pytest.approx(pitch, rel=1e-9)
@@ -52,8 +54,7 @@ def test_noisy_helix_within_noise_bound():
     rng = np.random.default_rng(1)
     t = np.arange(400) * 0.02
     sigma = 0.05
-    pos = synthetic.helix_positions(t, 1.0, 6.0, 2.0, axis=(1, 1, 0)) + rng.normal(0, sigma,
-                                                                                    (400, 3))
+    pos = synthetic.helix_positions(t, 1.0, 6.0, 2.0, axis=(1, 1, 0)) + rng.normal(0, sigma, (400, 3))
     fit = fit_helix(t, pos)
     tol = 5 * sigma / np.sqrt(len(t))
     assert abs(fit.radius_um - 1.0) < tol * 2
@@ -100,8 +101,7 @@ def test_recover_force_and_torque(tau):
     R, eta, f = 1.1, 1e-3, 0.3
     t = np.arange(300) * 0.01
     rng = np.random.default_rng(2)
-    pos, kin = synthetic.propelled_helix_track(t, f, tau, R, eta, rotation=Rotation.random(
-        random_state=rng))
+    pos, kin = synthetic.propelled_helix_track(t, f, tau, R, eta, rotation=Rotation.random(random_state=rng))
     fit = fit_helix(t, pos)
     assert fit.radius_um == pytest.approx(kin["radius_um"], rel=1e-8)
     assert fit.pitch_um == pytest.approx(kin["pitch_um"], rel=1e-8)

@@ -33,8 +33,18 @@ from microswim.analysis.reorientation import angles_between_segments
 
 NUMBA, NUMPY = HELIX_ENGINES["numba"], HELIX_ENGINES["numpy"]
 
-FIELDS = ["radius_um", "pitch_um", "omega_rad_s", "frequency_hz", "axial_speed_um_s",
-          "speed_um_s", "turns", "axis_x", "axis_y", "axis_z"]
+FIELDS = [
+    "radius_um",
+    "pitch_um",
+    "omega_rad_s",
+    "frequency_hz",
+    "axial_speed_um_s",
+    "speed_um_s",
+    "turns",
+    "axis_x",
+    "axis_y",
+    "axis_z",
+]
 KEYS = ["particle", "piece", "segment", "n_points", "t_start_s", "t_end_s"]
 
 
@@ -52,8 +62,7 @@ def assert_same_segmentation(fast, ref):
     assert list(fs.columns) == list(rs.columns) and list(fe.columns) == list(re.columns)
     assert fs.dtypes.equals(rs.dtypes) and fe.dtypes.equals(re.dtypes)
     pd.testing.assert_frame_equal(fs[KEYS], rs[KEYS], check_exact=True)
-    pd.testing.assert_frame_equal(fe.drop(columns="score_deg"), re.drop(columns="score_deg"),
-                                  check_exact=True)
+    pd.testing.assert_frame_equal(fe.drop(columns="score_deg"), re.drop(columns="score_deg"), check_exact=True)
     np.testing.assert_allclose(fe["score_deg"], re["score_deg"], rtol=0, atol=1e-9)
 
 
@@ -80,15 +89,17 @@ def assert_fields_close(fs, rs, rtol, mask=None):
 
 
 @pytest.mark.parametrize("handedness", [1, -1])
-@pytest.mark.parametrize("radius, pitch, freq, dt", [(1.0, 6.0, 2.0, 0.02), (0.3, 3.5, 3.7, 0.08),
-                                                     (2.0, 0.5, 0.5, 0.3)])
+@pytest.mark.parametrize(
+    "radius, pitch, freq, dt", [(1.0, 6.0, 2.0, 0.02), (0.3, 3.5, 3.7, 0.08), (2.0, 0.5, 0.5, 0.3)]
+)
 def test_exact_helix_recovered_by_both(radius, pitch, freq, dt, handedness):
     rng = np.random.default_rng(0)
     axis = rng.normal(size=3)
     axis /= np.linalg.norm(axis)
     t = 3.0 + np.arange(80) * dt
-    pos = synthetic.helix_positions(t, radius, pitch, freq, axis=axis, handedness=handedness,
-                                    phase=1.0, origin=(5, -3, 2))
+    pos = synthetic.helix_positions(
+        t, radius, pitch, freq, axis=axis, handedness=handedness, phase=1.0, origin=(5, -3, 2)
+    )
     ref, fast = fit_helix(t, pos), fast_fit(t, pos)
     for fit in (ref.as_dict() | {"axis": ref.axis}, fast):
         assert fit["radius_um"] == pytest.approx(radius, rel=1e-9)
@@ -105,8 +116,9 @@ def test_exact_helix_recovered_by_both(radius, pitch, freq, dt, handedness):
 def test_propelled_helix_same_fit():
     R, eta, f = 1.1, 1e-3, 0.3
     t = np.arange(300) * 0.01
-    pos, kin = synthetic.propelled_helix_track(t, f, 0.7, R, eta, rotation=Rotation.random(
-        random_state=np.random.default_rng(2)))
+    pos, kin = synthetic.propelled_helix_track(
+        t, f, 0.7, R, eta, rotation=Rotation.random(random_state=np.random.default_rng(2))
+    )
     fast = fast_fit(t, pos)
     assert fast["radius_um"] == pytest.approx(kin["radius_um"], rel=1e-9)
     assert fast["pitch_um"] == pytest.approx(kin["pitch_um"], rel=1e-9)
@@ -215,8 +227,11 @@ def test_projected_cost_gradient_and_hessian_are_exact():
     n = 60
     t, pos, tc, X, Sxx, mt, Stt = _noisy_helix(0, n, 0.02, (1.0, 4.0, 2.5), (1, 0.3, 0), 0.2)
     s, P, g, H = np.empty((3, 2)), np.empty((3, 2, 3)), np.empty(3), np.empty((3, 3))
-    for a, om in [(np.array([0.9, 0.4, 0.1]), 14.0), (np.array([0.2, 0.3, -0.9]), -7.0),
-                  (np.array([1.0, 0.0, 0.0]), 40.0)]:
+    for a, om in [
+        (np.array([0.9, 0.4, 0.1]), 14.0),
+        (np.array([0.2, 0.3, -0.9]), -7.0),
+        (np.array([1.0, 0.0, 0.0]), 40.0),
+    ]:
         a = a / np.linalg.norm(a)
         u, w = helix_fast._frame(a)
         XT, cs = np.ascontiguousarray(X.T), np.empty((2, n))
@@ -235,8 +250,15 @@ def test_projected_cost_gradient_and_hessian_are_exact():
         E = np.eye(3) * eps
         grad = np.array([(cost(e) - cost(-e)) / (2 * eps) for e in E])
         np.testing.assert_allclose(g, grad, rtol=0, atol=1e-6 * max(np.abs(g).max(), F))
-        num = np.array([[(cost(E[i] + E[k]) - cost(E[i] - E[k]) - cost(E[k] - E[i]) + cost(-E[i] - E[k]))
-                         / (4 * eps * eps) for k in range(3)] for i in range(3)])
+        num = np.array(
+            [
+                [
+                    (cost(E[i] + E[k]) - cost(E[i] - E[k]) - cost(E[k] - E[i]) + cost(-E[i] - E[k])) / (4 * eps * eps)
+                    for k in range(3)
+                ]
+                for i in range(3)
+            ]
+        )
         np.testing.assert_allclose(H, num, rtol=0, atol=1e-5 * np.abs(H).max())
 
 
@@ -342,7 +364,7 @@ def test_find_peaks_distance_is_scipys():
         x = np.cumsum(rng.normal(size=n)) + rng.normal(size=n)
         if trial % 2:  # plateaus of distinct heights
             for start in rng.integers(0, n, size=max(1, n // 20)):
-                x[start:start + int(rng.integers(2, 6))] = x[start]
+                x[start : start + int(rng.integers(2, 6))] = x[start]
         for d in (1, 2, 7, 31.5, 200):
             np.testing.assert_array_equal(helix_fast.find_peaks_distance(x, d), signal.find_peaks(x, distance=d)[0])
 
@@ -438,8 +460,10 @@ def test_engines_share_one_signature():
         assert isinstance(eng, HelixEngine) and eng.name == name and helix_engine(name) is eng
         assert helix_engine(eng) is eng
     for step in steps:
-        sigs = {name: list(inspect.signature(getattr(getattr(e, step), "py_func", getattr(e, step))).parameters)
-                for name, e in HELIX_ENGINES.items()}
+        sigs = {
+            name: list(inspect.signature(getattr(getattr(e, step), "py_func", getattr(e, step))).parameters)
+            for name, e in HELIX_ENGINES.items()
+        }
         assert sigs["numba"] == sigs["numpy"], (step, sigs)
     rng = np.random.default_rng(9)
     tracks, _ = synthetic.reorienting_helical_tracks(3, 10.0, 0.02, rng, noise_um=0.05, pause_s=0.2)
@@ -457,9 +481,12 @@ def test_engines_share_one_signature():
 
 def test_unknown_engine_is_one_named_error():
     tracks = synthetic.table([np.zeros((20, 3))], 0.01)
-    for call in (lambda: segment_tracks(tracks, engine="scipy"), lambda: helices(tracks, engine="scipy"),
-                 lambda: reorientations(tracks, engine="scipy"),
-                 lambda: segment_pieces(np.zeros(4), np.zeros((4, 3)), [0], [4], engine="scipy")):
+    for call in (
+        lambda: segment_tracks(tracks, engine="scipy"),
+        lambda: helices(tracks, engine="scipy"),
+        lambda: reorientations(tracks, engine="scipy"),
+        lambda: segment_pieces(np.zeros(4), np.zeros((4, 3)), [0], [4], engine="scipy"),
+    ):
         with pytest.raises(AnalysisInputError, match="unknown helix engine 'scipy': choose one of 'numba', 'numpy'"):
             call()
 
@@ -469,15 +496,15 @@ def test_unknown_engine_is_one_named_error():
 
 def test_noisy_synthetic_tumbles_same_as_reference():
     rng = np.random.default_rng(10)
-    tracks, _truth = synthetic.reorienting_helical_tracks(3, 12.0, 0.02, rng, noise_um=0.05,
-                                                         pause_s=0.2)
+    tracks, _truth = synthetic.reorienting_helical_tracks(3, 12.0, 0.02, rng, noise_um=0.05, pause_s=0.2)
     fast, ref = segment_tracks(tracks), segment_tracks(tracks, engine="numpy")
     assert len(ref[0]) >= 10 and len(ref[1]) >= 7
     assert_same_segmentation(fast, ref)
     assert_fields_close(fast[0], ref[0], rtol=1e-7)
     af, ar = angles_between_segments(*fast), angles_between_segments(*ref)
-    pd.testing.assert_frame_equal(af.drop(columns=["angle_deg", "score_deg"]),
-                                  ar.drop(columns=["angle_deg", "score_deg"]), check_exact=True)
+    pd.testing.assert_frame_equal(
+        af.drop(columns=["angle_deg", "score_deg"]), ar.drop(columns=["angle_deg", "score_deg"]), check_exact=True
+    )
     np.testing.assert_allclose(af["angle_deg"], ar["angle_deg"], rtol=0, atol=1e-5)
     fast_ev, ref_ev = reorientations(tracks), reorientations(tracks, engine="numpy")
     np.testing.assert_allclose(fast_ev["angle_deg"], ref_ev["angle_deg"], rtol=0, atol=1e-5)
@@ -523,8 +550,9 @@ def test_gaps_short_straight_and_resting_tracks():
     parts = []
 
     def add(p, pos, frames):
-        parts.append(pd.DataFrame({"particle": p, "frame": frames, "t": frames * dt,
-                                   **dict(zip("xyz", np.asarray(pos).T))}))
+        parts.append(
+            pd.DataFrame({"particle": p, "frame": frames, "t": frames * dt, **dict(zip("xyz", np.asarray(pos).T))})
+        )
 
     keep = np.ones(700, bool)
     keep[[100, 101, 102, 400, 650]] = False  # gaps
@@ -594,8 +622,12 @@ def test_algebraic_start_of_points_on_a_line_in_the_plane():
     # the reduced 2x2 system's minimum-norm centre, by NumPy's pseudo-inverse
     p, q = pos[:, 0] - pos[:, 0].mean(), pos[:, 1] - pos[:, 1].mean()
     s = p * p + q * q
-    M = np.array([[np.sum((p - p.mean()) ** 2), np.sum((p - p.mean()) * (q - q.mean()))],
-                  [np.sum((p - p.mean()) * (q - q.mean())), np.sum((q - q.mean()) ** 2)]])
+    M = np.array(
+        [
+            [np.sum((p - p.mean()) ** 2), np.sum((p - p.mean()) * (q - q.mean()))],
+            [np.sum((p - p.mean()) * (q - q.mean())), np.sum((q - q.mean()) ** 2)],
+        ]
+    )
     y = 0.5 * np.array([np.sum((p - p.mean()) * (s - s.mean())), np.sum((q - q.mean()) * (s - s.mean()))])
     cp, cq = np.linalg.pinv(M) @ y
     np.testing.assert_allclose(centre[:2] - pos[:, :2].mean(axis=0), [cp, cq], atol=1e-12)

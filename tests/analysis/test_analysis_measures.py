@@ -33,8 +33,10 @@ ALLOWED_UNITS = {"1", "s", "um", "um/s", "um^2/s", "Hz", "1/s", "deg", "text"}
 BOX_UM = (-500.0, 500.0)
 
 #: a base scenario with no channel and no activity recorded
-OPEN = {"simulation": {"duration": 5.0, "dt": 0.001, "record_interval": 0.01, "seed": 1, "record": ["position"]},
-        "microswimmers": [{"count": 5, "radius": 1.1, "bacteria": 1}]}
+OPEN = {
+    "simulation": {"duration": 5.0, "dt": 0.001, "record_interval": 0.01, "seed": 1, "record": ["position"]},
+    "microswimmers": [{"count": 5, "radius": 1.1, "bacteria": 1}],
+}
 
 
 @pytest.fixture(scope="module")
@@ -94,8 +96,11 @@ def test_analyze_runs_the_measures_in_registry_order_whatever_asked(helical):
 
 def _lacking(need, helical, flat):
     """An input (data, kwargs) that lacks ``need`` and has every other."""
-    return {THREE_D: (flat, {"box_low": BOX_UM[0], "box_high": BOX_UM[1]}),
-            BOX: (helical, {}), ACTIVITY: (helical, {"box_low": BOX_UM[0], "box_high": BOX_UM[1]})}[need]
+    return {
+        THREE_D: (flat, {"box_low": BOX_UM[0], "box_high": BOX_UM[1]}),
+        BOX: (helical, {}),
+        ACTIVITY: (helical, {"box_low": BOX_UM[0], "box_high": BOX_UM[1]}),
+    }[need]
 
 
 @pytest.mark.parametrize("name", [m for m in REGISTRY if REGISTRY[m].needs])
@@ -138,8 +143,10 @@ def test_sweep_observables_come_from_the_registry():
 
 
 #: base scenarios that lack one need each
-LACKING = {BOX: {**OPEN, "simulation": {**OPEN["simulation"], "record": ["position", "activity"]}},
-           ACTIVITY: {**OPEN, "environment": {"box": {"high": [300.0, 300.0, 300.0]}}}}
+LACKING = {
+    BOX: {**OPEN, "simulation": {**OPEN["simulation"], "record": ["position", "activity"]}},
+    ACTIVITY: {**OPEN, "environment": {"box": {"high": [300.0, 300.0, 300.0]}}},
+}
 
 
 @pytest.mark.parametrize("need", [BOX, ACTIVITY])
@@ -157,8 +164,11 @@ def test_every_scenario_need_is_enforced_in_sweeps(need):
 
 
 def test_sweep_cmc_without_a_box_is_named():
-    with pytest.raises(SweepError, match=r"observable 'cmc_steady' needs a channel: the base scenario has no "
-                                         r"\[environment.box\]"):
+    with pytest.raises(
+        SweepError,
+        match=r"observable 'cmc_steady' needs a channel: the base scenario has no "
+        r"\[environment.box\]",
+    ):
         check_observables(["speed_mean_um_s", "cmc_steady"], scenario_from_dict(OPEN), "s.toml")
 
 
@@ -172,9 +182,13 @@ def test_calibration_statistics_come_from_the_registry():
 
 
 def _calibration(statistics, tracks_file="missing.csv"):
-    return {"name": "c", "base": OPEN, "statistics": statistics,
-            "parameters": {"microswimmers.0.propulsion.run_force": {"prior": "uniform", "low": 0.1, "high": 0.6}},
-            "targets": {"tracks": {"file": tracks_file, "bootstrap": 20}}}
+    return {
+        "name": "c",
+        "base": OPEN,
+        "statistics": statistics,
+        "parameters": {"microswimmers.0.propulsion.run_force": {"prior": "uniform", "low": 0.1, "high": 0.6}},
+        "targets": {"tracks": {"file": tracks_file, "bootstrap": 20}},
+    }
 
 
 @pytest.mark.parametrize("statistic", sorted(s for s, m in SLOW.items() if BOX in REGISTRY[m].needs))
@@ -186,12 +200,19 @@ def test_calibration_statistic_without_a_box_is_named(statistic, tmp_path):
 
 def test_calibration_needs_3d_target_tracks(tmp_path):
     t = np.arange(101) * 0.01
-    flat = pd.DataFrame({"particle": np.repeat(np.arange(6), len(t)), "t": np.tile(t, 6),
-                         "x": np.tile(20 * t, 6), "y": np.tile(np.sin(t), 6)})
+    flat = pd.DataFrame(
+        {
+            "particle": np.repeat(np.arange(6), len(t)),
+            "t": np.tile(t, 6),
+            "x": np.tile(20 * t, 6),
+            "y": np.tile(np.sin(t), 6),
+        }
+    )
     flat.to_csv(tmp_path / "flat.csv", index=False)
     with pytest.raises(CalibrationError) as e:
-        calibration_from_dict(_calibration(["speed_mean_um_s", "helix_radius_um"], "flat.csv"), source="cal.toml",
-                              folder=tmp_path)
+        calibration_from_dict(
+            _calibration(["speed_mean_um_s", "helix_radius_um"], "flat.csv"), source="cal.toml", folder=tmp_path
+        )
     assert str(e.value) == "cal.toml: the target tracks are 2D: statistic 'helix_radius_um' needs 3D tracks (x, y, z)"
     plan = SummaryPlan(("angle_mode_deg",), 10)
     with pytest.raises(AnalysisInputError, match=r"^statistic 'angle_mode_deg' needs 3D tracks \(x, y, z\)$"):

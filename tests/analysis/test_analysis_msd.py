@@ -52,8 +52,7 @@ def test_straight_lines_are_ballistic_even_with_gaps():
 
 def test_ensemble_weights_pairs():
     short = synthetic.straight_tracks(1, 3, 1.0, 1.0, np.random.default_rng(3))
-    long_ = synthetic.table([np.column_stack([np.arange(5.0) * 2, np.zeros(5), np.zeros(5)])], 1.0,
-                            particles=[9])
+    long_ = synthetic.table([np.column_stack([np.arange(5.0) * 2, np.zeros(5), np.zeros(5)])], 1.0, particles=[9])
     em = ensemble_msd(pd.concat([short, long_]))
     # lag 1: 2 pairs with 1 um^2, 4 pairs with 4 um^2
     assert em.loc[0, "msd_um2"] == pytest.approx((2 * 1 + 4 * 4) / 6)
@@ -108,8 +107,7 @@ def test_persistent_random_walk_recovers_tau_v_D():
 def test_msd_units():
     tr = synthetic.straight_tracks(2, 10, 1.0, 1.0, np.random.default_rng(5))
     a = msd(tr)
-    b = msd(tr.assign(x=tr.x * 1e3, y=tr.y * 1e3, z=tr.z * 1e3, t=tr.t * 1e3), length_unit="nm",
-            time_unit="ms")
+    b = msd(tr.assign(x=tr.x * 1e3, y=tr.y * 1e3, z=tr.z * 1e3, t=tr.t * 1e3), length_unit="nm", time_unit="ms")
     np.testing.assert_allclose(a["msd_um2"], b["msd_um2"], rtol=1e-12)
     np.testing.assert_allclose(a["lag_s"], b["lag_s"], rtol=1e-12)
     assert as_tracks(tr).attrs["dims"] == ("x", "y", "z")

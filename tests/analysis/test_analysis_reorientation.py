@@ -12,8 +12,7 @@ def test_scored_against_ground_truth(noise, pause):
     10 % of the radius. Events within 1 s of a track end are not scored."""
     rng = np.random.default_rng(10)
     T = 20.0
-    tracks, truth = synthetic.reorienting_helical_tracks(30, T, 0.02, rng, noise_um=noise,
-                                                         pause_s=pause)
+    tracks, truth = synthetic.reorienting_helical_tracks(30, T, 0.02, rng, noise_um=noise, pause_s=pause)
     found = reorientations(tracks)
 
     def inside(d):
@@ -39,8 +38,7 @@ def test_no_events_on_one_helix():
 
 def test_match_events_counts():
     truth = pd.DataFrame({"particle": [0, 0, 1], "t_s": [1.0, 5.0, 2.0], "angle_deg": [10, 20, 30]})
-    found = pd.DataFrame({"particle": [0, 0, 0, 1], "t_s": [1.1, 4.0, 5.05, 9.0],
-                          "angle_deg": [11, 0, 19, 0]})
+    found = pd.DataFrame({"particle": [0, 0, 0, 1], "t_s": [1.1, 4.0, 5.05, 9.0], "angle_deg": [11, 0, 19, 0]})
     s = match_events(found, truth, tolerance_s=0.2)
     assert s["precision"] == pytest.approx(2 / 4)
     assert s["recall"] == pytest.approx(2 / 3)

@@ -6,9 +6,18 @@ import xarray as xr
 
 from microswim.analysis import AnalysisInputError, analyze, synthetic
 
-HEADLINE = ["speed_ballistic_um_s", "diffusion_um2_s", "tau_R_s", "speed_mean_um_s",
-            "helix_radius_um", "helix_pitch_um", "helix_frequency_hz",
-            "reorientation_angles_deg", "angle_mode_deg", "angle_mean_deg"]
+HEADLINE = [
+    "speed_ballistic_um_s",
+    "diffusion_um2_s",
+    "tau_R_s",
+    "speed_mean_um_s",
+    "helix_radius_um",
+    "helix_pitch_um",
+    "helix_frequency_hz",
+    "reorientation_angles_deg",
+    "angle_mode_deg",
+    "angle_mean_deg",
+]
 
 
 @pytest.fixture(scope="module")
@@ -61,13 +70,19 @@ def _dataset(rng):
     body = np.repeat(np.arange(B), 3)
     act = 0.5 + 0.1 * rng.normal(size=(T, B))[:, body] + 0.02 * rng.normal(size=(T, 3 * B))
     return xr.Dataset(
-        {"position": (("time", "body", "xyz"), pos),
-         "activity": (("time", "bacterium"), act),
-         "bacterium_body": (("bacterium",), body),
-         "body_kind": (("body",), np.zeros(B, dtype=np.int8))},
+        {
+            "position": (("time", "body", "xyz"), pos),
+            "activity": (("time", "bacterium"), act),
+            "bacterium_body": (("bacterium",), body),
+            "body_kind": (("body",), np.zeros(B, dtype=np.int8)),
+        },
         coords={"time": t},
-        attrs={"box_low": np.array([0.0, 0, 0]), "box_high": np.array([500.0, 500, 250]),
-               "ligand_kind": "linear", "ligand_direction": np.array([1.0, 0, 0])},
+        attrs={
+            "box_low": np.array([0.0, 0, 0]),
+            "box_high": np.array([500.0, 500, 250]),
+            "ligand_kind": "linear",
+            "ligand_direction": np.array([1.0, 0, 0]),
+        },
     )
 
 

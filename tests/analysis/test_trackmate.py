@@ -45,35 +45,54 @@ def known():
 
 def _spots(tracks, loose=LOOSE, flat=False):
     """Rows (spot ID, TRACK_ID or None, x, y, z um, frame) of ``tracks`` and the loose spots."""
-    rows = [(100 + i, int(r.particle), r.x, r.y, 0.0 if flat else r.z, int(r.frame))
-            for i, r in enumerate(tracks.itertuples())]
+    rows = [
+        (100 + i, int(r.particle), r.x, r.y, 0.0 if flat else r.z, int(r.frame))
+        for i, r in enumerate(tracks.itertuples())
+    ]
     rows += [(900 + i, None, *(p[:2]), 0.0 if flat else p[2], f) for i, (p, f) in enumerate(loose)]
     return rows
 
 
-def write_xml(path, tracks, *, space="nm", time="ms", scale=(1e3, 1e3), flat=False, filtered=None, drop=(),
-              loose=LOOSE, dt=DT):
+def write_xml(
+    path, tracks, *, space="nm", time="ms", scale=(1e3, 1e3), flat=False, filtered=None, drop=(), loose=LOOSE, dt=DT
+):
     """A TrackMate XML file of ``tracks`` (um, s) written in ``space`` / ``time`` units (``scale``:
     file units per um and per s); ``drop``: spot attributes left out."""
     rows = _spots(tracks, loose, flat)
     by_frame = {}
     for sid, _, x, y, z, f in rows:
-        attrs = {"ID": sid, "name": f"ID{sid}", "QUALITY": 1.0, "POSITION_X": x * scale[0],
-                 "POSITION_Y": y * scale[0], "POSITION_Z": z * scale[0], "POSITION_T": f * dt * scale[1],
-                 "FRAME": f, "RADIUS": 0.5, "VISIBILITY": 1}
+        attrs = {
+            "ID": sid,
+            "name": f"ID{sid}",
+            "QUALITY": 1.0,
+            "POSITION_X": x * scale[0],
+            "POSITION_Y": y * scale[0],
+            "POSITION_Z": z * scale[0],
+            "POSITION_T": f * dt * scale[1],
+            "FRAME": f,
+            "RADIUS": 0.5,
+            "VISIBILITY": 1,
+        }
         a = " ".join(f'{k}="{v!r}"' for k, v in attrs.items() if k not in drop)
         by_frame.setdefault(f, []).append(f"        <Spot {a} />")
-    spots = "\n".join(f'      <SpotsInFrame frame="{f}">\n' + "\n".join(s) + "\n      </SpotsInFrame>"
-                      for f, s in sorted(by_frame.items()))
+    spots = "\n".join(
+        f'      <SpotsInFrame frame="{f}">\n' + "\n".join(s) + "\n      </SpotsInFrame>"
+        for f, s in sorted(by_frame.items())
+    )
     tracks_xml = []
     for tid in dict.fromkeys(r[1] for r in rows if r[1] is not None):
         ids = [r[0] for r in rows if r[1] == tid]
-        edges = "".join(f'<Edge SPOT_SOURCE_ID="{a}" SPOT_TARGET_ID="{b}" LINK_COST="1.0" />'
-                        for a, b in zip(ids[:-1], ids[1:]))
+        edges = "".join(
+            f'<Edge SPOT_SOURCE_ID="{a}" SPOT_TARGET_ID="{b}" LINK_COST="1.0" />' for a, b in zip(ids[:-1], ids[1:])
+        )
         tracks_xml.append(f'      <Track name="Track_{tid}" TRACK_ID="{tid}" NUMBER_SPOTS="{len(ids)}">{edges}</Track>')
-    kept = "" if filtered is None else (
-        "    <FilteredTracks>" + "".join(f'<TrackID TRACK_ID="{t}" />' for t in filtered) + "</FilteredTracks>\n")
-    path.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
+    kept = (
+        ""
+        if filtered is None
+        else ("    <FilteredTracks>" + "".join(f'<TrackID TRACK_ID="{t}" />' for t in filtered) + "</FilteredTracks>\n")
+    )
+    path.write_text(
+        f"""<?xml version="1.0" encoding="UTF-8"?>
 <TrackMate version="7.11.1">
   <Log>made by a test</Log>
   <Model spatialunits="{space}" timeunits="{time}">
@@ -87,27 +106,55 @@ def write_xml(path, tracks, *, space="nm", time="ms", scale=(1e3, 1e3), flat=Fal
 {kept}  </Model>
   <Settings><ImageData filename="movie.tif" timeinterval="{dt * scale[1]}" /></Settings>
 </TrackMate>
-""", encoding="utf-8")
+""",
+        encoding="utf-8",
+    )
     return path
 
 
 def write_csv(path, tracks, *, units=("nm", "ms"), scale=(1e3, 1e3), flat=False, columns=None, header_rows=True):
     """TrackMate's spots CSV of ``tracks`` (TrackMate 7 layout: three more header rows, the last
     with the units; ``header_rows=False``: the older one-row header)."""
-    cols = columns or ["LABEL", "ID", "TRACK_ID", "QUALITY", "POSITION_X", "POSITION_Y", "POSITION_Z", "POSITION_T",
-                       "FRAME", "RADIUS"]
-    names = {"LABEL": ("Label", "Label", ""), "ID": ("Spot ID", "Spot ID", ""), "TRACK_ID": ("Track ID",) * 2 + ("",),
-             "QUALITY": ("Quality", "Quality", "(quality)"), "POSITION_X": ("X", "X", f"({units[0]})"),
-             "POSITION_Y": ("Y", "Y", f"({units[0]})"), "POSITION_Z": ("Z", "Z", f"({units[0]})"),
-             "POSITION_T": ("T", "T", f"({units[1]})"), "FRAME": ("Frame", "Frame", ""),
-             "RADIUS": ("Radius", "R", f"({units[0]})")}
+    cols = columns or [
+        "LABEL",
+        "ID",
+        "TRACK_ID",
+        "QUALITY",
+        "POSITION_X",
+        "POSITION_Y",
+        "POSITION_Z",
+        "POSITION_T",
+        "FRAME",
+        "RADIUS",
+    ]
+    names = {
+        "LABEL": ("Label", "Label", ""),
+        "ID": ("Spot ID", "Spot ID", ""),
+        "TRACK_ID": ("Track ID",) * 2 + ("",),
+        "QUALITY": ("Quality", "Quality", "(quality)"),
+        "POSITION_X": ("X", "X", f"({units[0]})"),
+        "POSITION_Y": ("Y", "Y", f"({units[0]})"),
+        "POSITION_Z": ("Z", "Z", f"({units[0]})"),
+        "POSITION_T": ("T", "T", f"({units[1]})"),
+        "FRAME": ("Frame", "Frame", ""),
+        "RADIUS": ("Radius", "R", f"({units[0]})"),
+    }
     lines = [",".join(cols)]
     if header_rows:
         lines += [",".join(names[c][i] for c in cols) for i in range(3)]
     for sid, tid, x, y, z, f in _spots(tracks, flat=flat):
-        v = {"LABEL": f"ID{sid}", "ID": sid, "TRACK_ID": "" if tid is None else tid, "QUALITY": 1.0,
-             "POSITION_X": repr(x * scale[0]), "POSITION_Y": repr(y * scale[0]), "POSITION_Z": repr(z * scale[0]),
-             "POSITION_T": repr(f * DT * scale[1]), "FRAME": f, "RADIUS": 0.5}
+        v = {
+            "LABEL": f"ID{sid}",
+            "ID": sid,
+            "TRACK_ID": "" if tid is None else tid,
+            "QUALITY": 1.0,
+            "POSITION_X": repr(x * scale[0]),
+            "POSITION_Y": repr(y * scale[0]),
+            "POSITION_Z": repr(z * scale[0]),
+            "POSITION_T": repr(f * DT * scale[1]),
+            "FRAME": f,
+            "RADIUS": 0.5,
+        }
         lines.append(",".join(str(v[c]) for c in cols))
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
@@ -143,8 +190,9 @@ def test_spots_csv_with_the_units_rows_reads_back_the_known_tracks(known, tmp_pa
         assert_same(read_track_file(path), known)  # detected by its columns
 
 
-@pytest.mark.parametrize("space, time, scale", [("micron", "sec", (1, 1)), ("µm", "s", (1, 1)),
-                                                ("mm", "min", (1e-3, 1 / 60))])
+@pytest.mark.parametrize(
+    "space, time, scale", [("micron", "sec", (1, 1)), ("µm", "s", (1, 1)), ("mm", "min", (1e-3, 1 / 60))]
+)
 def test_trackmate_unit_names(known, tmp_path, space, time, scale):
     with pytest.warns(TrackFileWarning):
         got = read_track_file(write_xml(tmp_path / "t.xml", known, space=space, time=time, scale=scale))
@@ -169,16 +217,17 @@ def test_old_csv_without_units_rows_is_um_and_s_with_a_warning(known, tmp_path):
     assert any("no units in the file: positions taken as um and times taken as s" in m for m in msgs), msgs
     assert_same(got, known)
     with pytest.warns(TrackFileWarning, match="dropped"):  # units given: no guess to warn about
-        assert_same(read_track_file(write_csv(tmp_path / "nm.csv", known, header_rows=False),
-                                    length_unit="nm", time_unit="ms"), known)
+        assert_same(
+            read_track_file(write_csv(tmp_path / "nm.csv", known, header_rows=False), length_unit="nm", time_unit="ms"),
+            known,
+        )
 
 
 def test_filtered_tracks_keep_only_those(known, tmp_path):
     path = write_xml(tmp_path / "t.xml", known, filtered=[3, 12, 21])
     with pytest.warns(TrackFileWarning, match=r"spots of 2 track\(s\) not in FilteredTracks"):
         got = read_track_file(path)
-    assert_same(got.reset_index(drop=True),
-                as_tracks(known[known["particle"].isin([3, 12, 21])]))
+    assert_same(got.reset_index(drop=True), as_tracks(known[known["particle"].isin([3, 12, 21])]))
 
 
 # ------------------------------------------------------------------------------ 2D: decided from POSITION_Z
@@ -204,15 +253,19 @@ def test_missing_columns_are_named_with_what_is_needed(known, tmp_path):
     assert "lacks column(s) ['POSITION_Y', 'POSITION_T or FRAME']" in msg
     assert "it needs TRACK_ID, POSITION_X, POSITION_Y and POSITION_T or FRAME (POSITION_Z optional)" in msg
     path = write_xml(tmp_path / "bad.xml", known, drop=("POSITION_Y",))
-    with pytest.raises(AnalysisInputError, match=r"the spots lack attribute\(s\) \['POSITION_Y'\]; needed: Spot "
-                                                 r"attributes ID, POSITION_X, POSITION_Y and POSITION_T or FRAME"):
+    with pytest.raises(
+        AnalysisInputError,
+        match=r"the spots lack attribute\(s\) \['POSITION_Y'\]; needed: Spot "
+        r"attributes ID, POSITION_X, POSITION_Y and POSITION_T or FRAME",
+    ):
         read_track_file(path)
 
 
 def test_tracks_table_instead_of_spots_gets_a_hint(tmp_path):
     path = tmp_path / "tracks.csv"
-    pd.DataFrame({"LABEL": ["Track_0"], "TRACK_ID": [0], "TRACK_DURATION": [3.0],
-                  "TRACK_X_LOCATION": [1.0]}).to_csv(path, index=False)
+    pd.DataFrame({"LABEL": ["Track_0"], "TRACK_ID": [0], "TRACK_DURATION": [3.0], "TRACK_X_LOCATION": [1.0]}).to_csv(
+        path, index=False
+    )
     with pytest.raises(AnalysisInputError, match="tracks or edges table: export the spots table"):
         read_track_file(path)
 
@@ -298,8 +351,21 @@ def test_cli_trackpy_tables_are_read_as_before(known, tmp_path):
     res = runner.invoke(analyze_cli, [str(path), "--what", "speed", "-o", str(tmp_path / "a"), "--no-plots"])
     assert res.exit_code == 0, res.output
     assert abs(json.loads((tmp_path / "a" / "summary.json").read_text())["speed_mean_um_s"] - SPEED) < 1e-9
-    res = runner.invoke(analyze_cli, [str(path), "--what", "speed", "-o", str(tmp_path / "b"), "--no-plots",
-                                      "--length-unit", "nm", "--time-unit", "ms"])
+    res = runner.invoke(
+        analyze_cli,
+        [
+            str(path),
+            "--what",
+            "speed",
+            "-o",
+            str(tmp_path / "b"),
+            "--no-plots",
+            "--length-unit",
+            "nm",
+            "--time-unit",
+            "ms",
+        ],
+    )
     assert res.exit_code == 0, res.output
     assert abs(json.loads((tmp_path / "b" / "summary.json").read_text())["speed_mean_um_s"] - SPEED) < 1e-9
 
@@ -313,8 +379,11 @@ def test_calibration_reads_trackmate_targets_in_their_own_units(known, tmp_path)
         got = read_tracks(path, TracksTarget(file="spots.csv", length_unit="um"))  # written: overrides
     np.testing.assert_allclose(got["x"], known["x"] * 1e3, rtol=1e-12)
     bad = write_csv(tmp_path / "bad.csv", known, columns=["TRACK_ID", "POSITION_X", "POSITION_T"])
-    with pytest.raises(CalibrationError, match=r"targets.tracks.file .*bad.csv: TrackMate spots CSV .* lacks "
-                                               r"column\(s\) \['POSITION_Y'\]"):
+    with pytest.raises(
+        CalibrationError,
+        match=r"targets.tracks.file .*bad.csv: TrackMate spots CSV .* lacks "
+        r"column\(s\) \['POSITION_Y'\]",
+    ):
         read_tracks(bad, TracksTarget(file="bad.csv"))
 
 
@@ -322,11 +391,17 @@ def test_calibration_file_with_a_trackmate_target(tmp_path):
     # 6 straight 2D tracks of 101 frames at 100 frames/s in nm and ms, as a base scenario records them
     tr = synthetic.straight_tracks(6, 101, 0.01, SPEED, np.random.default_rng(1), dims=2).assign(z=0.0)
     write_xml(tmp_path / "movie.xml", as_tracks(tr), flat=True, loose=[], dt=0.01)
-    base = {"simulation": {"duration": 5.0, "dt": 0.001, "record_interval": 0.01, "seed": 1, "record": ["position"]},
-            "microswimmers": [{"count": 5, "radius": 1.1, "bacteria": 1}]}
-    cal = {"name": "c", "base": base, "statistics": ["speed_mean_um_s"],
-           "parameters": {"microswimmers.0.propulsion.run_force": {"prior": "uniform", "low": 0.1, "high": 0.6}},
-           "targets": {"tracks": {"file": "movie.xml", "bootstrap": 20}}}
+    base = {
+        "simulation": {"duration": 5.0, "dt": 0.001, "record_interval": 0.01, "seed": 1, "record": ["position"]},
+        "microswimmers": [{"count": 5, "radius": 1.1, "bacteria": 1}],
+    }
+    cal = {
+        "name": "c",
+        "base": base,
+        "statistics": ["speed_mean_um_s"],
+        "parameters": {"microswimmers.0.propulsion.run_force": {"prior": "uniform", "low": 0.1, "high": 0.6}},
+        "targets": {"tracks": {"file": "movie.xml", "bootstrap": 20}},
+    }
     c = calibration_from_dict(cal, source="cal.toml", folder=tmp_path)
     assert c.target_values["speed_mean_um_s"] == pytest.approx(SPEED, rel=1e-9) and c.data.dims == 2
     cal["statistics"] = ["speed_mean_um_s", "helix_radius_um"]

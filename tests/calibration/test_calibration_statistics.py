@@ -15,21 +15,43 @@ from microswim.calibration.statistics import SummaryPlan
 from microswim.config import scenario_from_dict
 from microswim.runner import simulate
 
-SCALARS = ("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s", "speed_ballistic_um_s", "diffusion_um2_s",
-           "speed_mean_um_s", "speed_median_um_s", "speed_std_um_s", "helix_radius_um", "helix_pitch_um",
-           "helix_frequency_hz", "angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz", "n_reorientations",
-           "n_helix_segments", "turn_angle_mean_deg", "turn_angle_median_deg")
+SCALARS = (
+    "tau_R_s",
+    "speed_prw_um_s",
+    "diffusion_prw_um2_s",
+    "speed_ballistic_um_s",
+    "diffusion_um2_s",
+    "speed_mean_um_s",
+    "speed_median_um_s",
+    "speed_std_um_s",
+    "helix_radius_um",
+    "helix_pitch_um",
+    "helix_frequency_hz",
+    "angle_mode_deg",
+    "angle_mean_deg",
+    "reorientation_rate_hz",
+    "n_reorientations",
+    "n_helix_segments",
+    "turn_angle_mean_deg",
+    "turn_angle_median_deg",
+)
 #: the MSD curve and its standard errors agree to rounding (tested below); the fits of them stop at
 #: curve_fit's tolerances (ftol = xtol = 1e-8 on the cost and the step), so a rounding-level change of
 #: their input moves the fitted values by up to ~1e-5 relative (6e-6 seen for tau_R)
-FIT_RTOL = {"tau_R_s": 1e-4, "speed_prw_um_s": 1e-4, "diffusion_prw_um2_s": 1e-4, "speed_ballistic_um_s": 1e-4,
-            "diffusion_um2_s": 1e-4}
+FIT_RTOL = {
+    "tau_R_s": 1e-4,
+    "speed_prw_um_s": 1e-4,
+    "diffusion_prw_um2_s": 1e-4,
+    "speed_ballistic_um_s": 1e-4,
+    "diffusion_um2_s": 1e-4,
+}
 
 
 @pytest.fixture(scope="module")
 def tracks():
-    tr = synthetic_tracks({}, **{"microswimmers.0.bacteria": [1, 3], "microswimmers.0.count": 10,
-                                 "simulation.duration": 8.0})
+    tr = synthetic_tracks(
+        {}, **{"microswimmers.0.bacteria": [1, 3], "microswimmers.0.count": 10, "simulation.duration": 8.0}
+    )
     rng = np.random.default_rng(3)
     tr[["x", "y", "z"]] += rng.normal(0, 0.02, (len(tr), 3))  # localisation noise
     keep = ~((tr["particle"] == 2) & (tr["t"] > 3.0) & (tr["t"] < 3.2))  # a gap
@@ -73,8 +95,9 @@ def test_weights_equal_a_resampled_table(tracks):
     plan, _ = _plan(tracks)
     ts = plan.pieces(tracks)
     w = np.bincount(np.random.default_rng(5).integers(0, ts.n, ts.n), minlength=ts.n)
-    parts = [tracks[tracks["particle"] == p].assign(particle=f"{p}_{c}") for p, k in zip(ts.particles, w)
-             for c in range(k)]
+    parts = [
+        tracks[tracks["particle"] == p].assign(particle=f"{p}_{c}") for p, k in zip(ts.particles, w) for c in range(k)
+    ]
     table = as_tracks(pd.concat(parts, ignore_index=True))
     a, b = plan.evaluate(ts, w), plan.evaluate(plan.pieces(table))
     for s in plan.statistics:
@@ -93,8 +116,13 @@ def test_arrays_equal_table(tracks):
     sc = scenario_from_dict(base(**{"microswimmers.0.count": 6, "microswimmers.0.bacteria": 2}))
     t, pos = simulate_positions(sc)
     T, B, _ = pos.shape
-    table = pd.DataFrame({"particle": np.repeat(np.arange(B), T), "t": np.tile(t, B),
-                          **{c: pos[:, :, i].T.ravel() for i, c in enumerate("xyz")}})
+    table = pd.DataFrame(
+        {
+            "particle": np.repeat(np.arange(B), T),
+            "t": np.tile(t, B),
+            **{c: pos[:, :, i].T.ravel() for i, c in enumerate("xyz")},
+        }
+    )
     plan, _ = _plan(as_tracks(table))
     pa, pb = plan.pieces_from_arrays(t, pos), plan.pieces(table)
     np.testing.assert_allclose(pa.S, pb.S, rtol=1e-10, atol=1e-9 * pb.S.max())  # batched FFT against msd_fft
@@ -108,4 +136,3 @@ def test_arrays_equal_table(tracks):
     a, b = plan.evaluate(pa), plan.evaluate(pb)
     for s in plan.statistics:
         np.testing.assert_allclose(a[s], b[s], rtol=FIT_RTOL.get(s, 1e-9), err_msg=s)
-

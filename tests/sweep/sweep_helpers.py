@@ -13,8 +13,10 @@ from microswim.runner import simulate
 BASE = {
     "name": "tiny",
     "simulation": {"duration": 3.0, "dt": 0.01, "record_interval": 0.1, "record": ["position"]},
-    "environment": {"box": {"high": [60.0, 60.0, 30.0], "walls": {"x_low": "trap", "x_high": "trap"}},
-                    "ligand": {"kind": "linear", "low": 0.0, "gradient": 0.1}},
+    "environment": {
+        "box": {"high": [60.0, 60.0, 30.0], "walls": {"x_low": "trap", "x_high": "trap"}},
+        "ligand": {"kind": "linear", "low": 0.0, "gradient": 0.1},
+    },
     "microswimmers": [{"count": 3, "radius": 1.5, "bacteria": 5}],
 }
 
@@ -23,10 +25,17 @@ OBS = ["cmc_steady", "speed_mean_um_s", "drift_um_s"]
 
 def sweep_dict(**kw):
     """A sweep dict over BASE: radius x gradient grid, 2 replicates, unless overridden."""
-    d = {"name": "tiny_sweep", "base": copy.deepcopy(BASE), "seed": 11, "replicates": 2,
-         "observables": list(OBS),
-         "axes": {"microswimmers.0.radius": [1.0, 1.5],
-                  "environment.ligand.gradient": {"start": 0.01, "stop": 1.0, "num": 2, "log": True}}}
+    d = {
+        "name": "tiny_sweep",
+        "base": copy.deepcopy(BASE),
+        "seed": 11,
+        "replicates": 2,
+        "observables": list(OBS),
+        "axes": {
+            "microswimmers.0.radius": [1.0, 1.5],
+            "environment.ligand.gradient": {"start": 0.01, "stop": 1.0, "num": 2, "log": True},
+        },
+    }
     d.update(kw)
     return d
 

@@ -11,13 +11,21 @@ from microswim.sweep.plots import plot_sweep
 from microswim.sweep.spec import with_overrides
 
 EXAMPLES = Path(__file__).parents[2] / "examples" / "sweeps"
-TINY = {"microswimmers.0.count": 3, "simulation.duration": 3.0, "simulation.dt": 0.01,
-        "simulation.record_interval": 0.1}
+TINY = {
+    "microswimmers.0.count": 3,
+    "simulation.duration": 3.0,
+    "simulation.dt": 0.01,
+    "simulation.record_interval": 0.1,
+}
 
 
 def test_shipped_files():
-    assert {p.stem for p in EXAMPLES.glob("*.toml")} == {"fig7a_gradient", "fig7b_diameter", "fig7c_bacteria",
-                                                           "design_study"}
+    assert {p.stem for p in EXAMPLES.glob("*.toml")} == {
+        "fig7a_gradient",
+        "fig7b_diameter",
+        "fig7c_bacteria",
+        "design_study",
+    }
 
 
 @pytest.mark.parametrize("name", ["fig7a_gradient", "fig7b_diameter", "fig7c_bacteria"])

@@ -23,28 +23,48 @@ def _base():
 
 
 def study_dict(**kw):
-    d = {"name": "tiny_study", "base": _base(), "n_trials": 3, "seed": 5, "sampler": "random",
-         "objective": "cmc_steady", "constraint": {"observable": "speed_mean_um_s", "min": 5.0},
-         "params": {"microswimmers.0.radius": {"low": 0.75, "high": 2.0, "log": True},
-                    "microswimmers[0].bacteria": {"low": 2, "high": 8, "int": True},
-                    "environment.ligand.gradient": {"low": 0.01, "high": 1.0, "log": True}}}
+    d = {
+        "name": "tiny_study",
+        "base": _base(),
+        "n_trials": 3,
+        "seed": 5,
+        "sampler": "random",
+        "objective": "cmc_steady",
+        "constraint": {"observable": "speed_mean_um_s", "min": 5.0},
+        "params": {
+            "microswimmers.0.radius": {"low": 0.75, "high": 2.0, "log": True},
+            "microswimmers[0].bacteria": {"low": 2, "high": 8, "int": True},
+            "environment.ligand.gradient": {"low": 0.01, "high": 1.0, "log": True},
+        },
+    }
     d.update(kw)
     return d
 
 
-@pytest.mark.parametrize("change, expected", [
-    ({"params": {"microswimmers.0.radiuss": {"low": 1.0, "high": 2.0}}},
-     ["parameter 'microswimmers.0.radiuss'", "unknown key"]),
-    ({"params": {"microswimmers.0.radius": {"low": 2.0, "high": 1.0}}},
-     ['params."microswimmers.0.radius"', "high (1.0) must exceed low"]),
-    ({"params": {"microswimmers.0.radius": {"low": 1.0, "high": 40.0}}}, ["= 40.0", "does not fit in the box"]),
-    ({"params": {"microswimmers.0.radius": {"low": 1.0, "hi": 2.0}}},
-     ['params."microswimmers.0.radius".hi: unknown key', "allowed here: low, high, log, step, int, choices"]),
-    ({"objective": "cmc"}, ["unknown observable(s) ['cmc']"]),
-    ({"constraint": {"observable": "speed_mean_um_s", "max": 3}},
-     ["constraint.max: unknown key", "constraint.min: Field required"]),
-    ({"trials": 3}, ["trials: unknown key; allowed here:", "n_trials"]),
-])
+@pytest.mark.parametrize(
+    "change, expected",
+    [
+        (
+            {"params": {"microswimmers.0.radiuss": {"low": 1.0, "high": 2.0}}},
+            ["parameter 'microswimmers.0.radiuss'", "unknown key"],
+        ),
+        (
+            {"params": {"microswimmers.0.radius": {"low": 2.0, "high": 1.0}}},
+            ['params."microswimmers.0.radius"', "high (1.0) must exceed low"],
+        ),
+        ({"params": {"microswimmers.0.radius": {"low": 1.0, "high": 40.0}}}, ["= 40.0", "does not fit in the box"]),
+        (
+            {"params": {"microswimmers.0.radius": {"low": 1.0, "hi": 2.0}}},
+            ['params."microswimmers.0.radius".hi: unknown key', "allowed here: low, high, log, step, int, choices"],
+        ),
+        ({"objective": "cmc"}, ["unknown observable(s) ['cmc']"]),
+        (
+            {"constraint": {"observable": "speed_mean_um_s", "max": 3}},
+            ["constraint.max: unknown key", "constraint.min: Field required"],
+        ),
+        ({"trials": 3}, ["trials: unknown key; allowed here:", "n_trials"]),
+    ],
+)
 def test_bad_study_is_named(change, expected):
     with pytest.raises(SweepError) as e:
         study_from_dict(study_dict(**change), source="st.toml")
@@ -70,8 +90,15 @@ def test_optimize_runs_trials_and_resumes(tmp_path):
     assert run_study(st, tmp_path, workers=0, progress=False, n_trials=5).evaluated == 5  # nothing to do
     assert len(optuna.load_study(study_name="tiny_study", storage=f"sqlite:///{tmp_path / 'study.db'}").trials) == 5
     trials = pd.read_csv(tmp_path / "trials.csv")
-    assert list(trials.columns[:7]) == ["number", "state", "microswimmers.0.radius", "microswimmers.0.bacteria",
-                                        "environment.ligand.gradient", "cmc_steady", "speed_mean_um_s"]
+    assert list(trials.columns[:7]) == [
+        "number",
+        "state",
+        "microswimmers.0.radius",
+        "microswimmers.0.bacteria",
+        "environment.ligand.gradient",
+        "cmc_steady",
+        "speed_mean_um_s",
+    ]
     assert (trials["feasible"] == (trials["speed_mean_um_s"] >= 5.0)).all()
     assert trials["microswimmers.0.bacteria"].between(2, 8).all()
     best = json.loads((tmp_path / "best.json").read_text())
@@ -102,12 +129,27 @@ def test_optimize_cli_with_tpe(tmp_path):
     from microswim.config import dumps_toml
 
     f = tmp_path / "study.toml"
-    f.write_text('name = "cli_study"\nn_trials = 2\nseed = 1\nsampler = "tpe"\n'
-                 '[constraint]\nobservable = "speed_mean_um_s"\nmin = 1.0\n'
-                 '[params]\n"microswimmers.0.tilt_max_deg" = { low = 0.0, high = 30.0 }\n'
-                 '"microswimmers.0.bacteria" = { choices = [3, 6] }\n' + dumps_toml({"base": _base()}))
-    r = CliRunner().invoke(optimize_cli, [str(f), "-o", str(tmp_path / "out"), "--workers", "0", "--no-progress",
-                                          "--set", "microswimmers.0.count=3", "--replicates", "1"])
+    f.write_text(
+        'name = "cli_study"\nn_trials = 2\nseed = 1\nsampler = "tpe"\n'
+        '[constraint]\nobservable = "speed_mean_um_s"\nmin = 1.0\n'
+        '[params]\n"microswimmers.0.tilt_max_deg" = { low = 0.0, high = 30.0 }\n'
+        '"microswimmers.0.bacteria" = { choices = [3, 6] }\n' + dumps_toml({"base": _base()})
+    )
+    r = CliRunner().invoke(
+        optimize_cli,
+        [
+            str(f),
+            "-o",
+            str(tmp_path / "out"),
+            "--workers",
+            "0",
+            "--no-progress",
+            "--set",
+            "microswimmers.0.count=3",
+            "--replicates",
+            "1",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert "2/2 trials evaluated" in r.output
     recs = [json.loads(p.read_text()) for p in (tmp_path / "out" / "points").glob("*.json")]

@@ -33,8 +33,16 @@ def test_results_table_columns_and_files(done):
     sw, out, res = done
     assert (res.computed, res.skipped, res.failed) == (8, 0, 0)
     df = pd.read_parquet(out / "results.parquet")
-    assert list(df.columns) == ["microswimmers.0.radius", "environment.ligand.gradient", "replicate", "seed",
-                                "status", *OBS, "error", "identity"]
+    assert list(df.columns) == [
+        "microswimmers.0.radius",
+        "environment.ligand.gradient",
+        "replicate",
+        "seed",
+        "status",
+        *OBS,
+        "error",
+        "identity",
+    ]
     assert len(df) == 8 and set(df["status"]) == {"ok"}
     assert sorted(set(df["microswimmers.0.radius"])) == [1.0, 1.5]
     assert df["environment.ligand.gradient"].tolist()[:4] == pytest.approx([0.01, 0.01, 1.0, 1.0])
@@ -137,8 +145,15 @@ def test_worker_interruption_travels_back_by_pickle(done, tmp_path):
 def test_run_point_records_observable_errors():
     sw = sweep_from_dict(sweep_dict(observables=["cmc_steady", "reversal_bias"], replicates=1))
     p = sw.points[0]
-    task = {"identity": p.identity, "index": 0, "params": p.params, "replicate": 0, "seed": p.seed,
-            "observables": ["cmc_steady", "reversal_bias"], "scenario": p.scenario.to_dict()}
+    task = {
+        "identity": p.identity,
+        "index": 0,
+        "params": p.params,
+        "replicate": 0,
+        "seed": p.seed,
+        "observables": ["cmc_steady", "reversal_bias"],
+        "scenario": p.scenario.to_dict(),
+    }
     rec = run_point(task)
     assert rec["status"] == "ok" and set(rec["observables"]) == {"cmc_steady", "reversal_bias"}
     for name, value in rec["observables"].items():
@@ -163,8 +178,10 @@ def test_plot_writes_pngs(done, tmp_path):
     sw, out, res = done
     paths = plot_sweep(out, tmp_path / "plots")
     assert len(paths) == len(OBS) * 2
-    assert {p.name for p in paths} >= {"cmc_steady__vs__environment_ligand_gradient.png",
-                                       "speed_mean_um_s__vs__microswimmers_0_radius.png"}
+    assert {p.name for p in paths} >= {
+        "cmc_steady__vs__environment_ligand_gradient.png",
+        "speed_mean_um_s__vs__microswimmers_0_radius.png",
+    }
     for p in paths:
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 5000
     with pytest.raises(SweepError, match="not a sweep directory"):
@@ -178,9 +195,14 @@ def test_plot_axes_carry_the_units_of_their_fields(done):
     sw, out, _ = done
     plan, _ = read_sweep_dir(out)
     assert _axis_units(plan) == {"microswimmers.0.radius": "um", "environment.ligand.gradient": "mM/mm"}
-    for path, unit in [("simulation.dt", "s"), ("fluid.viscosity", "pN s / um^2"),
-                       ("microswimmers.0.propulsion.run_torque", "pN um"), ("microswimmers.0.count", None),
-                       ("microswimmers.0.brownian", None), ("microswimmers.3.radius", None)]:
+    for path, unit in [
+        ("simulation.dt", "s"),
+        ("fluid.viscosity", "pN s / um^2"),
+        ("microswimmers.0.propulsion.run_torque", "pN um"),
+        ("microswimmers.0.count", None),
+        ("microswimmers.0.brownian", None),
+        ("microswimmers.3.radius", None),
+    ]:
         assert field_unit(sw.base, path) == unit, path
 
 
@@ -188,11 +210,14 @@ def _write_sweep(path, radius=1.0):
     """A one-point sweep file over the tiny base (dotted axis keys quoted, as users write them)."""
     from microswim.config import dumps_toml
 
-    path.write_text(f'''name = "cli"\nreplicates = 1\nseed = 3\nobservables = {json.dumps(OBS)}
+    path.write_text(
+        f"""name = "cli"\nreplicates = 1\nseed = 3\nobservables = {json.dumps(OBS)}
 [axes]
 "microswimmers[0].radius" = [{radius}]
 "environment.ligand.gradient" = {{ start = 0.1, stop = 0.1, num = 1 }}
-''' + dumps_toml({"base": BASE}))
+"""
+        + dumps_toml({"base": BASE})
+    )
     return path
 
 
@@ -203,8 +228,20 @@ def test_cli_run_shorthand_plot_and_errors(tmp_path):
     assert r.exit_code == 0, r.output
     assert "computed 1, already done 0, failed 0" in r.output
     assert (tmp_path / "out" / "results.parquet").exists()
-    r = runner.invoke(sweep_cli, ["run", str(f), "-o", str(tmp_path / "out"), "--workers", "0", "--no-progress",
-                                  "--set", "simulation.duration=2.0"])
+    r = runner.invoke(
+        sweep_cli,
+        [
+            "run",
+            str(f),
+            "-o",
+            str(tmp_path / "out"),
+            "--workers",
+            "0",
+            "--no-progress",
+            "--set",
+            "simulation.duration=2.0",
+        ],
+    )
     assert r.exit_code == 0 and "computed 1, already done 0" in r.output  # a new base: new point
     r = runner.invoke(sweep_cli, ["plot", str(tmp_path / "out")])
     assert r.exit_code == 0 and r.output.count("wrote ") == 2 * len(OBS)

@@ -36,26 +36,39 @@ def test_paths_parse_both_spellings():
         parse_path("a..b")
 
 
-@pytest.mark.parametrize("axes, expected", [
-    ({"microswimmers.0.radiuss": [1.0]}, ["axis 'microswimmers.0.radiuss'", "microswimmers[0].radiuss: unknown key",
-                                          "allowed here:", "radius"]),
-    ({"microswimmers[3].radius": [1.0]}, ["axis 'microswimmers.3.radius'", "index 3 is out of range"]),
-    ({"microswimmers.0.radius": [1.0, -2.0]}, ["axis 'microswimmers.0.radius' = -2.0", "greater than 0"]),
-    ({"microswimmers.0.radius": [40.0]}, ["axis 'microswimmers.0.radius' = 40.0", "does not fit in the box"]),
-    ({"simulation.duration.x": [1.0]}, ["axis 'simulation.duration.x'", "is a value"]),
-    ({"environment.ligand.gradient": {"start": 1.0, "stop": 2.0}}, ['axes."environment.ligand.gradient"',
-                                                                    "exactly one of 'num'"]),
-    ({"environment.ligand.gradient": {"start": 0.0, "stop": 2.0, "num": 3, "log": True}},
-     ["log = true needs start > 0"]),
-    ({"environment.ligand.gradient": {"start": 2.0, "stop": 1.0, "step": 0.5}}, ["stop (1.0) must be >= start"]),
-    ({"environment.ligand.gradient": {"start": 1.0, "stop": 2.0, "num": 0}},
-     ["num: Input should be greater than or equal to 1"]),
-    ({"environment.ligand.gradient": {"values": [1.0], "num": 2}}, ["either 'values' or a range"]),
-    ({"microswimmers[0].radius": {"start": 1.0}}, ['axes."microswimmers[0].radius": an axis needs']),
-    ({"microswimmers[0].radius": 3.0}, ['axes."microswimmers[0].radius": an axis is a list of values or a table']),
-    ({"environment.ligand.gradient": {"values": [1.0], "spacing": 2}},
-     ['axes."environment.ligand.gradient".spacing: unknown key', "allowed here: values, start"]),
-])
+@pytest.mark.parametrize(
+    "axes, expected",
+    [
+        (
+            {"microswimmers.0.radiuss": [1.0]},
+            ["axis 'microswimmers.0.radiuss'", "microswimmers[0].radiuss: unknown key", "allowed here:", "radius"],
+        ),
+        ({"microswimmers[3].radius": [1.0]}, ["axis 'microswimmers.3.radius'", "index 3 is out of range"]),
+        ({"microswimmers.0.radius": [1.0, -2.0]}, ["axis 'microswimmers.0.radius' = -2.0", "greater than 0"]),
+        ({"microswimmers.0.radius": [40.0]}, ["axis 'microswimmers.0.radius' = 40.0", "does not fit in the box"]),
+        ({"simulation.duration.x": [1.0]}, ["axis 'simulation.duration.x'", "is a value"]),
+        (
+            {"environment.ligand.gradient": {"start": 1.0, "stop": 2.0}},
+            ['axes."environment.ligand.gradient"', "exactly one of 'num'"],
+        ),
+        (
+            {"environment.ligand.gradient": {"start": 0.0, "stop": 2.0, "num": 3, "log": True}},
+            ["log = true needs start > 0"],
+        ),
+        ({"environment.ligand.gradient": {"start": 2.0, "stop": 1.0, "step": 0.5}}, ["stop (1.0) must be >= start"]),
+        (
+            {"environment.ligand.gradient": {"start": 1.0, "stop": 2.0, "num": 0}},
+            ["num: Input should be greater than or equal to 1"],
+        ),
+        ({"environment.ligand.gradient": {"values": [1.0], "num": 2}}, ["either 'values' or a range"]),
+        ({"microswimmers[0].radius": {"start": 1.0}}, ['axes."microswimmers[0].radius": an axis needs']),
+        ({"microswimmers[0].radius": 3.0}, ['axes."microswimmers[0].radius": an axis is a list of values or a table']),
+        (
+            {"environment.ligand.gradient": {"values": [1.0], "spacing": 2}},
+            ['axes."environment.ligand.gradient".spacing: unknown key', "allowed here: values, start"],
+        ),
+    ],
+)
 def test_bad_axis_is_named(axes, expected):
     msg = _error(axes=axes)
     for part in expected:
@@ -84,24 +97,30 @@ def test_grid_zip_and_groups():
     grid = sweep_from_dict(sweep_dict(axes=a, replicates=2))
     assert len(grid.points) == 3 * 3 * 2
     assert {(p.params["microswimmers.0.radius"], p.params["microswimmers.0.bacteria"]) for p in grid.points} == {
-        (r, b) for r in (1.0, 1.5, 2.0) for b in (1, 2, 3)}
+        (r, b) for r in (1.0, 1.5, 2.0) for b in (1, 2, 3)
+    }
     zipped = sweep_from_dict(sweep_dict(axes=a, replicates=2, mode="zip"))
     assert len(zipped.points) == 3 * 2
     assert [p.params for p in zipped.points[::2]] == [
-        {"microswimmers.0.radius": r, "microswimmers.0.bacteria": b} for r, b in [(1.0, 1), (1.5, 2), (2.0, 3)]]
+        {"microswimmers.0.radius": r, "microswimmers.0.bacteria": b} for r, b in [(1.0, 1), (1.5, 2), (2.0, 3)]
+    ]
     grouped = {k: {"values": v, "group": "size"} for k, v in a.items()}
     grouped["environment.ligand.gradient"] = [0.01, 0.1]
     g = sweep_from_dict(sweep_dict(axes=grouped, replicates=1))
     assert len(g.points) == 3 * 2
-    assert all(p.params["microswimmers.0.bacteria"]
-               == [1, 2, 3][[1.0, 1.5, 2.0].index(p.params["microswimmers.0.radius"])] for p in g.points)
+    assert all(
+        p.params["microswimmers.0.bacteria"] == [1, 2, 3][[1.0, 1.5, 2.0].index(p.params["microswimmers.0.radius"])]
+        for p in g.points
+    )
     with pytest.raises(SweepError, match=r"zipped axes \(mode = 'zip'\) must have the same number of values"):
         sweep_from_dict(sweep_dict(axes={**a, "microswimmers.0.bacteria": [1, 2]}, mode="zip"))
 
 
 def test_ranges():
-    ax = {"microswimmers.0.bacteria": {"start": 1, "stop": 4, "step": 1, "integer": True},
-          "environment.ligand.gradient": {"start": 0.001, "stop": 10.0, "num": 5, "log": True}}
+    ax = {
+        "microswimmers.0.bacteria": {"start": 1, "stop": 4, "step": 1, "integer": True},
+        "environment.ligand.gradient": {"start": 0.001, "stop": 10.0, "num": 5, "log": True},
+    }
     sw = sweep_from_dict(sweep_dict(axes=ax, replicates=1))
     plan = sw.plan()["axes"]
     assert plan["microswimmers.0.bacteria"]["values"] == [1, 2, 3, 4]
@@ -131,8 +150,9 @@ def test_seeds_spawned_distinct_recorded_reproducible():
 
 def test_load_sweep_file_with_relative_base(tmp_path):
     (tmp_path / "base.toml").write_text(
-        '[simulation]\nduration = 1.0\ndt = 0.01\n[environment.box]\nhigh = [60.0, 60.0, 30.0]\n'
-        '[[microswimmers]]\ncount = 2\n')
+        "[simulation]\nduration = 1.0\ndt = 0.01\n[environment.box]\nhigh = [60.0, 60.0, 30.0]\n"
+        "[[microswimmers]]\ncount = 2\n"
+    )
     (tmp_path / "s.toml").write_text('base = "base.toml"\n[axes]\n"microswimmers[0].bacteria" = [1, 2]\n')
     sw = load_sweep(tmp_path / "s.toml", replicates=2)
     assert len(sw.points) == 4 and sw.axes == ["microswimmers.0.bacteria"]
@@ -141,14 +161,15 @@ def test_load_sweep_file_with_relative_base(tmp_path):
     (tmp_path / "bad.toml").write_text('base = "missing.toml"\n')
     with pytest.raises(SweepError, match="scenario file not found"):
         load_sweep(tmp_path / "bad.toml")
-    (tmp_path / "bad2.toml").write_text('base = \n')
+    (tmp_path / "bad2.toml").write_text("base = \n")
     with pytest.raises(SweepError, match="invalid TOML"):
         load_sweep(tmp_path / "bad2.toml")
 
 
 def test_overrides_shrink_a_sweep():
-    d = with_overrides(sweep_dict(), set_base={"microswimmers.0.count": 1, "simulation.duration": 0.5},
-                       replicates=1, max_values=1)
+    d = with_overrides(
+        sweep_dict(), set_base={"microswimmers.0.count": 1, "simulation.duration": 0.5}, replicates=1, max_values=1
+    )
     sw = sweep_from_dict(d)
     assert len(sw.points) == 1
     assert sw.base.microswimmers[0].count == 1 and sw.base.simulation.duration == 0.5
@@ -182,6 +203,13 @@ def test_fig7_axes_follow_the_paper():
 def test_observables_are_analysis_summary_names():
     assert set(OBSERVABLES) <= set(UNITS)  # named as the analysis summary names them
     assert set(OBSERVABLES.values()) <= set(MEASURES)
-    for name in ("cmc_steady", "speed_mean_um_s", "diffusion_um2_s", "tau_R_s", "speed_ballistic_um_s",
-                 "reversal_bias", "drift_um_s"):
+    for name in (
+        "cmc_steady",
+        "speed_mean_um_s",
+        "diffusion_um2_s",
+        "tau_R_s",
+        "speed_ballistic_um_s",
+        "reversal_bias",
+        "drift_um_s",
+    ):
         assert name in OBSERVABLES

@@ -76,8 +76,7 @@ def center_of_mass(tracks, *, axis="x", **units):
     """
     tr = as_tracks(tracks, **units)
     g = tr.groupby("t")[_axis(tr, axis)]
-    return pd.DataFrame({"t_s": g.mean().index, "com_um": g.mean().to_numpy(),
-                         "n": g.size().to_numpy()})
+    return pd.DataFrame({"t_s": g.mean().index, "com_um": g.mean().to_numpy(), "n": g.size().to_numpy()})
 
 
 def cmc(tracks, low_um, high_um, *, axis="x", **units):
@@ -107,8 +106,7 @@ def cmc(tracks, low_um, high_um, *, axis="x", **units):
             f"outside the channel [{low}, {high}] um"
         )
     com = center_of_mass(tr, axis=axis)
-    return pd.DataFrame({"t_s": com["t_s"], "cmc": (com["com_um"] - (low + high) / 2) / w,
-                         "n": com["n"]})
+    return pd.DataFrame({"t_s": com["t_s"], "cmc": (com["com_um"] - (low + high) / 2) / w, "n": com["n"]})
 
 
 @dataclass(frozen=True)
@@ -168,8 +166,9 @@ def steady_state(t, y, *, z=2.0, min_fraction=0.2, n_candidates=100):
         se = fit.stderr * np.sqrt((k - 2) / max(ne - 2, 1.0))
         if abs(fit.slope) <= z * se:
             sd = float(np.std(yy, ddof=1))
-            return SteadyState(float(tt[0]), float(yy.mean()), sd, sd / np.sqrt(max(ne, 1.0)),
-                               float(fit.slope), float(se), k, rho)
+            return SteadyState(
+                float(tt[0]), float(yy.mean()), sd, sd / np.sqrt(max(ne, 1.0)), float(fit.slope), float(se), k, rho
+            )
     return SteadyState(np.nan, np.nan, np.nan, np.nan, np.nan, np.nan, 0, rho)
 
 
@@ -187,8 +186,12 @@ def drift_velocity(tracks, *, axis="x", t_range_s=None, **units):
     if len(com) < 3:
         raise AnalysisInputError("drift_velocity needs at least 3 times in the range")
     fit = stats.linregress(com["t_s"], com["com_um"])
-    return {"drift_um_s": float(fit.slope), "drift_err_um_s": float(fit.stderr),
-            "t0_s": float(com["t_s"].min()), "t1_s": float(com["t_s"].max())}
+    return {
+        "drift_um_s": float(fit.slope),
+        "drift_err_um_s": float(fit.stderr),
+        "t0_s": float(com["t_s"].min()),
+        "t1_s": float(com["t_s"].max()),
+    }
 
 
 def reversal_rates(tracks, *, axis="x", smoothing_s=1.0, up=1, min_speed_um_s=0.0, **units):
@@ -214,7 +217,7 @@ def reversal_rates(tracks, *, axis="x", smoothing_s=1.0, up=1, min_speed_um_s=0.
             if len(x) <= 2 * trim + 1:
                 continue
             u = np.gradient(ndimage.gaussian_filter1d(x, sigma, mode="nearest"), dt)
-            u = u[trim: len(u) - trim] if trim else u
+            u = u[trim : len(u) - trim] if trim else u
             h = (np.sign(u) * up)[np.abs(u) > min_speed_um_s].astype(int)
             for s in (1, -1):
                 T[s] += dt * np.sum(h == s)
@@ -224,11 +227,9 @@ def reversal_rates(tracks, *, axis="x", smoothing_s=1.0, up=1, min_speed_um_s=0.
     with np.errstate(invalid="ignore", divide="ignore"):
         out["rate_up_hz"] = out["n_up"] / out["time_up_s"]
         out["rate_down_hz"] = out["n_down"] / out["time_down_s"]
-        out["bias"] = (out["rate_down_hz"] - out["rate_up_hz"]) / (
-            out["rate_down_hz"] + out["rate_up_hz"])
+        out["bias"] = (out["rate_down_hz"] - out["rate_up_hz"]) / (out["rate_down_hz"] + out["rate_up_hz"])
     speeds = track_speeds(tr)[["particle", "mean_speed_um_s"]]
-    return speeds.merge(out, on="particle", how="right")[
-        ["particle", "mean_speed_um_s", *out.columns[1:]]]
+    return speeds.merge(out, on="particle", how="right")[["particle", "mean_speed_um_s", *out.columns[1:]]]
 
 
 def reversal_bias(rates):
@@ -250,9 +251,16 @@ def reversal_bias(rates):
         bias = (rd - ru) / S
         var = (2 / S**2) ** 2 * (ru**2 * Nd / Td**2 + rd**2 * Nu / Tu**2)
         err = float(np.sqrt(var))
-    return {"reversal_bias": bias, "reversal_bias_err": err, "rate_up_hz": ru,
-            "rate_down_hz": rd, "n_up": Nu, "n_down": Nd, "time_up_s": float(Tu),
-            "time_down_s": float(Td)}
+    return {
+        "reversal_bias": bias,
+        "reversal_bias_err": err,
+        "rate_up_hz": ru,
+        "rate_down_hz": rd,
+        "n_up": Nu,
+        "n_down": Nd,
+        "time_up_s": float(Tu),
+        "time_down_s": float(Td),
+    }
 
 
 def reversal_bias_vs_speed(rates, *, bins=5):
@@ -275,6 +283,5 @@ def reversal_bias_vs_speed(rates, *, bins=5):
         cats = pd.cut(r["mean_speed_um_s"], bins)
     rows = []
     for _, g in r.groupby(cats, observed=True):
-        rows.append({"speed_um_s": g["mean_speed_um_s"].mean(), "n_tracks": len(g),
-                     **reversal_bias(g)})
+        rows.append({"speed_um_s": g["mean_speed_um_s"].mean(), "n_tracks": len(g), **reversal_bias(g)})
     return pd.DataFrame(rows)

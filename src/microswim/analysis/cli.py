@@ -19,9 +19,14 @@ from .tracks import LENGTH_UNITS, TIME_UNITS, AnalysisInputError, TrackFileError
 from .turning import DEFAULT_STEP_S
 
 #: ``--what``'s help: every measure of the registry, its description and what it needs
-WHAT_HELP = ("Comma-separated measures (default: all the input supports): " + "; ".join(
-    f"{m.name}: {m.description}" + (f" (needs {' and '.join(n.tracks for n in m.needs)})" if m.needs else "")
-    for m in REGISTRY.values()) + ".")
+WHAT_HELP = (
+    "Comma-separated measures (default: all the input supports): "
+    + "; ".join(
+        f"{m.name}: {m.description}" + (f" (needs {' and '.join(n.tracks for n in m.needs)})" if m.needs else "")
+        for m in REGISTRY.values()
+    )
+    + "."
+)
 
 
 def _unit(value, table, name):
@@ -30,8 +35,7 @@ def _unit(value, table, name):
     try:
         return float(value)
     except ValueError:
-        raise click.BadParameter(f"{value!r}: use one of {sorted(table)} or a number",
-                                 param_hint=name) from None
+        raise click.BadParameter(f"{value!r}: use one of {sorted(table)} or a number", param_hint=name) from None
 
 
 class _BadInputFile(click.ClickException):
@@ -56,16 +60,20 @@ def _read(path, length_unit, time_unit, frame_interval):
             return open_result(path)
         except Exception as err:  # a corrupt or foreign file: say so, no traceback
             msg = _one_line(err)
-            raise _BadInputFile(msg if msg.startswith(("cannot open", "result file not found"))
-                                else f"cannot open result file {path}: {msg}") from None
+            raise _BadInputFile(
+                msg
+                if msg.startswith(("cannot open", "result file not found"))
+                else f"cannot open result file {path}: {msg}"
+            ) from None
     if suffix not in TRACK_FILE_SUFFIXES:
-        raise click.UsageError(f"INPUT {path.name}: expected a result file (.nc, .h5), a track table "
-                               f"(.csv, .parquet) or a TrackMate file (.xml, or its spots .csv)")
+        raise click.UsageError(
+            f"INPUT {path.name}: expected a result file (.nc, .h5), a track table "
+            f"(.csv, .parquet) or a TrackMate file (.xml, or its spots .csv)"
+        )
     with warnings.catch_warnings(record=True) as caught:  # dropped spots, assumed units: one line each
         warnings.simplefilter("always", TrackFileWarning)
         try:
-            tracks = read_track_file(path, length_unit=length_unit, time_unit=time_unit,
-                                     frame_interval=frame_interval)
+            tracks = read_track_file(path, length_unit=length_unit, time_unit=time_unit, frame_interval=frame_interval)
         except TrackFileError as err:
             raise _BadInputFile(_one_line(err)) from None
         except AnalysisInputError as err:
@@ -79,43 +87,86 @@ def _read(path, length_unit, time_unit, frame_interval):
 
 
 @click.command("analyze")
-@click.argument("input_path", metavar="INPUT", type=click.Path(exists=True, dir_okay=False,
-                                                               path_type=Path))
-@click.option("--what", default=None, metavar="LIST",
-              help=WHAT_HELP)
-@click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
-              default=Path("analysis"), show_default=True, help="Output directory.")
-@click.option("--length-unit", default=None,
-              help="Unit of x, y, z in a track table: um, nm, mm, m, or um per unit "
-                   "[default: a TrackMate file's own, else um].")
-@click.option("--time-unit", default=None,
-              help="Unit of t and --frame-interval: s, ms, min, h, or s per unit "
-                   "[default: a TrackMate file's own, else s].")
-@click.option("--frame-interval", type=float, default=None,
-              help="Time between frames (time unit); needed for tables with 'frame' but no 't'.")
+@click.argument("input_path", metavar="INPUT", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option("--what", default=None, metavar="LIST", help=WHAT_HELP)
+@click.option(
+    "-o",
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=Path("analysis"),
+    show_default=True,
+    help="Output directory.",
+)
+@click.option(
+    "--length-unit",
+    default=None,
+    help="Unit of x, y, z in a track table: um, nm, mm, m, or um per unit [default: a TrackMate file's own, else um].",
+)
+@click.option(
+    "--time-unit",
+    default=None,
+    help="Unit of t and --frame-interval: s, ms, min, h, or s per unit [default: a TrackMate file's own, else s].",
+)
+@click.option(
+    "--frame-interval",
+    type=float,
+    default=None,
+    help="Time between frames (time unit); needed for tables with 'frame' but no 't'.",
+)
 @click.option("--box-low", type=float, default=None, help="Channel wall at low AXIS, um.")
 @click.option("--box-high", type=float, default=None, help="Channel wall at high AXIS, um.")
-@click.option("--axis", type=click.Choice(["x", "y", "z"]), default=None,
-              help="Gradient axis (default: the result file's, else x).")
+@click.option(
+    "--axis",
+    type=click.Choice(["x", "y", "z"]),
+    default=None,
+    help="Gradient axis (default: the result file's, else x).",
+)
 @click.option("--down", is_flag=True, help="The attractant increases towards -AXIS.")
-@click.option("--smoothing", type=float, default=1.0, show_default=True,
-              help="Smoothing time of the projected motion for the reversal bias, s.")
-@click.option("--turn-step", type=float, default=None,
-              help=f"Time step of the turning angles (rounded to whole frames), s [default: {DEFAULT_STEP_S:g}, "
-                   "at least one frame].")
-@click.option("--turn-min-displacement", type=float, default=0.0, show_default=True,
-              help="Noise floor of the turning angles: pairs with a displacement no longer than this are "
-                   "skipped, um.")
+@click.option(
+    "--smoothing",
+    type=float,
+    default=1.0,
+    show_default=True,
+    help="Smoothing time of the projected motion for the reversal bias, s.",
+)
+@click.option(
+    "--turn-step",
+    type=float,
+    default=None,
+    help=f"Time step of the turning angles (rounded to whole frames), s [default: {DEFAULT_STEP_S:g}, "
+    "at least one frame].",
+)
+@click.option(
+    "--turn-min-displacement",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="Noise floor of the turning angles: pairs with a displacement no longer than this are skipped, um.",
+)
 @click.option("--no-plots", is_flag=True, help="Write summary.json and tables only.")
-def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, box_low,
-            box_high, axis, down, smoothing, turn_step, turn_min_displacement, no_plots):
+def analyze(
+    input_path,
+    what,
+    out_dir,
+    length_unit,
+    time_unit,
+    frame_interval,
+    box_low,
+    box_high,
+    axis,
+    down,
+    smoothing,
+    turn_step,
+    turn_min_displacement,
+    no_plots,
+):
     """Measure trajectories in INPUT (result file, CSV/Parquet track table, or TrackMate XML or
     spots CSV); write DIR/summary.json, tables and plots."""
     if what is not None:
         bad = unknown(w.strip() for w in what.split(","))
         if bad:
-            raise click.BadParameter(f"unknown measure(s) {bad}; choose from "
-                                     f"{','.join(NAMES)}", param_hint="--what")
+            raise click.BadParameter(f"unknown measure(s) {bad}; choose from {','.join(NAMES)}", param_hint="--what")
     lu = _unit(length_unit, LENGTH_UNITS, "--length-unit")
     tu = _unit(time_unit, TIME_UNITS, "--time-unit")
     data = _read(input_path, lu, tu, frame_interval)
@@ -123,11 +174,22 @@ def analyze(input_path, what, out_dir, length_unit, time_unit, frame_interval, b
         dt = data.attrs["frame_interval_s"]
         lu, tu, frame_interval = "um", "s", dt if math.isfinite(dt) else None
     try:
-        res = run(data, what, out_dir, length_unit=lu, time_unit=tu,
-                  frame_interval=frame_interval, box_low=box_low, box_high=box_high,
-                  axis=axis, up=-1 if down else 1, smoothing_s=smoothing,
-                  turn_step_s=turn_step, turn_min_displacement_um=turn_min_displacement,
-                  plots_on=not no_plots)
+        res = run(
+            data,
+            what,
+            out_dir,
+            length_unit=lu,
+            time_unit=tu,
+            frame_interval=frame_interval,
+            box_low=box_low,
+            box_high=box_high,
+            axis=axis,
+            up=-1 if down else 1,
+            smoothing_s=smoothing,
+            turn_step_s=turn_step,
+            turn_min_displacement_um=turn_min_displacement,
+            plots_on=not no_plots,
+        )
     except AnalysisInputError as err:
         raise click.ClickException(str(err)) from None
     finally:

@@ -40,8 +40,25 @@ from .msd import bootstrap_over_tracks, ensemble_msd, fit_ballistic, fit_diffusi
 from .msd import msd as msd_table
 from .tracks import AnalysisInputError
 
-__all__ = ["Need", "Measure", "Run", "THREE_D", "BOX", "ACTIVITY", "NEEDS", "REGISTRY", "NAMES", "COMMON_KEYS", "UNITS",
-           "parse_what", "unknown", "unmet", "input_error", "scenario_errors", "tracks_errors"]
+__all__ = [
+    "Need",
+    "Measure",
+    "Run",
+    "THREE_D",
+    "BOX",
+    "ACTIVITY",
+    "NEEDS",
+    "REGISTRY",
+    "NAMES",
+    "COMMON_KEYS",
+    "UNITS",
+    "parse_what",
+    "unknown",
+    "unmet",
+    "input_error",
+    "scenario_errors",
+    "tracks_errors",
+]
 
 #: MSD fit errors are bootstrap standard errors over tracks (``N_BOOTSTRAP``
 #: resamples) when there are at least this many tracks, else curve_fit's.
@@ -68,12 +85,20 @@ class Need:
 
 
 THREE_D = Need("3d", "3D tracks (x, y, z)", lambda run: len(run.tracks.attrs["dims"]) == 3)
-BOX = Need("box", "channel walls (box_low, box_high)", lambda run: run.box is not None,
-           "a channel: the base scenario has no [environment.box]",
-           lambda sc: sc.environment.box is not None)
-ACTIVITY = Need("activity", "activity traces (a result file)", lambda run: run.activity is not None,
-                "'activity' in the base scenario's simulation.record",
-                lambda sc: "activity" in sc.simulation.record)
+BOX = Need(
+    "box",
+    "channel walls (box_low, box_high)",
+    lambda run: run.box is not None,
+    "a channel: the base scenario has no [environment.box]",
+    lambda sc: sc.environment.box is not None,
+)
+ACTIVITY = Need(
+    "activity",
+    "activity traces (a result file)",
+    lambda run: run.activity is not None,
+    "'activity' in the base scenario's simulation.record",
+    lambda sc: "activity" in sc.simulation.record,
+)
 #: every need a measure may declare
 NEEDS = (THREE_D, BOX, ACTIVITY)
 
@@ -134,31 +159,52 @@ def _msd(run: Run) -> None:
     if n_tracks >= MIN_BOOTSTRAP_TRACKS:
         # the lags of one track are correlated, so curve_fit's errors are far too small: resample tracks
         rng = np.random.default_rng(0)  # reproducible summaries
-        boot = {name: bootstrap_over_tracks(table, fit, n_boot=N_BOOTSTRAP, rng=rng, sigma=sig, **kw)
-                for name, fit, kw in (("prw", fit_persistent_random_walk, {"dims": dims}),
-                                      ("bal", fit_ballistic, {"max_lag_s": tau / 3}),
-                                      ("dif", fit_diffusive, {"min_lag_s": 3 * tau, "dims": dims}))}
-        err = {"tau": boot["prw"]["tau"].std(ddof=1), "v_prw": boot["prw"]["v"].std(ddof=1),
-               "D_prw": boot["prw"]["D"].std(ddof=1), "v_bal": boot["bal"]["v"].std(ddof=1),
-               "D_dif": boot["dif"]["D"].std(ddof=1)}
+        boot = {
+            name: bootstrap_over_tracks(table, fit, n_boot=N_BOOTSTRAP, rng=rng, sigma=sig, **kw)
+            for name, fit, kw in (
+                ("prw", fit_persistent_random_walk, {"dims": dims}),
+                ("bal", fit_ballistic, {"max_lag_s": tau / 3}),
+                ("dif", fit_diffusive, {"min_lag_s": 3 * tau, "dims": dims}),
+            )
+        }
+        err = {
+            "tau": boot["prw"]["tau"].std(ddof=1),
+            "v_prw": boot["prw"]["v"].std(ddof=1),
+            "D_prw": boot["prw"]["D"].std(ddof=1),
+            "v_bal": boot["bal"]["v"].std(ddof=1),
+            "D_dif": boot["dif"]["D"].std(ddof=1),
+        }
         res["msd_errors"] = f"bootstrap over {n_tracks} tracks, {N_BOOTSTRAP} resamples"
     else:
-        res["msd_errors"] = (f"curve_fit covariance ({n_tracks} tracks, fewer than {MIN_BOOTSTRAP_TRACKS} to resample; "
-                             "the lags are correlated, so these underestimate the error)")
-    res.update(tau_R_s=tau, tau_R_err_s=err["tau"], speed_prw_um_s=prw.v,
-               speed_prw_err_um_s=err["v_prw"], diffusion_prw_um2_s=prw.D,
-               diffusion_prw_err_um2_s=err["D_prw"], speed_ballistic_um_s=bal.v,
-               speed_ballistic_err_um_s=err["v_bal"], ballistic_max_lag_s=tau / 3,
-               diffusion_um2_s=dif.D, diffusion_err_um2_s=err["D_dif"], diffusive_min_lag_s=3 * tau)
+        res["msd_errors"] = (
+            f"curve_fit covariance ({n_tracks} tracks, fewer than {MIN_BOOTSTRAP_TRACKS} to resample; "
+            "the lags are correlated, so these underestimate the error)"
+        )
+    res.update(
+        tau_R_s=tau,
+        tau_R_err_s=err["tau"],
+        speed_prw_um_s=prw.v,
+        speed_prw_err_um_s=err["v_prw"],
+        diffusion_prw_um2_s=prw.D,
+        diffusion_prw_err_um2_s=err["D_prw"],
+        speed_ballistic_um_s=bal.v,
+        speed_ballistic_err_um_s=err["v_bal"],
+        ballistic_max_lag_s=tau / 3,
+        diffusion_um2_s=dif.D,
+        diffusion_err_um2_s=err["D_dif"],
+        diffusive_min_lag_s=3 * tau,
+    )
     if run.out:
         run.figs.append(plots.plot_msd(em, run.out / "msd.png", prw=prw, ballistic=bal, diffusive=dif, dims=dims))
 
 
 def _speed(run: Run) -> None:
     s = speed.instantaneous_speed(run.tracks)["speed_um_s"].to_numpy()
-    run.res.update(speed_mean_um_s=float(np.mean(s)) if len(s) else math.nan,
-                   speed_median_um_s=float(np.median(s)) if len(s) else math.nan,
-                   speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan)
+    run.res.update(
+        speed_mean_um_s=float(np.mean(s)) if len(s) else math.nan,
+        speed_median_um_s=float(np.median(s)) if len(s) else math.nan,
+        speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan,
+    )
     if run.out:
         run.figs.append(plots.plot_histogram(s, run.out / "speed_hist.png", xlabel="speed (um/s)", bins=30))
 
@@ -167,13 +213,22 @@ def _turning(run: Run) -> None:
     ta = turning.turning_angles(run.tracks, step_s=run.turn_step_s, min_displacement_um=run.turn_min_displacement_um)
     run.tables["turning_angles"] = ta
     a = ta["angle_deg"].to_numpy(np.float64)
-    run.res.update(turn_step_s=ta.attrs["step_s"], turn_min_displacement_um=float(run.turn_min_displacement_um),
-                   turn_angle_mean_deg=float(np.mean(a)) if len(a) else math.nan,
-                   turn_angle_median_deg=float(np.median(a)) if len(a) else math.nan,
-                   n_turn_angles=len(a))
+    run.res.update(
+        turn_step_s=ta.attrs["step_s"],
+        turn_min_displacement_um=float(run.turn_min_displacement_um),
+        turn_angle_mean_deg=float(np.mean(a)) if len(a) else math.nan,
+        turn_angle_median_deg=float(np.median(a)) if len(a) else math.nan,
+        n_turn_angles=len(a),
+    )
     if run.out:
-        run.figs.append(plots.plot_histogram(a, run.out / "turn_angles_hist.png", range_=(0, 180),
-                                             xlabel=f"turning angle over {ta.attrs['step_s']:.3g} s (deg)"))
+        run.figs.append(
+            plots.plot_histogram(
+                a,
+                run.out / "turn_angles_hist.png",
+                range_=(0, 180),
+                xlabel=f"turning angle over {ta.attrs['step_s']:.3g} s (deg)",
+            )
+        )
 
 
 def _helix(run: Run) -> None:
@@ -181,8 +236,12 @@ def _helix(run: Run) -> None:
     run.tables["helix_segments"] = segs
     full = segs[segs["turns"] >= 1] if len(segs) else segs
     med = {c: float(full[c].median()) if len(full) else math.nan for c in ("radius_um", "pitch_um", "frequency_hz")}
-    run.res.update(helix_radius_um=med["radius_um"], helix_pitch_um=med["pitch_um"],
-                   helix_frequency_hz=med["frequency_hz"], n_helix_segments=len(full))
+    run.res.update(
+        helix_radius_um=med["radius_um"],
+        helix_pitch_um=med["pitch_um"],
+        helix_frequency_hz=med["frequency_hz"],
+        n_helix_segments=len(full),
+    )
 
 
 def _tumbles(run: Run) -> None:
@@ -192,14 +251,17 @@ def _tumbles(run: Run) -> None:
     ang = ev["angle_deg"].to_numpy(np.float64)
     ang = ang[np.isfinite(ang)]
     total = run.res["duration_total_s"]
-    run.res.update(reorientation_angles_deg=[float(a) for a in ang],
-                   angle_mode_deg=reorientation.angle_mode(ang),
-                   angle_mean_deg=float(ang.mean()) if len(ang) else math.nan,
-                   n_reorientations=len(ev),
-                   reorientation_rate_hz=len(ev) / total if total > 0 else math.nan)
+    run.res.update(
+        reorientation_angles_deg=[float(a) for a in ang],
+        angle_mode_deg=reorientation.angle_mode(ang),
+        angle_mean_deg=float(ang.mean()) if len(ang) else math.nan,
+        n_reorientations=len(ev),
+        reorientation_rate_hz=len(ev) / total if total > 0 else math.nan,
+    )
     if run.out:
-        run.figs.append(plots.plot_histogram(ang, run.out / "angles_hist.png", range_=(0, 180),
-                                             xlabel="reorientation angle (deg)"))
+        run.figs.append(
+            plots.plot_histogram(ang, run.out / "angles_hist.png", range_=(0, 180), xlabel="reorientation angle (deg)")
+        )
 
 
 def _cmc(run: Run) -> None:
@@ -212,9 +274,14 @@ def _cmc(run: Run) -> None:
         dr = chemotaxis.drift_velocity(tr, axis=ax, t_range_s=early)
     else:
         dr = {"drift_um_s": math.nan, "drift_err_um_s": math.nan}
-    run.res.update(cmc_steady=run.up * st.value, cmc_steady_err=st.sem, cmc_steady_std=st.std,
-                   cmc_steady_t_start_s=st.t_start_s, drift_um_s=run.up * dr["drift_um_s"],
-                   drift_err_um_s=dr["drift_err_um_s"])
+    run.res.update(
+        cmc_steady=run.up * st.value,
+        cmc_steady_err=st.sem,
+        cmc_steady_std=st.std,
+        cmc_steady_t_start_s=st.t_start_s,
+        drift_um_s=run.up * dr["drift_um_s"],
+        drift_err_um_s=dr["drift_err_um_s"],
+    )
     if run.out:
         run.figs.append(plots.plot_cmc(c, run.out / "cmc.png", steady=st))
 
@@ -223,9 +290,13 @@ def _reversal(run: Run) -> None:
     rates = chemotaxis.reversal_rates(run.tracks, axis=run.axis, smoothing_s=run.smoothing_s, up=run.up)
     run.tables["reversal_rates"] = rates
     b = chemotaxis.reversal_bias(rates)
-    run.res.update(reversal_bias=b["reversal_bias"], reversal_bias_err=b["reversal_bias_err"],
-                   reversal_rate_up_hz=b["rate_up_hz"], reversal_rate_down_hz=b["rate_down_hz"],
-                   reversal_smoothing_s=run.smoothing_s)
+    run.res.update(
+        reversal_bias=b["reversal_bias"],
+        reversal_bias_err=b["reversal_bias_err"],
+        reversal_rate_up_hz=b["rate_up_hz"],
+        reversal_rate_down_hz=b["rate_down_hz"],
+        reversal_smoothing_s=run.smoothing_s,
+    )
     if run.out and len(rates) >= 2:
         binned = chemotaxis.reversal_bias_vs_speed(rates, bins=min(5, len(rates)))
         run.tables["reversal_bias_vs_speed"] = binned
@@ -235,8 +306,12 @@ def _reversal(run: Run) -> None:
 def _sync(run: Run) -> None:
     sy = synchrony.kinase_synchrony(run.activity, run.bacterium_body)
     run.tables["sync_per_body"] = sy["per_body"]
-    run.res.update(sync_within=sy["sync_within"], sync_between=sy["sync_between"],
-                   sync_pairs_within=sy["n_pairs_within"], sync_pairs_between=sy["n_pairs_between"])
+    run.res.update(
+        sync_within=sy["sync_within"],
+        sync_between=sy["sync_between"],
+        sync_pairs_within=sy["n_pairs_within"],
+        sync_pairs_between=sy["n_pairs_between"],
+    )
     if run.out:
         run.figs.append(plots.plot_activity(run.time, run.activity, run.bacterium_body, run.out / "activity.png"))
 
@@ -280,20 +355,41 @@ COMMON_KEYS = {"n_tracks": "1", "duration_total_s": "s", "frame_interval_s": "s"
 
 _MEASURES = (
     Measure(
-        "msd", "mean squared displacement: persistent-random-walk, ballistic and diffusive fits",
-        keys={"msd_errors": "text", "tau_R_s": "s", "tau_R_err_s": "s", "speed_prw_um_s": "um/s",
-              "speed_prw_err_um_s": "um/s", "diffusion_prw_um2_s": "um^2/s", "diffusion_prw_err_um2_s": "um^2/s",
-              "speed_ballistic_um_s": "um/s", "speed_ballistic_err_um_s": "um/s", "ballistic_max_lag_s": "s",
-              "diffusion_um2_s": "um^2/s", "diffusion_err_um2_s": "um^2/s", "diffusive_min_lag_s": "s"},
+        "msd",
+        "mean squared displacement: persistent-random-walk, ballistic and diffusive fits",
+        keys={
+            "msd_errors": "text",
+            "tau_R_s": "s",
+            "tau_R_err_s": "s",
+            "speed_prw_um_s": "um/s",
+            "speed_prw_err_um_s": "um/s",
+            "diffusion_prw_um2_s": "um^2/s",
+            "diffusion_prw_err_um2_s": "um^2/s",
+            "speed_ballistic_um_s": "um/s",
+            "speed_ballistic_err_um_s": "um/s",
+            "ballistic_max_lag_s": "s",
+            "diffusion_um2_s": "um^2/s",
+            "diffusion_err_um2_s": "um^2/s",
+            "diffusive_min_lag_s": "s",
+        },
         compute=_msd,
-        observables=("speed_ballistic_um_s", "speed_ballistic_err_um_s", "diffusion_um2_s", "diffusion_err_um2_s",
-                     "tau_R_s", "tau_R_err_s", "speed_prw_um_s", "diffusion_prw_um2_s"),
+        observables=(
+            "speed_ballistic_um_s",
+            "speed_ballistic_err_um_s",
+            "diffusion_um2_s",
+            "diffusion_err_um2_s",
+            "tau_R_s",
+            "tau_R_err_s",
+            "speed_prw_um_s",
+            "diffusion_prw_um2_s",
+        ),
         statistics=("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s", "speed_ballistic_um_s", "diffusion_um2_s"),
         vectors={"msd": "log10(um^2)"},
         per_track=True,
     ),
     Measure(
-        "speed", "instantaneous speed between consecutive frames: mean, median, standard deviation",
+        "speed",
+        "instantaneous speed between consecutive frames: mean, median, standard deviation",
         keys={"speed_mean_um_s": "um/s", "speed_median_um_s": "um/s", "speed_std_um_s": "um/s"},
         compute=_speed,
         observables=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
@@ -301,10 +397,16 @@ _MEASURES = (
         per_track=True,
     ),
     Measure(
-        "turning", "turning angles between successive displacements over turn_step_s (default 0.1 s) on "
+        "turning",
+        "turning angles between successive displacements over turn_step_s (default 0.1 s) on "
         "non-overlapping windows: mean, median, histogram; of the projected xy motion for 2D tracks",
-        keys={"turn_step_s": "s", "turn_min_displacement_um": "um", "turn_angle_mean_deg": "deg",
-              "turn_angle_median_deg": "deg", "n_turn_angles": "1"},
+        keys={
+            "turn_step_s": "s",
+            "turn_min_displacement_um": "um",
+            "turn_angle_mean_deg": "deg",
+            "turn_angle_median_deg": "deg",
+            "n_turn_angles": "1",
+        },
         compute=_turning,
         observables=("turn_angle_mean_deg", "turn_angle_median_deg"),
         statistics=("turn_angle_mean_deg", "turn_angle_median_deg"),
@@ -312,7 +414,8 @@ _MEASURES = (
         per_track=True,
     ),
     Measure(
-        "helix", "helical segments: median radius, pitch and frequency of those with a full turn",
+        "helix",
+        "helical segments: median radius, pitch and frequency of those with a full turn",
         keys={"helix_radius_um": "um", "helix_pitch_um": "um", "helix_frequency_hz": "Hz", "n_helix_segments": "1"},
         compute=_helix,
         needs=(THREE_D,),
@@ -321,9 +424,15 @@ _MEASURES = (
         per_track=True,
     ),
     Measure(
-        "tumbles", "reorientation angles between helical segments (and the helix medians) and their rate",
-        keys={"reorientation_angles_deg": "deg", "angle_mode_deg": "deg", "angle_mean_deg": "deg",
-              "n_reorientations": "1", "reorientation_rate_hz": "1/s"},
+        "tumbles",
+        "reorientation angles between helical segments (and the helix medians) and their rate",
+        keys={
+            "reorientation_angles_deg": "deg",
+            "angle_mode_deg": "deg",
+            "angle_mean_deg": "deg",
+            "n_reorientations": "1",
+            "reorientation_rate_hz": "1/s",
+        },
         compute=_tumbles,
         needs=(THREE_D,),
         includes=("helix",),
@@ -333,25 +442,45 @@ _MEASURES = (
         per_track=True,
     ),
     Measure(
-        "cmc", "chemotactic migration coefficient in the channel: steady state and early drift velocity",
-        keys={"cmc_steady": "1", "cmc_steady_err": "1", "cmc_steady_std": "1", "cmc_steady_t_start_s": "s",
-              "drift_um_s": "um/s", "drift_err_um_s": "um/s"},
+        "cmc",
+        "chemotactic migration coefficient in the channel: steady state and early drift velocity",
+        keys={
+            "cmc_steady": "1",
+            "cmc_steady_err": "1",
+            "cmc_steady_std": "1",
+            "cmc_steady_t_start_s": "s",
+            "drift_um_s": "um/s",
+            "drift_err_um_s": "um/s",
+        },
         compute=_cmc,
         needs=(BOX,),
-        observables=("cmc_steady", "cmc_steady_err", "cmc_steady_std", "cmc_steady_t_start_s", "drift_um_s",
-                     "drift_err_um_s"),
+        observables=(
+            "cmc_steady",
+            "cmc_steady_err",
+            "cmc_steady_std",
+            "cmc_steady_t_start_s",
+            "drift_um_s",
+            "drift_err_um_s",
+        ),
         statistics=("cmc_steady", "cmc_steady_std", "drift_um_s"),
     ),
     Measure(
-        "reversal", "reversal rates up and down the gradient and their relative bias",
-        keys={"reversal_bias": "1", "reversal_bias_err": "1", "reversal_rate_up_hz": "1/s",
-              "reversal_rate_down_hz": "1/s", "reversal_smoothing_s": "s"},
+        "reversal",
+        "reversal rates up and down the gradient and their relative bias",
+        keys={
+            "reversal_bias": "1",
+            "reversal_bias_err": "1",
+            "reversal_rate_up_hz": "1/s",
+            "reversal_rate_down_hz": "1/s",
+            "reversal_smoothing_s": "s",
+        },
         compute=_reversal,
         observables=("reversal_bias", "reversal_bias_err", "reversal_rate_up_hz", "reversal_rate_down_hz"),
         statistics=("reversal_bias", "reversal_rate_up_hz", "reversal_rate_down_hz"),
     ),
     Measure(
-        "sync", "kinase-activity correlation of bacteria on the same swimmer and on different ones",
+        "sync",
+        "kinase-activity correlation of bacteria on the same swimmer and on different ones",
         keys={"sync_within": "1", "sync_between": "1", "sync_pairs_within": "1", "sync_pairs_between": "1"},
         compute=_sync,
         needs=(ACTIVITY,),
@@ -397,20 +526,29 @@ def unmet(measures: Iterable[str], has: set[str]) -> dict[str, list[Need]]:
 def input_error(missing: dict[str, list[Need]]) -> str:
     """The message for measures an analysis input cannot give (``missing`` from :func:`unmet`):
     ``cannot compute cmc: needs channel walls (box_low, box_high); ...``."""
-    return "cannot compute " + "; ".join(f"{m}: needs {' and '.join(n.tracks for n in needs)}"
-                                         for m, needs in missing.items())
+    return "cannot compute " + "; ".join(
+        f"{m}: needs {' and '.join(n.tracks for n in needs)}" for m, needs in missing.items()
+    )
 
 
 def scenario_errors(kind: str, keys: dict[str, str], scenario) -> list[str]:
     """What a base scenario lacks for ``keys`` (name -> measure; ``kind``: "observable",
     "statistic"): one line per name, e.g. ``observable 'cmc_steady' needs a channel: the base
     scenario has no [environment.box]``."""
-    return [f"{kind} {name!r} needs {n.scenario}" for name, m in keys.items() for n in REGISTRY[m].needs
-            if n.in_scenario is not None and not n.in_scenario(scenario)]
+    return [
+        f"{kind} {name!r} needs {n.scenario}"
+        for name, m in keys.items()
+        for n in REGISTRY[m].needs
+        if n.in_scenario is not None and not n.in_scenario(scenario)
+    ]
 
 
 def tracks_errors(kind: str, keys: dict[str, str], has: set[str], among: tuple[Need, ...] | None = None) -> list[str]:
     """What an input lacks for ``keys`` (name -> measure) among the needs ``among`` (default: all):
     ``statistic 'helix_radius_um' needs 3D tracks (x, y, z)``, one line per name."""
-    return [f"{kind} {name!r} needs {n.tracks}" for name, m in keys.items() for n in REGISTRY[m].needs
-            if n.name not in has and (among is None or n in among)]
+    return [
+        f"{kind} {name!r} needs {n.tracks}"
+        for name, m in keys.items()
+        for n in REGISTRY[m].needs
+        if n.name not in has and (among is None or n in among)
+    ]

@@ -362,8 +362,7 @@ def fit_persistent_random_walk(lag_s, msd_um2, *, dims=3, max_lag_s=None, sigma=
     grad = np.array([2 * v * tau, v * v]) / dims
     D_err = float(np.sqrt(grad @ cov @ grad))
     err = np.sqrt(np.diag(cov))
-    return PRWFit(v=v, v_err=err[0], tau=tau, tau_err=err[1], D=v * v * tau / dims, D_err=D_err,
-                  **_range(x))
+    return PRWFit(v=v, v_err=err[0], tau=tau, tau_err=err[1], D=v * v * tau / dims, D_err=D_err, **_range(x))
 
 
 def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, sigma=None, **fit_kwargs):
@@ -387,11 +386,13 @@ def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, sigma=None, *
     ``std()`` gives bootstrap standard errors (Efron and Tibshirani 1993).
     """
     rng = np.random.default_rng() if rng is None else rng
-    wide_s = (msd_table["msd_um2"] * msd_table["n_pairs"]).groupby(
-        [msd_table["particle"], msd_table["lag"]]
-    ).sum().unstack(fill_value=0.0)
-    wide_n = msd_table.pivot_table(index="particle", columns="lag", values="n_pairs",
-                                   aggfunc="sum", fill_value=0)
+    wide_s = (
+        (msd_table["msd_um2"] * msd_table["n_pairs"])
+        .groupby([msd_table["particle"], msd_table["lag"]])
+        .sum()
+        .unstack(fill_value=0.0)
+    )
+    wide_n = msd_table.pivot_table(index="particle", columns="lag", values="n_pairs", aggfunc="sum", fill_value=0)
     lag_s = msd_table.groupby("lag")["lag_s"].first().reindex(wide_s.columns).to_numpy()
     S, N = wide_s.to_numpy(), wide_n.reindex_like(wide_s).to_numpy(np.float64)
     if sigma is not None and len(sigma) != len(lag_s):

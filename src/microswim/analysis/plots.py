@@ -59,12 +59,12 @@ def plot_msd(emsd, path, *, prw=None, ballistic=None, diffusive=None, dims=3):
         ax.loglog(t, prw_msd(t, prw.v, prw.tau), "C0-", label=f"PRW: tau_R = {prw.tau:.3g} s")
     if ballistic is not None and np.isfinite(ballistic.v):
         tb = t[t <= ballistic.lag_max_s]
-        ax.loglog(tb, ballistic.v**2 * tb**2 + ballistic.c, "C1--",
-                  label=f"ballistic: v = {ballistic.v:.3g} um/s")
+        ax.loglog(tb, ballistic.v**2 * tb**2 + ballistic.c, "C1--", label=f"ballistic: v = {ballistic.v:.3g} um/s")
     if diffusive is not None and np.isfinite(diffusive.D):
         td = t[t >= diffusive.lag_min_s]
-        ax.loglog(td, 2 * dims * diffusive.D * td + diffusive.c, "C2--",
-                  label=f"diffusive: D = {diffusive.D:.3g} um^2/s")
+        ax.loglog(
+            td, 2 * dims * diffusive.D * td + diffusive.c, "C2--", label=f"diffusive: D = {diffusive.D:.3g} um^2/s"
+        )
         ax.axvspan(diffusive.lag_min_s, diffusive.lag_max_s, color="C2", alpha=0.1)
     ax.set(xlabel="lag (s)", ylabel="MSD (um^2)")
     ax.legend(fontsize=8)
@@ -93,9 +93,14 @@ def plot_cmc(cmc_table, path, *, steady=None):
     ax.plot(t, cmc_table["cmc"], "k-", lw=1)
     if steady is not None and np.isfinite(steady.t_start_s):
         ax.axvspan(steady.t_start_s, t.max(), color="gold", alpha=0.3, label="steady state")
-        ax.fill_between([steady.t_start_s, t.max()], steady.value - steady.std,
-                        steady.value + steady.std, color="C3", alpha=0.3,
-                        label=f"CMC = {steady.value:.3g} +- {steady.std:.2g} (s.d.)")
+        ax.fill_between(
+            [steady.t_start_s, t.max()],
+            steady.value - steady.std,
+            steady.value + steady.std,
+            color="C3",
+            alpha=0.3,
+            label=f"CMC = {steady.value:.3g} +- {steady.std:.2g} (s.d.)",
+        )
         ax.legend(fontsize=8)
     ax.set(xlabel="t (s)", ylabel="CMC (scale -0.5..0.5)")
     return _save(fig, path)
@@ -117,7 +122,6 @@ def plot_reversal_bias(binned, path):
     """Relative reversing rate bias against mean speed (paper Figure 5c)."""
     fig = _figure(figsize=(5, 4))
     ax = fig.add_subplot()
-    ax.errorbar(binned["speed_um_s"], binned["reversal_bias"], binned["reversal_bias_err"],
-                fmt="o")
+    ax.errorbar(binned["speed_um_s"], binned["reversal_bias"], binned["reversal_bias_err"], fmt="o")
     ax.set(xlabel="mean speed (um/s)", ylabel="relative reversing rate bias")
     return _save(fig, path)

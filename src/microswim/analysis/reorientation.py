@@ -20,8 +20,7 @@ from .helix import DEFAULT_HELIX_ENGINE, segment_tracks
 __all__ = ["angle_mode", "angles_between_axes", "angles_between_segments", "match_events", "reorientations"]
 
 
-def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6,
-                   engine=DEFAULT_HELIX_ENGINE, **units):
+def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6, engine=DEFAULT_HELIX_ENGINE, **units):
     """Interruptions between helical segments and the angle between the helix axes.
 
     Parameters
@@ -38,8 +37,9 @@ def reorientations(tracks, *, period_s=None, min_angle_deg=20.0, min_points=6,
     ``angle_deg`` (degrees; NaN when a neighbouring segment has fewer than
     ``min_points`` frames and so was not fitted), ``score_deg``.
     """
-    segments, events = segment_tracks(tracks, period_s=period_s, min_angle_deg=min_angle_deg,
-                                      min_points=min_points, engine=engine, **units)
+    segments, events = segment_tracks(
+        tracks, period_s=period_s, min_angle_deg=min_angle_deg, min_points=min_points, engine=engine, **units
+    )
     return angles_between_segments(segments, events)
 
 
@@ -117,12 +117,14 @@ def match_events(detected, truth, *, tolerance_s):
             if cost[i, j] <= tolerance_s:
                 row = {"particle": p, "t_true_s": tr["t_s"].iloc[i], "t_detected_s": de["t_s"].iloc[j]}
                 if "angle_deg" in tr and "angle_deg" in de:
-                    row.update(angle_true_deg=tr["angle_deg"].iloc[i],
-                               angle_detected_deg=de["angle_deg"].iloc[j])
+                    row.update(angle_true_deg=tr["angle_deg"].iloc[i], angle_detected_deg=de["angle_deg"].iloc[j])
                 rows.append(row)
-    pairs = pd.DataFrame(rows, columns=["particle", "t_true_s", "t_detected_s",
-                                        "angle_true_deg", "angle_detected_deg"][: 5 if rows and
-                                        "angle_true_deg" in rows[0] else 3])
+    pairs = pd.DataFrame(
+        rows,
+        columns=["particle", "t_true_s", "t_detected_s", "angle_true_deg", "angle_detected_deg"][
+            : 5 if rows and "angle_true_deg" in rows[0] else 3
+        ],
+    )
     n = len(pairs)
     return {
         "precision": n / len(detected) if len(detected) else float("nan"),

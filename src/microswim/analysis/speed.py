@@ -34,9 +34,7 @@ def instantaneous_speed(tracks, **units):
     """
     tr = as_tracks(tracks, **units)
     dims = list(tr.attrs["dims"])
-    same = (tr["particle"].to_numpy()[1:] == tr["particle"].to_numpy()[:-1]) & (
-        np.diff(tr["frame"].to_numpy()) == 1
-    )
+    same = (tr["particle"].to_numpy()[1:] == tr["particle"].to_numpy()[:-1]) & (np.diff(tr["frame"].to_numpy()) == 1)
     d = np.diff(tr[dims].to_numpy(np.float64), axis=0)[same]
     dt = np.diff(tr["t"].to_numpy())[same]
     t_mid = tr["t"].to_numpy()[:-1][same] + dt / 2

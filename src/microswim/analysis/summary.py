@@ -68,10 +68,26 @@ def _from_dataset(ds, axis):
     return info
 
 
-def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
-            frame_interval=None, box_low=None, box_high=None, axis=None, up=1,
-            smoothing_s=1.0, period_s=None, min_angle_deg=20.0, msd_max_lag_s=None,
-            turn_step_s=None, turn_min_displacement_um=0.0, plots_on=True):
+def analyze(
+    data,
+    what=None,
+    out_dir=None,
+    *,
+    length_unit="um",
+    time_unit="s",
+    frame_interval=None,
+    box_low=None,
+    box_high=None,
+    axis=None,
+    up=1,
+    smoothing_s=1.0,
+    period_s=None,
+    min_angle_deg=20.0,
+    msd_max_lag_s=None,
+    turn_step_s=None,
+    turn_min_displacement_um=0.0,
+    plots_on=True,
+):
     """Run the selected measures and (with ``out_dir``) write the summary and plots.
 
     Parameters
@@ -109,23 +125,31 @@ def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
     wanted = measures.parse_what(what)
     info = {}
     if isinstance(data, pd.DataFrame):
-        info["tracks"] = as_tracks(data, length_unit=length_unit, time_unit=time_unit,
-                                   frame_interval=frame_interval)
+        info["tracks"] = as_tracks(data, length_unit=length_unit, time_unit=time_unit, frame_interval=frame_interval)
     elif hasattr(data, "data_vars"):
         info = _from_dataset(data, axis)
     else:
-        raise AnalysisInputError(f"analyze takes a tracks DataFrame or an xarray Dataset, "
-                                 f"got {type(data).__name__}")
+        raise AnalysisInputError(f"analyze takes a tracks DataFrame or an xarray Dataset, got {type(data).__name__}")
     if box_low is not None or box_high is not None:
         if box_low is None or box_high is None:
             raise AnalysisInputError("give both box_low and box_high")
         info["box"] = (float(box_low), float(box_high))
     tr = info["tracks"]
-    run = Run(tr, axis=axis or info.get("axis", "x"), up=info.get("up", up) if axis is None else up,
-              box=info.get("box"), activity=info.get("activity"), bacterium_body=info.get("bacterium_body"),
-              time=info.get("time"), smoothing_s=smoothing_s, period_s=period_s, min_angle_deg=min_angle_deg,
-              msd_max_lag_s=msd_max_lag_s, turn_step_s=turn_step_s,
-              turn_min_displacement_um=turn_min_displacement_um)
+    run = Run(
+        tr,
+        axis=axis or info.get("axis", "x"),
+        up=info.get("up", up) if axis is None else up,
+        box=info.get("box"),
+        activity=info.get("activity"),
+        bacterium_body=info.get("bacterium_body"),
+        time=info.get("time"),
+        smoothing_s=smoothing_s,
+        period_s=period_s,
+        min_angle_deg=min_angle_deg,
+        msd_max_lag_s=msd_max_lag_s,
+        turn_step_s=turn_step_s,
+        turn_min_displacement_um=turn_min_displacement_um,
+    )
     has = run.has()
     if wanted is None:
         wanted = [m for m in NAMES if not measures.unmet([m], has)]
@@ -143,9 +167,11 @@ def analyze(data, what=None, out_dir=None, *, length_unit="um", time_unit="s",
     if out:
         out.mkdir(parents=True, exist_ok=True)
     run.out = out if plots_on and out else None
-    run.res = res = {"n_tracks": int(tr["particle"].nunique()),
-                     "duration_total_s": float(tr.groupby("particle")["t"].agg(np.ptp).sum()),
-                     "frame_interval_s": float(tr.attrs["frame_interval_s"])}
+    run.res = res = {
+        "n_tracks": int(tr["particle"].nunique()),
+        "duration_total_s": float(tr.groupby("particle")["t"].agg(np.ptp).sum()),
+        "frame_interval_s": float(tr.attrs["frame_interval_s"]),
+    }
     if run.out:
         run.figs.append(plots.plot_trajectories(tr, out / "trajectories.png"))
     for m in NAMES:  # registry order, whatever the order asked

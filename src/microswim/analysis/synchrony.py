@@ -69,8 +69,7 @@ def kinase_synchrony(activity, bacterium_body, *, t=None, t_min_s=None):
     body = np.asarray(bacterium_body)
     if a.ndim != 2 or body.shape != (a.shape[1],):
         raise AnalysisInputError(
-            f"activity (time, bacterium) {a.shape} and bacterium_body (bacterium,) "
-            f"{body.shape} do not match"
+            f"activity (time, bacterium) {a.shape} and bacterium_body (bacterium,) {body.shape} do not match"
         )
     if t_min_s is not None:
         if t is None:

@@ -97,8 +97,7 @@ def persistent_random_walk(n_tracks, n_frames, dt, speed_um_s, tau_s, rng, *, di
     return table(out, dt)
 
 
-def helix_positions(t, radius_um, pitch_um, frequency_hz, *, axis=(0, 0, 1), handedness=1,
-                    phase=0.0, origin=(0, 0, 0)):
+def helix_positions(t, radius_um, pitch_um, frequency_hz, *, axis=(0, 0, 1), handedness=1, phase=0.0, origin=(0, 0, 0)):
     """Points of an exact circular helix, (N, 3) um.
 
     ``r(t) = o + (p f t) a + R [c(t) - c(0)]``, ``c(t) = cos(h w t + phase) u +
@@ -127,8 +126,9 @@ def _rotating_path(t, v, omega):
     return v_par * t + (np.sin(w * t) * v_perp + (1 - np.cos(w * t)) * np.cross(n, v_perp)) / w
 
 
-def propelled_helix_track(t, force_pN, torque_pN_um, radius_um, viscosity, *, rng=None,
-                          r_body=None, e_body=None, rotation=None):
+def propelled_helix_track(
+    t, force_pN, torque_pN_um, radius_um, viscosity, *, rng=None, r_body=None, e_body=None, rotation=None
+):
     """Centre path of a sphere driven by one running bacterium (MODEL.md section 1).
 
     Body frame: F = f e, T = tau e + r x (f e), |r| = R, e . r = 0;
@@ -198,11 +198,26 @@ def reorienting_helical_tracks(
             end = start + segment_min_s + rng.exponential(segment_mean_s)
             sel = (t >= start) & (t < end)
             phase = rng.uniform(0, 2 * np.pi)
-            pos[sel] = helix_positions(t[sel] - start, radius_um, pitch_um, frequency_hz,
-                                       axis=axis, handedness=handedness, phase=phase,
-                                       origin=origin)
-            origin = helix_positions([end - start], radius_um, pitch_um, frequency_hz, axis=axis,
-                                     handedness=handedness, phase=phase, origin=origin)[0]
+            pos[sel] = helix_positions(
+                t[sel] - start,
+                radius_um,
+                pitch_um,
+                frequency_hz,
+                axis=axis,
+                handedness=handedness,
+                phase=phase,
+                origin=origin,
+            )
+            origin = helix_positions(
+                [end - start],
+                radius_um,
+                pitch_um,
+                frequency_hz,
+                axis=axis,
+                handedness=handedness,
+                phase=phase,
+                origin=origin,
+            )[0]
             rest = (t >= end) & (t < end + pause_s)
             pos[rest] = origin
             theta = np.deg2rad(rng.uniform(*angle_range_deg))
@@ -219,8 +234,7 @@ def reorienting_helical_tracks(
     return tracks, ev
 
 
-def telegraph_tracks(n_tracks, n_frames, dt, speed_um_s, rate_up_hz, rate_down_hz, rng,
-                     *, start_x_um=0.0):
+def telegraph_tracks(n_tracks, n_frames, dt, speed_um_s, rate_up_hz, rate_down_hz, rng, *, start_x_um=0.0):
     """1D run-and-reverse motion along x (y = z = 0) with heading-dependent rates.
 
     Velocity +v or -v; a run heading +x (up) reverses at rate ``rate_up_hz``,

@@ -72,8 +72,9 @@ __all__ = [
 
 #: TrackMate's length-unit names -> a key of LENGTH_UNITS ("pixel": no calibration, an error)
 LENGTH_NAMES = {
-    **dict.fromkeys(("um", "µm", "μm", "micron", "microns", "micrometer", "micrometers", "micrometre",
-                     "micrometres"), "um"),
+    **dict.fromkeys(
+        ("um", "µm", "μm", "micron", "microns", "micrometer", "micrometers", "micrometre", "micrometres"), "um"
+    ),
     **dict.fromkeys(("nm", "nanometer", "nanometers", "nanometre", "nanometres"), "nm"),
     **dict.fromkeys(("mm", "millimeter", "millimeters", "millimetre", "millimetres"), "mm"),
     **dict.fromkeys(("m", "meter", "meters", "metre", "metres"), "m"),
@@ -98,8 +99,10 @@ TRACK_FILE_SUFFIXES = {
 
 #: what a TrackMate file must give, for the messages
 NEEDED = "TRACK_ID, POSITION_X, POSITION_Y and POSITION_T or FRAME (POSITION_Z optional)"
-XML_NEEDED = ("Spot attributes ID, POSITION_X, POSITION_Y and POSITION_T or FRAME (POSITION_Z optional), "
-              "and Track/Edge elements with SPOT_SOURCE_ID, SPOT_TARGET_ID")
+XML_NEEDED = (
+    "Spot attributes ID, POSITION_X, POSITION_Y and POSITION_T or FRAME (POSITION_Z optional), "
+    "and Track/Edge elements with SPOT_SOURCE_ID, SPOT_TARGET_ID"
+)
 #: spot feature -> column of the tracks table
 COLUMNS = {"POSITION_X": "x", "POSITION_Y": "y", "POSITION_Z": "z", "POSITION_T": "t", "FRAME": "frame"}
 
@@ -127,66 +130,88 @@ def _unit_key(name, names, kind, where):
     return found
 
 
+def _dims(raw):
+    """(raw without an all-zero z, how the dimension was decided)."""
+    if "z" not in raw.columns:
+        return raw, "2D: no POSITION_Z"
+    if (raw["z"] == 0).all():
+        return raw.drop(columns="z"), "2D: POSITION_Z is 0 for every spot"
+    return raw, "3D: POSITION_Z varies"
+
+
+def _length_unit(length_unit, file_length, where, notes):
+    """The length unit: the caller's, else the file's (pixels refused), else um (noted)."""
+    if length_unit is not None:
+        return length_unit
+    if file_length is None:
+        notes.append("positions taken as um")
+        return "um"
+    lu = _unit_key(file_length, LENGTH_NAMES, "length", where)
+    if lu == "pixel":
+        raise AnalysisInputError(
+            f"{where}: positions are in pixels (the image had no spatial calibration); give the "
+            f"pixel size as the length unit (length_unit, --length-unit: um per pixel, e.g. 0.16)"
+        )
+    return lu
+
+
+def _time_unit(raw, time_unit, file_time, frame_interval, where, notes):
+    """(raw, the time unit): the caller's, else the file's (frames: FRAME and a frame interval), else s."""
+    if time_unit is not None:
+        return raw, time_unit
+    if file_time is None:
+        if "t" in raw.columns:
+            notes.append("times taken as s")
+        return raw, "s"
+    tu = _unit_key(file_time, TIME_NAMES, "time", where)
+    if tu != "frame":
+        return raw, tu
+    # POSITION_T counts frames: use FRAME (or it) and a frame interval
+    if "frame" not in raw.columns:
+        raw = raw.rename(columns={"t": "frame"})
+    raw = raw.drop(columns=[c for c in ("t",) if c in raw.columns])
+    if frame_interval is None:
+        raise AnalysisInputError(
+            f"{where}: times are in frames (the image had no frame interval); give "
+            f"frame_interval (--frame-interval: time between frames, in s or the time unit)"
+        )
+    return raw, "s"
+
+
+def _refuse_splits(raw, where):
+    """AnalysisInputError when a track has two spots at one time (TrackMate's split or merge)."""
+    when = "t" if "t" in raw.columns else "frame"
+    if when not in raw.columns:
+        return
+    dup = raw.duplicated(["particle", when])
+    if dup.any():
+        p, v = raw.loc[dup, "particle"].iloc[0], raw.loc[dup, when].iloc[0]
+        p = p.item() if isinstance(p, np.generic) else p
+        raise AnalysisInputError(
+            f"{where}: track {p!r} has more than one spot at {'POSITION_T' if when == 't' else 'FRAME'} = "
+            f"{float(v):.10g} (a split or merge; {int(dup.sum())} such spot(s) in all): the analysis needs one "
+            f"spot per track and time; turn off track splitting and merging in TrackMate's tracker"
+        )
+
+
 def _finish(raw, where, fmt, file_length, file_time, length_unit, time_unit, frame_interval, dropped):
     """The canonical tracks table of the raw TrackMate spots ``raw`` (particle, x, y[, z][, t][,
     frame] in the file's units): units resolved, dimension decided, splits refused."""
     notes = []
-    if "z" not in raw.columns:
-        dims_from = "2D: no POSITION_Z"
-    elif (raw["z"] == 0).all():
-        raw = raw.drop(columns="z")
-        dims_from = "2D: POSITION_Z is 0 for every spot"
-    else:
-        dims_from = "3D: POSITION_Z varies"
-
-    lu = length_unit
-    if lu is None:
-        if file_length is None:
-            lu = "um"
-            notes.append("positions taken as um")
-        else:
-            lu = _unit_key(file_length, LENGTH_NAMES, "length", where)
-            if lu == "pixel":
-                raise AnalysisInputError(
-                    f"{where}: positions are in pixels (the image had no spatial calibration); give the "
-                    f"pixel size as the length unit (length_unit, --length-unit: um per pixel, e.g. 0.16)"
-                )
-    tu = time_unit
-    if tu is None:
-        if file_time is None:
-            tu = "s"
-            if "t" in raw.columns:
-                notes.append("times taken as s")
-        else:
-            tu = _unit_key(file_time, TIME_NAMES, "time", where)
-            if tu == "frame":  # POSITION_T counts frames: use FRAME (or it) and a frame interval
-                if "frame" not in raw.columns:
-                    raw = raw.rename(columns={"t": "frame"})
-                raw = raw.drop(columns=[c for c in ("t",) if c in raw.columns])
-                tu = "s"
-                if frame_interval is None:
-                    raise AnalysisInputError(
-                        f"{where}: times are in frames (the image had no frame interval); give "
-                        f"frame_interval (--frame-interval: time between frames, in s or the time unit)"
-                    )
+    raw, dims_from = _dims(raw)
+    lu = _length_unit(length_unit, file_length, where, notes)
+    raw, tu = _time_unit(raw, time_unit, file_time, frame_interval, where, notes)
     if notes:
-        warnings.warn(f"{where}: no units in the file: {' and '.join(notes)} (give length_unit / time_unit "
-                      f"otherwise)", TrackFileWarning, stacklevel=3)
-
-    when = "t" if "t" in raw.columns else "frame"
-    if when in raw.columns:
-        dup = raw.duplicated(["particle", when])
-        if dup.any():
-            p, v = raw.loc[dup, "particle"].iloc[0], raw.loc[dup, when].iloc[0]
-            p = p.item() if isinstance(p, np.generic) else p
-            raise AnalysisInputError(
-                f"{where}: track {p!r} has more than one spot at {'POSITION_T' if when == 't' else 'FRAME'} = "
-                f"{float(v):.10g} (a split or merge; {int(dup.sum())} such spot(s) in all): the analysis needs one "
-                f"spot per track and time; turn off track splitting and merging in TrackMate's tracker"
-            )
+        warnings.warn(
+            f"{where}: no units in the file: {' and '.join(notes)} (give length_unit / time_unit otherwise)",
+            TrackFileWarning,
+            stacklevel=3,
+        )
+    _refuse_splits(raw, where)
     if dropped:
         warnings.warn(f"{where}: dropped {'; '.join(dropped)}", TrackFileWarning, stacklevel=3)
     out = as_tracks(raw, length_unit=lu, time_unit=tu, frame_interval=frame_interval)
+
     def origin(given, found):
         return "caller" if given is not None else ("file" if found is not None else "assumed")
 
@@ -224,6 +249,80 @@ def _particles(ids):
 
 
 # ---------------------------------------------------------------------------------------- XML
+def _tracked(ids, track_of, filtered):
+    """(TRACK_ID per spot (object array, None outside tracks), the mask of spots kept (in a track
+    and, when the file has FilteredTracks, in one of them), what was dropped in words)."""
+    n = len(ids)
+    tid = np.array([track_of.get(i) for i in ids], dtype=object)
+    keep = np.array([t is not None for t in tid])
+    dropped = []
+    if not keep.all():
+        dropped.append(f"{int((~keep).sum())} of {n} spots that are in no track")
+    if filtered is not None:
+        kept = np.array([t in filtered for t in tid]) & keep
+        if (keep & ~kept).any():
+            nt = len({t for t, k, f in zip(tid, keep, kept) if k and not f})
+            dropped.append(f"{int((keep & ~kept).sum())} spots of {nt} track(s) not in FilteredTracks")
+        keep = kept
+    return tid, keep, dropped
+
+
+class _XmlSpots:
+    """The spots, their tracks and the Model's units of a TrackMate XML file, gathered from the
+    ``start`` and ``end`` events of :func:`xml.etree.ElementTree.iterparse` (elements cleared as
+    they are read, so that big files stream)."""
+
+    def __init__(self, path):
+        self.path = path
+        self.ids, self.feats = [], {k: [] for k in COLUMNS}
+        self.track_of = {}  # spot ID -> TRACK_ID of an edge naming it
+        self.filtered = None  # TRACK_IDs of FilteredTracks, when the element is there
+        self.model = self.track = self.root = None
+        self.inside = {"AllSpots": False, "AllTracks": False, "FilteredTracks": False}
+        self.seen_spots = False
+
+    def start(self, elem):
+        tag = elem.tag
+        if self.root is None:
+            self.root = tag
+            if tag != "TrackMate":
+                raise TrackFileError(
+                    f"{self.path} is not a TrackMate XML file: its root element is <{tag}>, not <TrackMate>"
+                )
+        elif tag == "Model":
+            self.model = dict(elem.attrib)
+        elif tag in self.inside:
+            self.inside[tag] = True
+            self.seen_spots |= tag == "AllSpots"
+            if tag == "FilteredTracks":
+                self.filtered = set()
+        elif tag == "Track" and self.inside["AllTracks"]:
+            self.track = elem.get("TRACK_ID")
+
+    def end(self, elem):
+        tag = elem.tag
+        if tag == "Spot" and self.inside["AllSpots"]:
+            self.ids.append(elem.get("ID"))
+            for k, v in self.feats.items():
+                v.append(elem.get(k))
+            elem.clear()
+        elif tag == "Edge" and self.track is not None:
+            for key in ("SPOT_SOURCE_ID", "SPOT_TARGET_ID"):
+                sid = elem.get(key)
+                if sid is not None:
+                    self.track_of[sid] = self.track
+            elem.clear()
+        elif tag == "Track":
+            self.track = None
+            elem.clear()
+        elif tag == "TrackID" and self.inside["FilteredTracks"] and elem.get("TRACK_ID") is not None:
+            self.filtered.add(elem.get("TRACK_ID"))
+        elif tag == "SpotsInFrame":
+            elem.clear()
+        elif tag in self.inside:
+            self.inside[tag] = False
+
+
 def read_trackmate_xml(path, *, length_unit=None, time_unit=None, frame_interval=None):
     """Tracks of a TrackMate XML file (see the module docstring), in um and s.
 
@@ -254,84 +353,37 @@ def read_trackmate_xml(path, *, length_unit=None, time_unit=None, frame_interval
     """
     path = Path(path)
     where = f"TrackMate XML {path}"
-    ids, feats = [], {k: [] for k in COLUMNS}
-    track_of = {}  # spot ID -> TRACK_ID of an edge naming it
-    filtered = None  # TRACK_IDs of FilteredTracks, when the element is there
-    model, track, root = None, None, None
-    inside = {"AllSpots": False, "AllTracks": False, "FilteredTracks": False}
-    seen_spots = False
+    x = _XmlSpots(path)
     try:
         for event, elem in ET.iterparse(str(path), events=("start", "end")):
-            tag = elem.tag
-            if event == "start":
-                if root is None:
-                    root = tag
-                    if tag != "TrackMate":
-                        raise TrackFileError(f"{path} is not a TrackMate XML file: its root element is <{tag}>, "
-                                             f"not <TrackMate>")
-                elif tag == "Model":
-                    model = dict(elem.attrib)
-                elif tag in inside:
-                    inside[tag] = True
-                    seen_spots |= tag == "AllSpots"
-                    if tag == "FilteredTracks":
-                        filtered = set()
-                elif tag == "Track" and inside["AllTracks"]:
-                    track = elem.get("TRACK_ID")
-                continue
-            if tag == "Spot" and inside["AllSpots"]:
-                a = elem.attrib
-                ids.append(a.get("ID"))
-                for k, v in feats.items():
-                    v.append(a.get(k))
-                elem.clear()
-            elif tag == "Edge" and track is not None:
-                for key in ("SPOT_SOURCE_ID", "SPOT_TARGET_ID"):
-                    sid = elem.get(key)
-                    if sid is not None:
-                        track_of[sid] = track
-                elem.clear()
-            elif tag == "Track":
-                track = None
-                elem.clear()
-            elif tag == "TrackID" and inside["FilteredTracks"] and elem.get("TRACK_ID") is not None:
-                filtered.add(elem.get("TRACK_ID"))
-            elif tag == "SpotsInFrame":
-                elem.clear()
-            elif tag in inside:
-                inside[tag] = False
+            (x.start if event == "start" else x.end)(elem)
     except ET.ParseError as err:
         raise TrackFileError(f"cannot read {where}: {_one_line(err)}") from None
     except OSError as err:
         raise TrackFileError(f"cannot read {where}: {_one_line(err)}") from None
-    if model is None or not seen_spots:
+    if x.model is None or not x.seen_spots:
         raise TrackFileError(f"{path} is not a TrackMate XML file: it has no Model/AllSpots element")
+    ids, feats, track_of, filtered, model = x.ids, x.feats, x.track_of, x.filtered, x.model
     n = len(ids)
     if n == 0:
         raise AnalysisInputError(f"{where}: no spots (AllSpots is empty)")
 
     present = {k for k, v in feats.items() if any(x is not None for x in v)}
-    missing = [k for k in ("ID", "POSITION_X", "POSITION_Y") if not (any(i is not None for i in ids) if k == "ID"
-                                                                      else k in present)]
+    missing = [
+        k
+        for k in ("ID", "POSITION_X", "POSITION_Y")
+        if not (any(i is not None for i in ids) if k == "ID" else k in present)
+    ]
     if not present & {"POSITION_T", "FRAME"}:
         missing.append("POSITION_T or FRAME")
     if missing:
         raise AnalysisInputError(f"{where}: the spots lack attribute(s) {missing}; needed: {XML_NEEDED}")
     if not track_of:
-        raise AnalysisInputError(f"{where}: no spot is in a track ({n} spots, no Track/Edge links them); "
-                                 f"needed: {XML_NEEDED}")
+        raise AnalysisInputError(
+            f"{where}: no spot is in a track ({n} spots, no Track/Edge links them); needed: {XML_NEEDED}"
+        )
 
-    tid = np.array([track_of.get(i) for i in ids], dtype=object)
-    keep = np.array([t is not None for t in tid])
-    dropped = []
-    if not keep.all():
-        dropped.append(f"{int((~keep).sum())} of {n} spots that are in no track")
-    if filtered is not None:
-        kept = np.array([t in filtered for t in tid]) & keep
-        if (keep & ~kept).any():
-            nt = len({t for t, k, f in zip(tid, keep, kept) if k and not f})
-            dropped.append(f"{int((keep & ~kept).sum())} spots of {nt} track(s) not in FilteredTracks")
-        keep = kept
+    tid, keep, dropped = _tracked(ids, track_of, filtered)
     if not keep.any():
         raise AnalysisInputError(f"{where}: no spot is left in a track that FilteredTracks keeps")
     idx = np.flatnonzero(keep)
@@ -344,8 +396,17 @@ def read_trackmate_xml(path, *, length_unit=None, time_unit=None, frame_interval
     for k, col in COLUMNS.items():
         if k in present:
             raw[col] = _numbers([feats[k][i] for i in idx], k, where, label)
-    return _finish(raw, where, "TrackMate XML", model.get("spatialunits"), model.get("timeunits"),
-                   length_unit, time_unit, frame_interval, dropped)
+    return _finish(
+        raw,
+        where,
+        "TrackMate XML",
+        model.get("spatialunits"),
+        model.get("timeunits"),
+        length_unit,
+        time_unit,
+        frame_interval,
+        dropped,
+    )
 
 
 # ---------------------------------------------------------------------------------------- CSV
@@ -405,8 +466,11 @@ def read_trackmate_spots_csv(path, *, length_unit=None, time_unit=None, frame_in
     if "POSITION_T" not in cols and "FRAME" not in cols:
         missing.append("POSITION_T or FRAME")
     if missing:
-        hint = (" (this looks like TrackMate's tracks or edges table: export the spots table)"
-                if "TRACK_ID" in cols and "POSITION_X" not in cols else "")
+        hint = (
+            " (this looks like TrackMate's tracks or edges table: export the spots table)"
+            if "TRACK_ID" in cols and "POSITION_X" not in cols
+            else ""
+        )
         raise AnalysisInputError(f"{where} lacks column(s) {missing}; it needs {NEEDED}{hint}; it has {cols}")
     extra = 0
     for v in head["POSITION_X"].tolist()[:3]:  # header rows: a POSITION_X that is text, not a number
@@ -420,6 +484,7 @@ def read_trackmate_spots_csv(path, *, length_unit=None, time_unit=None, frame_in
         units = paren[0]
     elif extra == 3:
         units = rows[2]
+
     def unit_of(col):
         v = str(units[col]).strip() if units is not None and col in cols else ""
         return v or None
@@ -447,8 +512,9 @@ def read_trackmate_spots_csv(path, *, length_unit=None, time_unit=None, frame_in
     for k, col in COLUMNS.items():
         if k in cols:
             raw[col] = _numbers(df.loc[keep, k].tolist(), k, where, label)
-    return _finish(raw, where, "TrackMate spots CSV", file_length, file_time, length_unit, time_unit,
-                   frame_interval, dropped)
+    return _finish(
+        raw, where, "TrackMate spots CSV", file_length, file_time, length_unit, time_unit, frame_interval, dropped
+    )
 
 
 # ---------------------------------------------------------------------------------------- any track file
@@ -485,11 +551,17 @@ def read_track_file(path, *, length_unit=None, time_unit=None, frame_interval=No
     if suffix == ".csv" and is_trackmate_csv(path):
         return read_trackmate_spots_csv(path, **units)
     if suffix not in TRACK_FILE_SUFFIXES:
-        raise TrackFileError(f"{path.name} is not a track file: expected a track table (.csv, .parquet) or "
-                             f"a TrackMate file (.xml, or its spots .csv)")
+        raise TrackFileError(
+            f"{path.name} is not a track file: expected a track table (.csv, .parquet) or "
+            f"a TrackMate file (.xml, or its spots .csv)"
+        )
     try:
         df = pd.read_csv(path) if suffix == ".csv" else pd.read_parquet(path)
     except Exception as err:  # noqa: BLE001 - a damaged or foreign file: one line, no traceback
         raise TrackFileError(f"cannot read track table {path}: {_one_line(err)}") from None
-    return as_tracks(df, length_unit="um" if length_unit is None else length_unit,
-                     time_unit="s" if time_unit is None else time_unit, frame_interval=frame_interval)
+    return as_tracks(
+        df,
+        length_unit="um" if length_unit is None else length_unit,
+        time_unit="s" if time_unit is None else time_unit,
+        frame_interval=frame_interval,
+    )

@@ -171,9 +171,7 @@ def as_tracks(
     if "t" not in tracks.columns and "frame" not in tracks.columns:
         missing.append("t (or frame)")
     if missing:
-        raise AnalysisInputError(
-            f"the tracks table lacks column(s) {missing}; it has {list(tracks.columns)}"
-        )
+        raise AnalysisInputError(f"the tracks table lacks column(s) {missing}; it has {list(tracks.columns)}")
     if tracks["particle"].isna().any():
         raise AnalysisInputError("column 'particle' has missing values")
     lscale = _scale(length_unit, LENGTH_UNITS, "length")
@@ -185,8 +183,7 @@ def as_tracks(
     else:
         if frame_interval is None:
             raise AnalysisInputError(
-                "the table has 'frame' but no 't' column: give frame_interval "
-                "(time between frames, in time_unit)"
+                "the table has 'frame' but no 't' column: give frame_interval (time between frames, in time_unit)"
             )
         out["t"] = _numeric(tracks, "frame") * float(frame_interval) * tscale
     for c in columns:

@@ -67,9 +67,7 @@ def cpu_name() -> str:
 
 
 def simulator_of(cal: Calibration) -> Simulator:
-    return Simulator(
-        cal.base.to_dict(), tuple(cal.names), cal.plan, cal.target, cal.sigma, cal.source, cal.observation
-    )
+    return Simulator(cal.base.to_dict(), tuple(cal.names), cal.plan, cal.target, cal.sigma, cal.source, cal.observation)
 
 
 def weighted_quantile(x, w, q):

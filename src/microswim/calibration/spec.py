@@ -504,7 +504,7 @@ def _longest_seen(obs: Observation | None, base: Scenario) -> float:
     """The longest track the observation can give, s (the run's duration without one)."""
     if obs is None:
         return base.simulation.duration
-    rec = (obs.duration if obs.duration is not None else base.simulation.duration - obs.start)
+    rec = obs.duration if obs.duration is not None else base.simulation.duration - obs.start
     return min(rec, obs.max_duration) if obs.max_duration is not None else rec
 
 
@@ -618,39 +618,43 @@ def calibration_from_dict(
         _check_parameter(base, path, prior, source)
     _check_statistics(spec, base, source)
     obs = _observation(spec, base, source)
-    dt = base.simulation.record_interval
-    if obs is not None:
-        if obs.frame_interval is not None:
-            _whole_frames(obs, base, source)
+    dt = base.simulation.record_interval  # the frame interval of the statistics, s
+    if obs is not None and obs.frame_interval is not None:
+        _whole_frames(obs, base, source)
+        if not math.isclose(obs.frame_interval, dt, rel_tol=1e-9):
             dt = obs.frame_interval
-        if obs.frame_interval is None or math.isclose(dt, base.simulation.record_interval, rel_tol=1e-9):
-            dt = base.simulation.record_interval
     if spec.targets.table is not None:
-        vec = [s for s in spec.statistics if s in VECTORS]
-        if vec:
-            raise CalibrationError(
-                f"{source}: the vector statistic(s) {vec} need measured tracks ([targets.tracks]); "
-                f"a [targets.table] gives scalars only"
-            )
-        missing = [s for s in spec.statistics if s not in spec.targets.table]
-        extra = [s for s in spec.targets.table if s not in spec.statistics]
-        if missing:
-            raise CalibrationError(f"{source}: [targets.table] has no value for statistic(s) {missing}")
-        if extra:
-            raise CalibrationError(
-                f"{source}: [targets.table] gives {extra}, which are not in 'statistics' "
-                f"({spec.statistics}); add them there or remove them"
-            )
-        plan = _plan(spec, base, _longest_seen(obs, base) / 2, dt, source)
-        values = {s: spec.targets.table[s].value for s in spec.statistics}
-        sigma = np.array([spec.targets.table[s].error for s in spec.statistics])
-        base, population = _size_population(spec, base, obs, plan, obs.max_tracks if obs else None, source)
-        return Calibration(spec, base, plan, plan.vector(values), sigma, values, None, source, obs, population)
-    tt = spec.targets.tracks
-    path = Path(tt.file)
-    if not path.is_absolute() and folder is not None:
-        path = folder / path
-    tracks = read_tracks(path, tt)
+        return _table_calibration(spec, base, obs, dt, source)
+    return _tracks_calibration(spec, base, obs, dt, folder, source)
+
+
+def _table_calibration(spec: CalibrationSpec, base: Scenario, obs, dt: float, source: str) -> Calibration:
+    """The calibration against a [targets.table] of statistics with their errors."""
+    vec = [s for s in spec.statistics if s in VECTORS]
+    if vec:
+        raise CalibrationError(
+            f"{source}: the vector statistic(s) {vec} need measured tracks ([targets.tracks]); "
+            f"a [targets.table] gives scalars only"
+        )
+    missing = [s for s in spec.statistics if s not in spec.targets.table]
+    extra = [s for s in spec.targets.table if s not in spec.statistics]
+    if missing:
+        raise CalibrationError(f"{source}: [targets.table] has no value for statistic(s) {missing}")
+    if extra:
+        raise CalibrationError(
+            f"{source}: [targets.table] gives {extra}, which are not in 'statistics' "
+            f"({spec.statistics}); add them there or remove them"
+        )
+    plan = _plan(spec, base, _longest_seen(obs, base) / 2, dt, source)
+    values = {s: spec.targets.table[s].value for s in spec.statistics}
+    sigma = np.array([spec.targets.table[s].error for s in spec.statistics])
+    base, population = _size_population(spec, base, obs, plan, obs.max_tracks if obs else None, source)
+    return Calibration(spec, base, plan, plan.vector(values), sigma, values, None, source, obs, population)
+
+
+def _check_target_tracks(tracks: pd.DataFrame, spec: CalibrationSpec, base: Scenario, obs, dt: float, source: str):
+    """The target tracks against the set-up: frame interval, dimensions, number and length.
+    Returns (number of tracks, longest track in s)."""
     data_dt = float(tracks.attrs["frame_interval_s"])
     if not math.isclose(data_dt, dt, rel_tol=1e-6):
         raise CalibrationError(
@@ -662,9 +666,10 @@ def calibration_from_dict(
                 + (" or give observation.frame_interval" if obs is not None else "")
             )
         )
-    if obs is not None and len(tracks.attrs["dims"]) != len(obs.dims):
+    dims = len(tracks.attrs["dims"])
+    if obs is not None and dims != len(obs.dims):
         raise CalibrationError(
-            f"{source}: the target tracks are {len(tracks.attrs['dims'])}D but the observation's "
+            f"{source}: the target tracks are {dims}D but the observation's "
             f"{obs.view.kind} view gives {len(obs.dims)}D tracks ({', '.join(obs.dims)})"
         )
     n_tracks = tracks["particle"].nunique()
@@ -683,10 +688,21 @@ def calibration_from_dict(
         raise CalibrationError(
             f"{source}: the longest target track has {longest / dt + 1:.0f} frames; the statistics need at least 21"
         )
-    has = {THREE_D.name} if len(tracks.attrs["dims"]) == 3 else set()
+    has = {THREE_D.name} if dims == 3 else set()
     lacking = tracks_errors("statistic", {s: FAST.get(s) or SLOW[s] for s in spec.statistics}, has, among=(THREE_D,))
     if lacking:  # the channel comes from the base scenario (checked above), the dimensions from the tracks
-        raise CalibrationError(f"{source}: the target tracks are {len(tracks.attrs['dims'])}D: {'; '.join(lacking)}")
+        raise CalibrationError(f"{source}: the target tracks are {dims}D: {'; '.join(lacking)}")
+    return n_tracks, longest
+
+
+def _tracks_calibration(spec: CalibrationSpec, base: Scenario, obs, dt: float, folder, source: str) -> Calibration:
+    """The calibration against measured [targets.tracks], their statistics' errors bootstrapped."""
+    tt = spec.targets.tracks
+    path = Path(tt.file)
+    if not path.is_absolute() and folder is not None:
+        path = folder / path
+    tracks = read_tracks(path, tt)
+    n_tracks, longest = _check_target_tracks(tracks, spec, base, obs, dt, source)
     plan = _plan(spec, base, longest / 2, dt, source)
     ts = plan.pieces(tracks)
     values = plan.evaluate(ts)

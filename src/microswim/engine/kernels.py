@@ -73,8 +73,27 @@ def _log_event(b, t, face, code, ev_t, ev_face, ev_code, ev_n):
 
 
 @njit(**_OPTS)
-def _walls(b, p, hd, radius, low, high, rules, res, dist, trap, trap_face, release, t, u_res,
-           ev_t, ev_face, ev_code, ev_n, free_cell):
+def _walls(
+    b,
+    p,
+    hd,
+    radius,
+    low,
+    high,
+    rules,
+    res,
+    dist,
+    trap,
+    trap_face,
+    release,
+    t,
+    u_res,
+    ev_t,
+    ev_face,
+    ev_code,
+    ev_n,
+    free_cell,
+):
     """Apply the six faces to body b at position p (3 scalars); hd the heading (free cells).
 
     Returns the new position and heading as two 3-tuples."""
@@ -406,8 +425,15 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, beads, cells, prop, 
                         bp[BP_QW, q], bp[BP_QX, q], bp[BP_QY, q], bp[BP_QZ, q] = qw, qx, qy, qz
                         bp[BP_X, q], bp[BP_Y, q], bp[BP_Z, q] = px, py, pz
                 for q in range(nb):
-                    lx, ly, lz = quat_rotate(bp[BP_QW, q], bp[BP_QX, q], bp[BP_QY, q], bp[BP_QZ, q],
-                                             geo[GEO_SENSE, q], geo[GEO_SENSE + 1, q], geo[GEO_SENSE + 2, q])
+                    lx, ly, lz = quat_rotate(
+                        bp[BP_QW, q],
+                        bp[BP_QX, q],
+                        bp[BP_QY, q],
+                        bp[BP_QZ, q],
+                        geo[GEO_SENSE, q],
+                        geo[GEO_SENSE + 1, q],
+                        geo[GEO_SENSE + 2, q],
+                    )
                     L = linear_at(f1, f2, f3, f4, f5, f6, f7, f8, bp[BP_X, q] + lx, bp[BP_Y, q] + ly, bp[BP_Z, q] + lz)
                     lig[q] = ligand_energy_v(L, K_i, K_a)
             # pass 1: the pathway (vectorised). Written out here and in advance_free on purpose: a
@@ -465,9 +491,20 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, beads, cells, prop, 
                 fmag = (1.0 - tb) * geo[GEO_F_RUN, q] + tb * geo[GEO_F_TUMBLE, q]
                 osc_f = geo[GEO_OSC_F, q]
                 ex, ey, ez = geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q]
-                dx, dy, dz = wobble(ex, ey, ez, geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
-                                    geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
-                                    zz[ZZ_F, zo + q], zz[ZZ_F + 1, zo + q], osc_f)
+                dx, dy, dz = wobble(
+                    ex,
+                    ey,
+                    ez,
+                    geo[GEO_U, q],
+                    geo[GEO_U + 1, q],
+                    geo[GEO_U + 2, q],
+                    geo[GEO_W, q],
+                    geo[GEO_W + 1, q],
+                    geo[GEO_W + 2, q],
+                    zz[ZZ_F, zo + q],
+                    zz[ZZ_F + 1, zo + q],
+                    osc_f,
+                )
                 kf = np.float64(osc_f == 0.0)  # no oscillation: exactly e
                 ft[FT_F, q] = fmag * (kf * ex + (1.0 - kf) * dx)
                 ft[FT_F + 1, q] = fmag * (kf * ey + (1.0 - kf) * dy)
@@ -477,12 +514,24 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, beads, cells, prop, 
                 tsig = (1.0 - tb) * geo[GEO_T_RUN, q] - tb * geo[GEO_T_TUMBLE, q]
                 osc_t = geo[GEO_OSC_T, q]
                 ex, ey, ez = geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q]
-                qx, qy, qz = wobble(ex, ey, ez, geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
-                                    geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
-                                    zz[ZZ_T, zo + q], zz[ZZ_T + 1, zo + q], osc_t)
+                qx, qy, qz = wobble(
+                    ex,
+                    ey,
+                    ez,
+                    geo[GEO_U, q],
+                    geo[GEO_U + 1, q],
+                    geo[GEO_U + 2, q],
+                    geo[GEO_W, q],
+                    geo[GEO_W + 1, q],
+                    geo[GEO_W + 2, q],
+                    zz[ZZ_T, zo + q],
+                    zz[ZZ_T + 1, zo + q],
+                    osc_t,
+                )
                 kt = np.float64(osc_t == 0.0)
-                cx, cy, cz = cross(geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q],
-                                   ft[FT_F, q], ft[FT_F + 1, q], ft[FT_F + 2, q])
+                cx, cy, cz = cross(
+                    geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q], ft[FT_F, q], ft[FT_F + 1, q], ft[FT_F + 2, q]
+                )
                 ft[FT_T, q] = cx + tsig * (kt * ex + (1.0 - kt) * qx)
                 ft[FT_T + 1, q] = cy + tsig * (kt * ey + (1.0 - kt) * qy)
                 ft[FT_T + 2, q] = cz + tsig * (kt * ez + (1.0 - kt) * qz)
@@ -491,13 +540,34 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, beads, cells, prop, 
             if swivel_any:
                 for q in range(nb):
                     if mo[q] == TUMBLE and sv[q] > 0.0:
-                        xi, _ = normal_pair(uniform(st[q], c + np.uint64(SLOT_SWIVEL)),
-                                            uniform(st[q], c + np.uint64(SLOT_SWIVEL + 1)))
-                        (geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q], geo[GEO_U, q], geo[GEO_U + 1, q],
-                         geo[GEO_U + 2, q], geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q]) = swivel_frame(
-                            geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q],
-                            geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q], geo[GEO_U, q], geo[GEO_U + 1, q],
-                            geo[GEO_U + 2, q], geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q], sv[q] * xi)
+                        xi, _ = normal_pair(
+                            uniform(st[q], c + np.uint64(SLOT_SWIVEL)), uniform(st[q], c + np.uint64(SLOT_SWIVEL + 1))
+                        )
+                        (
+                            geo[GEO_E, q],
+                            geo[GEO_E + 1, q],
+                            geo[GEO_E + 2, q],
+                            geo[GEO_U, q],
+                            geo[GEO_U + 1, q],
+                            geo[GEO_U + 2, q],
+                            geo[GEO_W, q],
+                            geo[GEO_W + 1, q],
+                            geo[GEO_W + 2, q],
+                        ) = swivel_frame(
+                            geo[GEO_R, q],
+                            geo[GEO_R + 1, q],
+                            geo[GEO_R + 2, q],
+                            geo[GEO_E, q],
+                            geo[GEO_E + 1, q],
+                            geo[GEO_E + 2, q],
+                            geo[GEO_U, q],
+                            geo[GEO_U + 1, q],
+                            geo[GEO_U + 2, q],
+                            geo[GEO_W, q],
+                            geo[GEO_W + 1, q],
+                            geo[GEO_W + 2, q],
+                            sv[q] * xi,
+                        )
             # pass 3: the beads
             Bx = By = Bz = 0.0
             if magnetic:
@@ -524,8 +594,9 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, beads, cells, prop, 
                 wfx = wfy = wfz = gfx = gfy = gfz = 1.0
                 dfx = dfy = dfz = 0.0
                 if wallhyd and whyd[s] != 0.0:
-                    wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz = wall_factors(pos[s, 0], pos[s, 1], pos[s, 2],
-                                                                               radius[s], low, high)
+                    wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz = wall_factors(
+                        pos[s, 0], pos[s, 1], pos[s, 2], radius[s], low, high
+                    )
                 vx, vy, vz = mu_t[s] * wfx * vx, mu_t[s] * wfy * vy, mu_t[s] * wfz * vz
                 ox, oy, oz = mu_r[s] * gfx * ox, mu_r[s] * gfy * oy, mu_r[s] * gfz * oz
                 if soft_any:  # soft flagella (extension): bundles turn toward the flow at their attachment points
@@ -533,16 +604,36 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, beads, cells, prop, 
                     bwx, bwy, bwz = quat_rotate(qw, -qx, -qy, -qz, ox, oy, oz)
                     for q in range(offsets[s] - b0, offsets[s + 1] - b0):
                         if sk[q] > 0.0:
-                            gx, gy, gz = attachment_flow(bvx, bvy, bvz, bwx, bwy, bwz,
-                                                         geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q])
-                            (geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q], geo[GEO_U, q], geo[GEO_U + 1, q],
-                             geo[GEO_U + 2, q], geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q]) = relax_bundle(
-                                geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q], geo[GEO_U, q], geo[GEO_U + 1, q],
-                                geo[GEO_U + 2, q], gx, gy, gz, sk[q])
+                            gx, gy, gz = attachment_flow(
+                                bvx, bvy, bvz, bwx, bwy, bwz, geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q]
+                            )
+                            (
+                                geo[GEO_E, q],
+                                geo[GEO_E + 1, q],
+                                geo[GEO_E + 2, q],
+                                geo[GEO_U, q],
+                                geo[GEO_U + 1, q],
+                                geo[GEO_U + 2, q],
+                                geo[GEO_W, q],
+                                geo[GEO_W + 1, q],
+                                geo[GEO_W + 2, q],
+                            ) = relax_bundle(
+                                geo[GEO_E, q],
+                                geo[GEO_E + 1, q],
+                                geo[GEO_E + 2, q],
+                                geo[GEO_U, q],
+                                geo[GEO_U + 1, q],
+                                geo[GEO_U + 2, q],
+                                gx,
+                                gy,
+                                gz,
+                                sk[q],
+                            )
                 ddx, ddy, ddz, dw, dxq, dyq, dzq = screw_motion(vx, vy, vz, ox, oy, oz, dt)
                 px, py, pz = pos[s, 0] + ddx, pos[s, 1] + ddy, pos[s, 2] + ddz
                 quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(
-                    *quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz))
+                    *quat_mul(dw, dxq, dyq, dzq, qw, qx, qy, qz)
+                )
                 if brownian:
                     z0, z1, z2, z3, z4, z5 = kick_normals(bstart[s], c)
                     kt, kr = math.sqrt(2.0 * diff_t[s] * dt), math.sqrt(2.0 * diff_r[s] * dt)
@@ -550,17 +641,40 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, beads, cells, prop, 
                     px = px + kt * math.sqrt(wfx) * z0 + diff_t[s] * dfx * dt
                     py = py + kt * math.sqrt(wfy) * z1 + diff_t[s] * dfy * dt
                     pz = pz + kt * math.sqrt(wfz) * z2 + diff_t[s] * dfz * dt
-                    bw, bx, by, bz = quat_from_rotvec(kr * math.sqrt(gfx) * z3, kr * math.sqrt(gfy) * z4,
-                                                      kr * math.sqrt(gfz) * z5)
+                    bw, bx, by, bz = quat_from_rotvec(
+                        kr * math.sqrt(gfx) * z3, kr * math.sqrt(gfy) * z4, kr * math.sqrt(gfz) * z5
+                    )
                     quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(
-                        *quat_mul(bw, bx, by, bz, quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]))
+                        *quat_mul(bw, bx, by, bz, quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3])
+                    )
                 R = radius[s]
-                if has_box and not (low[0] + R <= px <= high[0] - R and low[1] + R <= py <= high[1] - R
-                                    and low[2] + R <= pz <= high[2] - R):
+                if has_box and not (
+                    low[0] + R <= px <= high[0] - R
+                    and low[1] + R <= py <= high[1] - R
+                    and low[2] + R <= pz <= high[2] - R
+                ):
                     u_res = uniform(start[offsets[s]], c + np.uint64(SLOT_EXTRA))
-                    (px, py, pz), _ = _walls(s, (px, py, pz), (0.0, 0.0, 0.0), R, low, high, rules, res, dist, trap,
-                                             trap_face, release, (step + 1) * dt, u_res, ev_t, ev_face, ev_code, ev_n,
-                                             False)
+                    (px, py, pz), _ = _walls(
+                        s,
+                        (px, py, pz),
+                        (0.0, 0.0, 0.0),
+                        R,
+                        low,
+                        high,
+                        rules,
+                        res,
+                        dist,
+                        trap,
+                        trap_face,
+                        release,
+                        (step + 1) * dt,
+                        u_res,
+                        ev_t,
+                        ev_face,
+                        ev_code,
+                        ev_n,
+                        False,
+                    )
                 pos[s, 0], pos[s, 1], pos[s, 2] = px, py, pz
         m[b0:b1] = mm
         a[b0:b1] = aa
@@ -679,8 +793,9 @@ def advance_free(n_steps, step0, env, path, box, walls, groups, cells, ev, opts)
                 if mo[q] != TUMBLE:
                     continue
                 g = group[b0 + q]
-                z1, _ = normal_pair(uniform(st[q], c + np.uint64(SLOT_TORQUE)),
-                                    uniform(st[q], c + np.uint64(SLOT_TORQUE + 1)))
+                z1, _ = normal_pair(
+                    uniform(st[q], c + np.uint64(SLOT_TORQUE)), uniform(st[q], c + np.uint64(SLOT_TORQUE + 1))
+                )
                 theta = abs(angle_mean[g] + angle_sd[g] * z1) % (2.0 * math.pi)
                 if theta > math.pi:
                     theta = 2.0 * math.pi - theta
@@ -688,7 +803,8 @@ def advance_free(n_steps, step0, env, path, box, walls, groups, cells, ev, opts)
                 hx, hy, hz = ph[PH_HEAD, q], ph[PH_HEAD + 1, q], ph[PH_HEAD + 2, q]
                 ux, uy, uz, wx, wy, wz = perpendicular_basis(hx, hy, hz)
                 ph[PH_HEAD, q], ph[PH_HEAD + 1, q], ph[PH_HEAD + 2, q] = turn(
-                    hx, hy, hz, ux, uy, uz, wx, wy, wz, math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi))
+                    hx, hy, hz, ux, uy, uz, wx, wy, wz, math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi)
+                )
             # pass 2: azimuths of the rotational-diffusion turns (vectorised)
             for q in range(nb):
                 az[AZ_SIN, q], az[AZ_COS, q] = sincos_2pi(uniform(st[q], c + np.uint64(SLOT_FORCE)))
@@ -697,8 +813,9 @@ def advance_free(n_steps, step0, env, path, box, walls, groups, cells, ev, opts)
                 hx, hy, hz = ph[PH_HEAD, q], ph[PH_HEAD + 1, q], ph[PH_HEAD + 2, q]
                 tb = np.float64(mo[q])  # 0 run, 1 tumble: blends, not branches
                 ux, uy, uz, wx, wy, wz = perpendicular_basis(hx, hy, hz)
-                nx, ny, nz = turn(hx, hy, hz, ux, uy, uz, wx, wy, wz, cp[CP_COS, q], cp[CP_SIN, q],
-                                  az[AZ_COS, q], az[AZ_SIN, q])
+                nx, ny, nz = turn(
+                    hx, hy, hz, ux, uy, uz, wx, wy, wz, cp[CP_COS, q], cp[CP_SIN, q], az[AZ_COS, q], az[AZ_SIN, q]
+                )
                 kd = (1.0 - tb) * cp[CP_DIFFUSES, q]
                 hx, hy, hz = kd * nx + (1.0 - kd) * hx, kd * ny + (1.0 - kd) * hy, kd * nz + (1.0 - kd) * hz
                 nrm = 1.0 / math.sqrt(hx * hx + hy * hy + hz * hz)
@@ -735,10 +852,27 @@ def advance_free(n_steps, step0, env, path, box, walls, groups, cells, ev, opts)
                     continue
                 heading = (ph[PH_HEAD, q], ph[PH_HEAD + 1, q], ph[PH_HEAD + 2, q])
                 u_res = uniform(st[q], c + np.uint64(SLOT_EXTRA + 1))
-                (px, py, pz), (hx, hy, hz) = _walls(q, (px, py, pz), heading, 0.0, low, high, rules, res, dist,
-                                                    tr, tf, rl,
-                                                    (step + 1) * dt, u_res, ev_t[b0:b1], ev_face[b0:b1], ev_code[b0:b1],
-                                                    ev_n[b0:b1], True)
+                (px, py, pz), (hx, hy, hz) = _walls(
+                    q,
+                    (px, py, pz),
+                    heading,
+                    0.0,
+                    low,
+                    high,
+                    rules,
+                    res,
+                    dist,
+                    tr,
+                    tf,
+                    rl,
+                    (step + 1) * dt,
+                    u_res,
+                    ev_t[b0:b1],
+                    ev_face[b0:b1],
+                    ev_code[b0:b1],
+                    ev_n[b0:b1],
+                    True,
+                )
                 ph[PH_POS, q], ph[PH_POS + 1, q], ph[PH_POS + 2, q] = px, py, pz
                 ph[PH_HEAD, q], ph[PH_HEAD + 1, q], ph[PH_HEAD + 2, q] = hx, hy, hz
         for q in range(nb):
@@ -791,8 +925,9 @@ def _collect(ev_t, ev_face, ev_code, ev_n, offset: int) -> np.ndarray:
     if lost:
         import warnings
 
-        warnings.warn(f"{lost} wall events did not fit the event buffer and were not logged", RuntimeWarning,
-                      stacklevel=3)
+        warnings.warn(
+            f"{lost} wall events did not fit the event buffer and were not logged", RuntimeWarning, stacklevel=3
+        )
     n = np.minimum(ev_n, ev_t.shape[1])
     rows = np.repeat(np.arange(len(n)), n)
     cols = np.arange(len(rows)) - np.repeat(np.cumsum(n) - n, n)
@@ -826,8 +961,9 @@ def _event_buffer(state: State, key: str, n: int, K: int) -> Events:
     record while it is large enough; the kernels zero the counts)."""
     buf = state.scratch.get(key)
     if buf is None or buf.time.shape[1] < K:
-        buf = state.scratch[key] = Events(np.zeros((n, K)), np.zeros((n, K), np.int8), np.zeros((n, K), np.int8),
-                                          np.zeros(n, np.int64))
+        buf = state.scratch[key] = Events(
+            np.zeros((n, K)), np.zeros((n, K), np.int8), np.zeros((n, K), np.int8), np.zeros(n, np.int64)
+        )
     return buf
 
 
@@ -843,15 +979,59 @@ def _swimmer_call(params: Params, state: State, ev: Events) -> tuple:
     sw = state.swimmers
     blocks = swimmer_blocks(sw.offsets)
     kernel = advance_swimmers if len(blocks) > 2 and numba.get_num_threads() > 1 else advance_swimmers_serial
-    beads = Beads(sw.pos, sw.quat, sw.radius, sw.mu_t, sw.mu_r, sw.trap, sw.trap_face, sw.release, sw.mag, sw.diff_t,
-                  sw.diff_r, sw.bstart, sw.whyd, sw.offsets, blocks)
-    cells = Cells(sw.r, sw.e, sw.u, sw.w, sw.sense, sw.m, sw.motor, sw.a, sw.hazard, sw.start, sw.osc_rho, sw.osc_sig,
-                  sw.osc, sw.soft, sw.swivel)
-    opts = SwimmerOptions(magnetic=bool(sw.mag.any()), brownian=bool(sw.diff_t.any() or sw.diff_r.any()),
-                          ou=bool(sw.osc_rho.any()), wallhyd=bool(params.has_box and sw.whyd.any()),
-                          soft=bool(sw.soft.any()), swivel=bool(sw.swivel.any()))
-    return kernel, SwimmerCall(_env(params), params.pathway, params.box, params.walls_swim, beads, cells,
-                               Propulsion.from_columns(sw.prop[sw.owner]), ev, opts)
+    beads = Beads(
+        sw.pos,
+        sw.quat,
+        sw.radius,
+        sw.mu_t,
+        sw.mu_r,
+        sw.trap,
+        sw.trap_face,
+        sw.release,
+        sw.mag,
+        sw.diff_t,
+        sw.diff_r,
+        sw.bstart,
+        sw.whyd,
+        sw.offsets,
+        blocks,
+    )
+    cells = Cells(
+        sw.r,
+        sw.e,
+        sw.u,
+        sw.w,
+        sw.sense,
+        sw.m,
+        sw.motor,
+        sw.a,
+        sw.hazard,
+        sw.start,
+        sw.osc_rho,
+        sw.osc_sig,
+        sw.osc,
+        sw.soft,
+        sw.swivel,
+    )
+    opts = SwimmerOptions(
+        magnetic=bool(sw.mag.any()),
+        brownian=bool(sw.diff_t.any() or sw.diff_r.any()),
+        ou=bool(sw.osc_rho.any()),
+        wallhyd=bool(params.has_box and sw.whyd.any()),
+        soft=bool(sw.soft.any()),
+        swivel=bool(sw.swivel.any()),
+    )
+    return kernel, SwimmerCall(
+        _env(params),
+        params.pathway,
+        params.box,
+        params.walls_swim,
+        beads,
+        cells,
+        Propulsion.from_columns(sw.prop[sw.owner]),
+        ev,
+        opts,
+    )
 
 
 def _free_call(params: Params, state: State, ev: Events) -> tuple:
@@ -860,8 +1040,9 @@ def _free_call(params: Params, state: State, ev: Events) -> tuple:
     fr = state.free
     bsize = block_target(len(fr.m))
     kernel = advance_free if len(fr.m) > bsize and numba.get_num_threads() > 1 else advance_free_serial
-    cells = FreeArrays(fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m, fr.motor, fr.a, fr.hazard,
-                       fr.start, fr.bstart)
+    cells = FreeArrays(
+        fr.pos, fr.e, fr.group, fr.trap, fr.trap_face, fr.release, fr.m, fr.motor, fr.a, fr.hazard, fr.start, fr.bstart
+    )
     opts = FreeOptions(brownian=bool((params.groups.D_brown > 0).any()), bsize=bsize)
     return kernel, FreeCall(_env(params), params.pathway, params.box, params.walls_free, params.groups, cells, ev, opts)
 
@@ -901,6 +1082,8 @@ def advance_numba(params: Params, state: State, n_steps: int) -> np.ndarray:
         return _run(params, state, n_steps, "swimmer", S, _swimmer_call, 0)
     if F and not S:
         return _run(params, state, n_steps, "free", F, _free_call, 0)
-    out = [_run(params, state, n_steps, "swimmer", S, _swimmer_call, 0),
-           _run(params, state, n_steps, "free", F, _free_call, S)]
+    out = [
+        _run(params, state, n_steps, "swimmer", S, _swimmer_call, 0),
+        _run(params, state, n_steps, "free", F, _free_call, S),
+    ]
     return np.concatenate(out)

@@ -128,8 +128,11 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
     if sw.diff_t.any() or sw.diff_r.any():  # Brownian kicks after the screw motion (extension)
         z = _kicks(sw.bstart, step)
         if wall:  # kicks with the local mobility, and the Ito drift kT div(M) dt
-            d = (d + np.sqrt(2.0 * sw.diff_t * dt)[:, None] * np.sqrt(fac[:, 0:3]) * z[:, :3]
-                 + (sw.diff_t * dt)[:, None] * fac[:, 3:6])
+            d = (
+                d
+                + np.sqrt(2.0 * sw.diff_t * dt)[:, None] * np.sqrt(fac[:, 0:3]) * z[:, :3]
+                + (sw.diff_t * dt)[:, None] * fac[:, 3:6]
+            )
             rv = np.sqrt(2.0 * sw.diff_r * dt)[:, None] * np.sqrt(fac[:, 6:9]) * z[:, 3:]
         else:
             d = d + np.sqrt(2.0 * sw.diff_t * dt)[:, None] * z[:, :3]
@@ -141,8 +144,19 @@ def _step_swimmers(p: Params, sw: Swimmers, step: int) -> list:
         first = sw.start[sw.offsets[:-1]]
         u_res = _draw(first, step, SLOT_EXTRA)
         pos = sw.pos.copy()
-        moved = apply_walls(pos, None, sw.radius, sw.trap, sw.trap_face, sw.release, (step + 1) * dt, p.low, p.high,
-                            *p.walls_swim, u_res)
+        moved = apply_walls(
+            pos,
+            None,
+            sw.radius,
+            sw.trap,
+            sw.trap_face,
+            sw.release,
+            (step + 1) * dt,
+            p.low,
+            p.high,
+            *p.walls_swim,
+            u_res,
+        )
         # a held bead did not move this step, so walls leave it where it is
         sw.pos[:] = pos
         events += [((step + 1) * dt, b, f, c) for b, f, c in moved]
@@ -191,8 +205,19 @@ def _step_free(p: Params, fr: FreeCells, step: int, offset: int) -> list:
         fr.pos[:] += kick
     if p.has_box:
         u_res = _draw(fr.start, step, SLOT_EXTRA + 1)
-        moved = apply_walls(fr.pos, fr.e, np.zeros(len(fr.m)), fr.trap, fr.trap_face, fr.release, (step + 1) * dt,
-                            p.low, p.high, *p.walls_free, u_res)
+        moved = apply_walls(
+            fr.pos,
+            fr.e,
+            np.zeros(len(fr.m)),
+            fr.trap,
+            fr.trap_face,
+            fr.release,
+            (step + 1) * dt,
+            p.low,
+            p.high,
+            *p.walls_free,
+            u_res,
+        )
         events += [((step + 1) * dt, b + offset, f, c) for b, f, c in moved]
     return events
 

@@ -47,8 +47,9 @@ def pathway_record(scenario: Scenario) -> Pathway:
     cluster, an extension, has w_tsr > 0, see pathway.mixed_energy)."""
     p = scenario.pathway
     N, K_i, K_a, w, K_i2, K_a2 = p.cluster()
-    return Pathway(*map(float, (N, p.alpha, p.m0, K_i, K_a, p.K_R, p.K_B, p.beta, p.omega0, p.g0, p.g1, p.K_D,
-                                w, K_i2, K_a2)))
+    return Pathway(
+        *map(float, (N, p.alpha, p.m0, K_i, K_a, p.K_R, p.K_B, p.beta, p.omega0, p.g0, p.g1, p.K_D, w, K_i2, K_a2))
+    )
 
 
 def make_params(scenario: Scenario) -> Params:
@@ -61,17 +62,25 @@ def make_params(scenario: Scenario) -> Params:
     else:
         walls_swim = walls_free = Walls(*encode_walls(WallsConfig()))  # unused without a box
     # shortest hold on a sticky wall (for an exponential one, a tenth of its mean): sizes the event buffers
-    holds = [r if d == 0 else 0.1 * r for walls in (walls_swim, walls_free)
-             for c, r, d in zip(*walls) if c == STICKY]
+    holds = [r if d == 0 else 0.1 * r for walls in (walls_swim, walls_free) for c, r, d in zip(*walls) if c == STICKY]
     res_min = min(holds or [math.inf])
     kT = thermal_energy(scenario.fluid.temperature)
     rows = [_free_group(g, sim.dt, kT, scenario.fluid.viscosity) for g in scenario.free_bacteria]
     n_fields = len(FreeGroups._fields)
     groups = FreeGroups(*np.array(rows or np.zeros((0, n_fields))).reshape(-1, n_fields).T.copy())
-    return Params(dt=sim.dt, key=run_key(sim.seed), pathway=pathway_record(scenario), fpar=encode_field(scenario),
-                  box=Box(has_box, low, high), walls_swim=walls_swim, walls_free=walls_free, groups=groups,
-                  shortest_hold=res_min, bfield=encode_magnetic(scenario.environment.magnetic_field),
-                  fgrid=encode_grid(scenario))
+    return Params(
+        dt=sim.dt,
+        key=run_key(sim.seed),
+        pathway=pathway_record(scenario),
+        fpar=encode_field(scenario),
+        box=Box(has_box, low, high),
+        walls_swim=walls_swim,
+        walls_free=walls_free,
+        groups=groups,
+        shortest_hold=res_min,
+        bfield=encode_magnetic(scenario.environment.magnetic_field),
+        fgrid=encode_grid(scenario),
+    )
 
 
 def _free_group(g: FreeBacteria, dt: float, kT: float, eta: float) -> list[float]:
@@ -81,8 +90,16 @@ def _free_group(g: FreeBacteria, dt: float, kT: float, eta: float) -> list[float
     step times. Brownian cells (extension) diffuse with D = kT / (6 pi eta a)."""
     theta = math.acos(math.exp(-2.0 * g.rotational_diffusion * dt))
     D = kT * translational_mobility(eta, g.brownian_radius) if g.brownian else 0.0
-    return [g.run_speed, g.tumble_speed, g.rotational_diffusion, math.radians(g.tumble_angle_mean_deg),
-            math.radians(g.tumble_angle_sd_deg), math.cos(theta), math.sin(theta), D]
+    return [
+        g.run_speed,
+        g.tumble_speed,
+        g.rotational_diffusion,
+        math.radians(g.tumble_angle_mean_deg),
+        math.radians(g.tumble_angle_sd_deg),
+        math.cos(theta),
+        math.sin(theta),
+        D,
+    ]
 
 
 def _positions(rng, spec, n: int, low, high, margin: float) -> np.ndarray:
@@ -110,8 +127,9 @@ _mixed_energy = libm.elementwise(_mixed, 6)
 _tumble_bias = libm.elementwise(pw.tumble_bias, 4)
 
 
-def _initial_pathway(rng, params: Params, L: np.ndarray, initial_motor: np.ndarray,
-                     locked: np.ndarray) -> tuple[np.ndarray, ...]:
+def _initial_pathway(
+    rng, params: Params, L: np.ndarray, initial_motor: np.ndarray, locked: np.ndarray
+) -> tuple[np.ndarray, ...]:
     """Adapted methylation (a = a0 at the local L), motor states (stationary draw, or fixed),
     activity a0 and the switching hazard left, Exp(1) (see pathway.spend_hazard).
 
@@ -197,18 +215,41 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, n
     sense = np.where(cat(shared, (0,)).astype(bool)[:, None], 0.0, r) if len(r) else r
     lab = pos[owner] + rotate(quat[owner], sense) if len(r) else np.zeros((0, 3))
     L = initial_ligand(params.fpar, params.fgrid, lab[:, 0], lab[:, 1], lab[:, 2])
-    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,)).astype(np.int64),
-                                           cat(locked, (0,)).astype(bool))
+    m, motor, a, hazard = _initial_pathway(
+        rng, params, L, cat(init_motor, (0,)).astype(np.int64), cat(locked, (0,)).astype(bool)
+    )
     mu_t, mu_r, brown = cat(mu_t, (0,)), cat(mu_r, (0,)), cat(brown, (0,))
     sw = Swimmers(
-        pos=pos, quat=quat, radius=radius, mu_t=mu_t, mu_r=mu_r,
-        prop=cat(prop, (0, 6)), offsets=offsets, trap=np.zeros(S, np.int8), trap_face=np.zeros(S, np.int8),
+        pos=pos,
+        quat=quat,
+        radius=radius,
+        mu_t=mu_t,
+        mu_r=mu_r,
+        prop=cat(prop, (0, 6)),
+        offsets=offsets,
+        trap=np.zeros(S, np.int8),
+        trap_face=np.zeros(S, np.int8),
         release=np.zeros(S),
-        r=r, e=e, u=u, w=w, m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(len(m), np.uint64),
-        sense=np.ascontiguousarray(sense), mag=cat(mag, (0, 3)), diff_t=brown * kT * mu_t, diff_r=brown * kT * mu_r,
-        bstart=np.zeros(S, np.uint64), osc_rho=(rho := cat(rho, (0,))), osc_sig=np.sqrt(1.0 - rho * rho),
-        osc=np.zeros((len(m), 4)), whyd=cat(whyd, (0,)),
-        soft=cat(soft, (0,)), swivel=cat(swivel, (0,)),
+        r=r,
+        e=e,
+        u=u,
+        w=w,
+        m=m,
+        motor=motor,
+        a=a,
+        hazard=hazard,
+        start=np.zeros(len(m), np.uint64),
+        sense=np.ascontiguousarray(sense),
+        mag=cat(mag, (0, 3)),
+        diff_t=brown * kT * mu_t,
+        diff_r=brown * kT * mu_r,
+        bstart=np.zeros(S, np.uint64),
+        osc_rho=(rho := cat(rho, (0,))),
+        osc_sig=np.sqrt(1.0 - rho * rho),
+        osc=np.zeros((len(m), 4)),
+        whyd=cat(whyd, (0,)),
+        soft=cat(soft, (0,)),
+        swivel=cat(swivel, (0,)),
     )
     return sw, counts
 
@@ -228,12 +269,21 @@ def _init_free(rng, scenario: Scenario, params: Params) -> FreeCells:
     cat = lambda xs, shape, dt=float: np.concatenate(xs) if xs else np.zeros(shape, dt)  # noqa: E731
     pos = cat(pos, (0, 3))
     L = initial_ligand(params.fpar, params.fgrid, pos[:, 0], pos[:, 1], pos[:, 2])
-    m, motor, a, hazard = _initial_pathway(rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64),
-                                           cat(locked, (0,), bool))
+    m, motor, a, hazard = _initial_pathway(
+        rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64), cat(locked, (0,), bool)
+    )
     return FreeCells(
-        pos=pos, e=cat(e, (0, 3)), group=cat(group, (0,), np.int16), trap=np.zeros(F, np.int8),
+        pos=pos,
+        e=cat(e, (0, 3)),
+        group=cat(group, (0,), np.int16),
+        trap=np.zeros(F, np.int8),
         trap_face=np.zeros(F, np.int8),
-        release=np.zeros(F), m=m, motor=motor, a=a, hazard=hazard, start=np.zeros(F, np.uint64),
+        release=np.zeros(F),
+        m=m,
+        motor=motor,
+        a=a,
+        hazard=hazard,
+        start=np.zeros(F, np.uint64),
         bstart=np.zeros(F, np.uint64),
     )
 
@@ -268,7 +318,7 @@ def init(scenario: Scenario) -> tuple[Params, State]:
     streams = np.arange(len(sw.m) + len(fr.m), dtype=np.uint64)
     starts = stream_start(params.key, streams)
     sw.start[:] = starts[: len(sw.m)]
-    fr.start[:] = starts[len(sw.m):]
+    fr.start[:] = starts[len(sw.m) :]
     S = len(sw.radius)
     sw.bstart[:] = body_streams(params.key, 0, S)
     sw.osc[:] = initial_oscillation(sw.start, sw.osc_rho)

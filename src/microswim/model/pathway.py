@@ -56,8 +56,9 @@ ligand_energy_v = _ligand_energy_with(vlog, "ligand_energy_v", _LIGAND_DOC + ", 
 #: With NumPy's exp: the reference backend.
 activity_from_energy = _activity_with(np.exp, "activity_from_energy", _ACTIVITY_DOC + ".")
 #: With vecmath's vectorisable exp: the kernels' vectorised passes only.
-activity_from_energy_v = _activity_with(vexp, "activity_from_energy_v",
-                                        _ACTIVITY_DOC + ", with vecmath's exp (kernels).")
+activity_from_energy_v = _activity_with(
+    vexp, "activity_from_energy_v", _ACTIVITY_DOC + ", with vecmath's exp (kernels)."
+)
 
 
 @register_jitable

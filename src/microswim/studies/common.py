@@ -82,7 +82,9 @@ def make_pool(workers: int, preset: dict | None = None) -> Executor | None:
     if workers <= 1:
         return None
     return ProcessPoolExecutor(
-        max_workers=workers, mp_context=get_context("spawn"), initializer=init_worker,
+        max_workers=workers,
+        mp_context=get_context("spawn"),
+        initializer=init_worker,
         # tied to this process first (a reproduction killed with SIGKILL leaves no worker), then the preset
         initargs=(os.getpid(), f"{__name__}:_init_worker", preset),
     )

@@ -134,7 +134,7 @@ def write_report(out: Path, figures, module, *, command: str = "") -> Path:
             "or the documented default (beta = 5.18 uM, L_low = 0 mM, 3 s wall residence of "
             "free cells). The model calibrated against the paper's experiments, and Figures 3, 4 "
             "and 7 with it beside these, is a separate study: `docs/calibration/REPORT.md`, "
-            "\"Calibrated study\" (`--preset paper_calibrated`)."
+            '"Calibrated study" (`--preset paper_calibrated`).'
         ),
         "",
     ]

@@ -62,16 +62,34 @@ class _SweepGroup(click.Group):
 
 
 _pool_options = [
-    click.option("-o", "--output", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
-                 help="output directory (created; a rerun continues it)"),
-    click.option("--workers", type=click.IntRange(min=0), default=None,
-                 help="local worker processes (default: all cores; 0: run in this process)"),
-    click.option("--scheduler", metavar="ADDRESS", default=None,
-                 help="Dask scheduler address (e.g. tcp://host:8786); runs on that cluster instead"),
+    click.option(
+        "-o",
+        "--output",
+        "out_dir",
+        required=True,
+        type=click.Path(file_okay=False, path_type=Path),
+        help="output directory (created; a rerun continues it)",
+    ),
+    click.option(
+        "--workers",
+        type=click.IntRange(min=0),
+        default=None,
+        help="local worker processes (default: all cores; 0: run in this process)",
+    ),
+    click.option(
+        "--scheduler",
+        metavar="ADDRESS",
+        default=None,
+        help="Dask scheduler address (e.g. tcp://host:8786); runs on that cluster instead",
+    ),
     click.option("--no-progress", is_flag=True, help="no progress bar"),
-    click.option("--set", "set_", multiple=True, metavar="PATH=VALUE",
-                 help="override a field of the base scenario (repeatable; VALUE in TOML), "
-                      "e.g. --set microswimmers.0.count=10"),
+    click.option(
+        "--set",
+        "set_",
+        multiple=True,
+        metavar="PATH=VALUE",
+        help="override a field of the base scenario (repeatable; VALUE in TOML), e.g. --set microswimmers.0.count=10",
+    ),
     click.option("--replicates", type=click.IntRange(min=1), help="override the number of replicates"),
 ]
 
@@ -101,23 +119,34 @@ def run_cmd(sweep_file, out_dir, workers, scheduler, no_progress, set_, replicat
 
     try:
         sw = load_sweep(sweep_file, set_base=_parse_set(set_) or None, replicates=replicates)
-        click.echo(f"{sw.spec.name}: {len(sw.points)} runs ({len(sw.points) // sw.spec.replicates} points x "
-                   f"{sw.spec.replicates} replicates)", err=True)
-        res = run_sweep(sw, out_dir, workers=workers, scheduler=scheduler, progress=not no_progress,
-                        retry_failed=retry_failed)
+        click.echo(
+            f"{sw.spec.name}: {len(sw.points)} runs ({len(sw.points) // sw.spec.replicates} points x "
+            f"{sw.spec.replicates} replicates)",
+            err=True,
+        )
+        res = run_sweep(
+            sw, out_dir, workers=workers, scheduler=scheduler, progress=not no_progress, retry_failed=retry_failed
+        )
     except SweepError as e:
         _fail(str(e))
     except KeyboardInterrupt:
         _interrupted(out_dir)
-    click.echo(f"computed {res.computed}, already done {res.skipped}, failed {res.failed}"
-               + (f", with observables not computed {res.observable_errors}" if res.observable_errors else ""))
+    click.echo(
+        f"computed {res.computed}, already done {res.skipped}, failed {res.failed}"
+        + (f", with observables not computed {res.observable_errors}" if res.observable_errors else "")
+    )
     click.echo(f"wrote {out_dir / 'results.parquet'} and {out_dir / 'results.csv'}")
 
 
 @sweep.command("plot")
 @click.argument("out_dir", type=click.Path(file_okay=False, path_type=Path))
-@click.option("-o", "--output", "plot_dir", type=click.Path(file_okay=False, path_type=Path),
-              help="directory for the PNGs (default DIR/plots)")
+@click.option(
+    "-o",
+    "--output",
+    "plot_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    help="directory for the PNGs (default DIR/plots)",
+)
 def plot_cmd(out_dir, plot_dir):
     """Plot every observable of the sweep in OUT_DIR against every axis (mean +- s.d. over replicates)."""
 
@@ -144,13 +173,15 @@ def optimize(study_file, out_dir, workers, scheduler, no_progress, set_, replica
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     try:
         study = load_study(study_file, set_base=_parse_set(set_) or None, replicates=replicates)
-        res = run_study(study, out_dir, workers=workers, scheduler=scheduler,
-                        progress=not no_progress, n_trials=n_trials)
+        res = run_study(
+            study, out_dir, workers=workers, scheduler=scheduler, progress=not no_progress, n_trials=n_trials
+        )
     except SweepError as e:
         _fail(str(e))
     except KeyboardInterrupt:
         _interrupted(out_dir)
-    click.echo(f"{res.evaluated}/{res.total} trials evaluated; {len(res.best)} feasible design(s) in "
-               f"{out_dir / 'best.json'}")
+    click.echo(
+        f"{res.evaluated}/{res.total} trials evaluated; {len(res.best)} feasible design(s) in {out_dir / 'best.json'}"
+    )
     if len(res.best):
         click.echo(json.dumps(res.best.iloc[0].to_dict(), default=str))

@@ -105,8 +105,9 @@ class Param(_Model):
         if self.choices is not None:
             return CategoricalDistribution(self.choices)
         if self.int_:
-            return IntDistribution(int(math.ceil(self.low)), int(math.floor(self.high)), log=self.log,
-                                   step=int(self.step or 1))
+            return IntDistribution(
+                int(math.ceil(self.low)), int(math.floor(self.high)), log=self.log, step=int(self.step or 1)
+            )
         return FloatDistribution(self.low, self.high, log=self.log, step=self.step)
 
 
@@ -148,8 +149,11 @@ class StudySpec(_Model):
         return list(dict.fromkeys([self.objective] + ([self.constraint.observable] if self.constraint else [])))
 
 
-_ALLOWED = {(): list(StudySpec.model_fields), ("params", "*"): ["low", "high", "log", "step", "int", "choices"],
-            ("constraint",): list(Constraint.model_fields)}
+_ALLOWED = {
+    (): list(StudySpec.model_fields),
+    ("params", "*"): ["low", "high", "log", "step", "int", "choices"],
+    ("constraint",): list(Constraint.model_fields),
+}
 
 
 @dataclass(frozen=True)
@@ -172,7 +176,7 @@ def study_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path |
     study = Study(spec, resolve_base(spec.base, folder, source), source)
     check_observables(spec.observables, study.base, source)
     for path, p in spec.params.items():
-        for v in (p.choices if p.choices is not None else [p.low, p.high]):
+        for v in p.choices if p.choices is not None else [p.low, p.high]:
             v = int(v) if p.int_ and p.choices is None else v
             study.scenario({path: v}, 0)
     return study
@@ -187,8 +191,10 @@ def load_study(path: str | Path, **overrides) -> Study:
 
 def trial_seeds(root: int, number: int, replicates: int) -> list[int]:
     """63-bit run seeds of trial ``number``: ``SeedSequence(root, spawn_key=(number, r))``."""
-    return [int(np.random.SeedSequence(int(root), spawn_key=(number, r)).generate_state(1, np.uint64)[0]
-                >> np.uint64(1)) for r in range(replicates)]
+    return [
+        int(np.random.SeedSequence(int(root), spawn_key=(number, r)).generate_state(1, np.uint64)[0] >> np.uint64(1))
+        for r in range(replicates)
+    ]
 
 
 def _sampler(spec: StudySpec, n_existing: int):
@@ -220,9 +226,16 @@ class StudyResult:
 
 
 @folder_writer("out_dir", SweepError, "study folder")  # one study at a time in a folder (microswim.locking)
-def run_study(study: Study | str | Path, out_dir: str | Path, workers: int | None = None,
-              scheduler: Any = None, progress: bool = True, *, n_trials: int | None = None,
-              simulator: Callable | None = None) -> StudyResult:
+def run_study(
+    study: Study | str | Path,
+    out_dir: str | Path,
+    workers: int | None = None,
+    scheduler: Any = None,
+    progress: bool = True,
+    *,
+    n_trials: int | None = None,
+    simulator: Callable | None = None,
+) -> StudyResult:
     """Run (or resume) the study until ``n_trials`` trials (default the file's) are evaluated.
 
     Parameters as for :func:`microswim.sweep.run_sweep`; trials run in parallel on the pool
@@ -243,8 +256,13 @@ def run_study(study: Study | str | Path, out_dir: str | Path, workers: int | Non
         existing = len(optuna.load_study(study_name=spec.name, storage=storage).trials)
     except KeyError:
         pass
-    ost = optuna.create_study(study_name=spec.name, storage=storage, direction="maximize",
-                              sampler=_sampler(spec, existing), load_if_exists=True)
+    ost = optuna.create_study(
+        study_name=spec.name,
+        storage=storage,
+        direction="maximize",
+        sampler=_sampler(spec, existing),
+        load_if_exists=True,
+    )
     for t in ost.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
         ost.tell(t.number, state=TrialState.FAIL)
         ost.enqueue_trial(t.params, user_attrs={"retry_of": t.number})
@@ -262,9 +280,15 @@ def run_study(study: Study | str | Path, out_dir: str | Path, workers: int | Non
             pending[trial.number] = {"trial": trial, "records": []}
             for r, seed in enumerate(seeds):
                 sc = study.scenario(trial.params, seed)
-                yield {"identity": sc.identity(), "index": trial.number, "params": trial.params,
-                       "replicate": r, "seed": seed, "observables": spec.observables,
-                       "scenario": sc.to_dict()}
+                yield {
+                    "identity": sc.identity(),
+                    "index": trial.number,
+                    "params": trial.params,
+                    "replicate": r,
+                    "seed": seed,
+                    "observables": spec.observables,
+                    "scenario": sc.to_dict(),
+                }
 
     def tell(rec):
         entry = pending[rec["index"]]
@@ -285,8 +309,11 @@ def run_study(study: Study | str | Path, out_dir: str | Path, workers: int | Non
             if ok:
                 trial.set_constraint(spec.constraint.observable, spec.constraint.min - c)
         if not ok:
-            reason = "; ".join(errors) or "; ".join(
-                f"{k}: {v}" for r in recs for k, v in r["observable_errors"].items()) or "no finite value"
+            reason = (
+                "; ".join(errors)
+                or "; ".join(f"{k}: {v}" for r in recs for k, v in r["observable_errors"].items())
+                or "no finite value"
+            )
             trial.set_user_attr("error", reason[:2000])
             ost.tell(trial, state=TrialState.FAIL)
         else:
@@ -310,16 +337,23 @@ def _trials_table(study: Study, ost) -> pd.DataFrame:
     spec = study.spec
     rows = []
     for t in ost.get_trials(deepcopy=False):
-        row = {"number": t.number, "state": t.state.name, **{p: t.params.get(p) for p in spec.params},
-               spec.objective: t.user_attrs.get(spec.objective)}
+        row = {
+            "number": t.number,
+            "state": t.state.name,
+            **{p: t.params.get(p) for p in spec.params},
+            spec.objective: t.user_attrs.get(spec.objective),
+        }
         if spec.constraint:
             c = t.user_attrs.get(spec.constraint.observable)
             row[spec.constraint.observable] = c
             row["feasible"] = c is not None and c >= spec.constraint.min
         else:
             row["feasible"] = t.state.name == "COMPLETE"
-        row.update(evaluated=bool(t.user_attrs.get("evaluated")), seeds=str(t.user_attrs.get("seeds", "")),
-                   error=t.user_attrs.get("error"))
+        row.update(
+            evaluated=bool(t.user_attrs.get("evaluated")),
+            seeds=str(t.user_attrs.get("seeds", "")),
+            error=t.user_attrs.get("error"),
+        )
         rows.append(row)
     df = pd.DataFrame(rows)
     for col in spec.observables:
@@ -338,10 +372,17 @@ def _write_outputs(study: Study, ost, out: Path) -> tuple[pd.DataFrame, pd.DataF
     else:
         best = trials
     best.to_csv(out / "best.csv", index=False)
-    write_json(out / "best.json", {
-        "study": spec.name, "objective": spec.objective, "direction": "maximize",
-        "constraint": spec.constraint.model_dump() if spec.constraint else None,
-        "n_trials": int(len(trials)), "designs": best.to_dict(orient="records")})
+    write_json(
+        out / "best.json",
+        {
+            "study": spec.name,
+            "objective": spec.objective,
+            "direction": "maximize",
+            "constraint": spec.constraint.model_dump() if spec.constraint else None,
+            "n_trials": int(len(trials)),
+            "designs": best.to_dict(orient="records"),
+        },
+    )
     if len(trials):
         plot_tradeoff(trials, spec, out / "tradeoff.png")
     return trials, best
@@ -360,17 +401,34 @@ def plot_tradeoff(trials: pd.DataFrame, spec: StudySpec, path: Path) -> Path:
     xcol = spec.constraint.observable if spec.constraint else "number"
     df = trials.dropna(subset=[spec.objective, xcol]) if xcol in trials else trials.iloc[:0]
     feas = df[df["feasible"].astype(bool)]
-    ax.scatter(df.loc[~df.index.isin(feas.index), xcol], df.loc[~df.index.isin(feas.index), spec.objective],
-               c="0.6", s=18, label="infeasible")
+    ax.scatter(
+        df.loc[~df.index.isin(feas.index), xcol],
+        df.loc[~df.index.isin(feas.index), spec.objective],
+        c="0.6",
+        s=18,
+        label="infeasible",
+    )
     ax.scatter(feas[xcol], feas[spec.objective], c="C0", s=22, label="feasible")
     if spec.constraint:
-        ax.axvspan(spec.constraint.min, max(df[xcol].max() if len(df) else 0, spec.constraint.min) * 1.05 + 1e-12,
-                   color="C2", alpha=0.12, label=f"{xcol} >= {spec.constraint.min:g}")
+        ax.axvspan(
+            spec.constraint.min,
+            max(df[xcol].max() if len(df) else 0, spec.constraint.min) * 1.05 + 1e-12,
+            color="C2",
+            alpha=0.12,
+            label=f"{xcol} >= {spec.constraint.min:g}",
+        )
         ax.axvline(spec.constraint.min, color="C2", lw=1)
     if len(feas):
         b = feas.loc[feas[spec.objective].idxmax()]
-        ax.scatter([b[xcol]], [b[spec.objective]], marker="*", s=180, c="C3", zorder=3,
-                   label=f"best (trial {int(b['number'])})")
+        ax.scatter(
+            [b[xcol]],
+            [b[spec.objective]],
+            marker="*",
+            s=180,
+            c="C3",
+            zorder=3,
+            label=f"best (trial {int(b['number'])})",
+        )
     ax.set_xlabel(xcol if xcol == "number" or u.get(xcol) in (None, "1") else f"{xcol} ({u[xcol]})")
     ax.set_ylabel(spec.objective if u[spec.objective] == "1" else f"{spec.objective} ({u[spec.objective]})")
     ax.set_title(f"{spec.name}: {len(df)} evaluated trials", fontsize=9)

@@ -84,8 +84,10 @@ def set_path(data: dict[str, Any], path: str, value: Any) -> None:
 
 
 # the unit of a field is the first of these after a comma in its description ("bead radius R, um (...)")
-_UNIT = re.compile(r",\s*(pN s / um\^2|pN um / mT|pN um|pN|mM/um|mM/mm|mM|uM|um\^2/s|rad\^2/s|um/s|1/s|um|mT|Hz|K"
-                   r"|degrees|s)(?=$|[\s(;:,])")
+_UNIT = re.compile(
+    r",\s*(pN s / um\^2|pN um / mT|pN um|pN|mM/um|mM/mm|mM|uM|um\^2/s|rad\^2/s|um/s|1/s|um|mT|Hz|K"
+    r"|degrees|s)(?=$|[\s(;:,])"
+)
 
 
 def field_unit(scenario, path: str) -> str | None:

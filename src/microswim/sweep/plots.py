@@ -70,8 +70,10 @@ def read_sweep_dir(out_dir: str | Path) -> tuple[dict, pd.DataFrame]:
         plan = json.loads((out / "sweep.json").read_text())
         df = pd.read_parquet(out / "results.parquet")
     except FileNotFoundError as e:
-        raise SweepError(f"{out} is not a sweep directory (missing {Path(e.filename).name}); "
-                         f"run 'microswim sweep SWEEP.toml -o {out}' first") from None
+        raise SweepError(
+            f"{out} is not a sweep directory (missing {Path(e.filename).name}); "
+            f"run 'microswim sweep SWEEP.toml -o {out}' first"
+        ) from None
     return plan, df
 
 
@@ -114,8 +116,9 @@ def plot_sweep(out_dir: str | Path, plot_dir: str | Path | None = None) -> list[
             else:
                 for key, sub in data.groupby(others, sort=True):
                     key = key if isinstance(key, tuple) else (key,)
-                    label = ", ".join(f"{a} = {v:g}" if isinstance(v, float) else f"{a} = {v}"
-                                      for a, v in zip(others, key))
+                    label = ", ".join(
+                        f"{a} = {v:g}" if isinstance(v, float) else f"{a} = {v}" for a, v in zip(others, key)
+                    )
                     _errorbars(ax, _stats(sub, x, obs), x, label, numeric)
                 ax.legend(fontsize=7)
             vals = pd.to_numeric(df[x], errors="coerce") if numeric else None

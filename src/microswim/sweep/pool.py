@@ -94,8 +94,12 @@ def open_pool(workers: int | None = None, scheduler: Any = None) -> Iterator[Poo
         yield Pool("serial", None, 1, "this process")
         return
     n = workers or os.cpu_count() or 1
-    ex = cf.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                                initializer=init_worker, initargs=(os.getpid(), f"{__name__}:_ignore_sigint"))
+    ex = cf.ProcessPoolExecutor(
+        max_workers=n,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=init_worker,
+        initargs=(os.getpid(), f"{__name__}:_ignore_sigint"),
+    )
     try:
         yield Pool("processes", ex, 2 * n, f"{n} local worker process(es)")
     finally:

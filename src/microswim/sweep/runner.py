@@ -42,8 +42,18 @@ from .observables import compute_observables
 from .pool import open_pool, stream
 from .spec import Point, Sweep, SweepError, load_sweep
 
-__all__ = ["PointInterrupted", "SweepResult", "run_point", "run_sweep", "results_table", "default_simulator",
-           "write_json", "read_point", "run_points", "remove_stale_tmp"]
+__all__ = [
+    "PointInterrupted",
+    "SweepResult",
+    "run_point",
+    "run_sweep",
+    "results_table",
+    "default_simulator",
+    "write_json",
+    "read_point",
+    "run_points",
+    "remove_stale_tmp",
+]
 
 
 class PointInterrupted(Exception):
@@ -66,19 +76,26 @@ def run_point(task: dict[str, Any], simulator: Callable | None = None) -> dict[s
     """
     simulator = simulator or default_simulator
     rec = {k: v for k, v in task.items() if k != "scenario"}
-    rec.update(status="ok", error=None, observables={}, observable_errors={}, warnings=[],
-               microswim_version=__version__, scenario=task["scenario"])
+    rec.update(
+        status="ok",
+        error=None,
+        observables={},
+        observable_errors={},
+        warnings=[],
+        microswim_version=__version__,
+        scenario=task["scenario"],
+    )
     t0 = time.perf_counter()
     try:
         ds = simulator(scenario_from_dict(task["scenario"]))
     except RunInterrupted as e:
         raise PointInterrupted(str(e)) from None
     except Exception as e:  # noqa: BLE001 - recorded as a failed point; the sweep goes on
-        rec.update(status="failed", error=f"{type(e).__name__}: {e}",
-                   observables={n: math.nan for n in task["observables"]})
+        rec.update(
+            status="failed", error=f"{type(e).__name__}: {e}", observables={n: math.nan for n in task["observables"]}
+        )
     else:
-        rec["observables"], rec["observable_errors"], rec["warnings"] = compute_observables(
-            ds, task["observables"])
+        rec["observables"], rec["observable_errors"], rec["warnings"] = compute_observables(ds, task["observables"])
     rec["elapsed_s"] = time.perf_counter() - t0
     return rec
 
@@ -173,8 +190,15 @@ def _done(rec: dict[str, Any] | None, observables, retry_failed: bool) -> bool:
 
 
 def _task(p: Point, observables) -> dict[str, Any]:
-    return {"identity": p.identity, "index": p.index, "params": p.params, "replicate": p.replicate,
-            "seed": p.seed, "observables": list(observables), "scenario": p.scenario.to_dict()}
+    return {
+        "identity": p.identity,
+        "index": p.index,
+        "params": p.params,
+        "replicate": p.replicate,
+        "seed": p.seed,
+        "observables": list(observables),
+        "scenario": p.scenario.to_dict(),
+    }
 
 
 def run_points(pool, tasks: Iterable[dict], points_dir: Path, simulator, on_record: Callable) -> None:
@@ -188,13 +212,21 @@ def run_points(pool, tasks: Iterable[dict], points_dir: Path, simulator, on_reco
         if isinstance(err, (PointInterrupted, KeyboardInterrupt)):
             raise KeyboardInterrupt
         if isinstance(err, BrokenProcessPool):
-            raise SweepError(f"a worker process died ({err}); finished points are saved in {points_dir}, "
-                             f"run the same command again to continue")
+            raise SweepError(
+                f"a worker process died ({err}); finished points are saved in {points_dir}, "
+                f"run the same command again to continue"
+            )
         if err is not None:
             rec = {k: v for k, v in task.items() if k != "scenario"}
-            rec.update(status="failed", error=f"{type(err).__name__}: {err}", observable_errors={},
-                       observables={n: math.nan for n in task["observables"]}, warnings=[],
-                       microswim_version=__version__, scenario=task["scenario"])
+            rec.update(
+                status="failed",
+                error=f"{type(err).__name__}: {err}",
+                observable_errors={},
+                observables={n: math.nan for n in task["observables"]},
+                warnings=[],
+                microswim_version=__version__,
+                scenario=task["scenario"],
+            )
         else:
             rec = fut.result()
         write_json(points_dir / f"{rec['identity']}.json", rec)
@@ -234,10 +266,17 @@ def results_table(sweep: Sweep, out_dir: str | Path) -> pd.DataFrame:
     for p in sweep.points:
         rec = read_point(points_dir / f"{p.identity}.json") or {"status": "missing", "observables": {}}
         n_obs_err += bool(rec.get("observable_errors"))
-        rows.append({**{k: _column_value(v) for k, v in p.params.items()}, "replicate": p.replicate,
-                     "seed": p.seed, "status": rec["status"],
-                     **{n: rec["observables"].get(n, math.nan) for n in sweep.spec.observables},
-                     "error": rec.get("error"), "identity": p.identity})
+        rows.append(
+            {
+                **{k: _column_value(v) for k, v in p.params.items()},
+                "replicate": p.replicate,
+                "seed": p.seed,
+                "status": rec["status"],
+                **{n: rec["observables"].get(n, math.nan) for n in sweep.spec.observables},
+                "error": rec.get("error"),
+                "identity": p.identity,
+            }
+        )
     cols = [*sweep.axes, "replicate", "seed", "status", *sweep.spec.observables, "error", "identity"]
     df = pd.DataFrame(rows, columns=cols)
     for n in sweep.spec.observables:
@@ -249,8 +288,10 @@ def results_table(sweep: Sweep, out_dir: str | Path) -> pd.DataFrame:
 
 def _write_tables(df: pd.DataFrame, out: Path) -> None:
     """results.parquet and results.csv, each written whole and renamed into place."""
-    for name, write in (("results.parquet", lambda p: df.to_parquet(p, index=False)),
-                        ("results.csv", lambda p: df.to_csv(p, index=False))):
+    for name, write in (
+        ("results.parquet", lambda p: df.to_parquet(p, index=False)),
+        ("results.csv", lambda p: df.to_csv(p, index=False)),
+    ):
         tmp = _tmp_for(out / name)
         try:
             write(tmp)
@@ -261,9 +302,16 @@ def _write_tables(df: pd.DataFrame, out: Path) -> None:
 
 
 @folder_writer("out_dir", SweepError, "sweep folder")  # one sweep at a time in a folder (microswim.locking)
-def run_sweep(sweep: Sweep | str | Path, out_dir: str | Path, workers: int | None = None,
-              scheduler: Any = None, progress: bool = True, *, retry_failed: bool = False,
-              simulator: Callable | None = None) -> SweepResult:
+def run_sweep(
+    sweep: Sweep | str | Path,
+    out_dir: str | Path,
+    workers: int | None = None,
+    scheduler: Any = None,
+    progress: bool = True,
+    *,
+    retry_failed: bool = False,
+    simulator: Callable | None = None,
+) -> SweepResult:
     """Run every point of ``sweep`` not already done in ``out_dir``; write the results.
 
     Parameters
@@ -288,19 +336,27 @@ def run_sweep(sweep: Sweep | str | Path, out_dir: str | Path, workers: int | Non
     remove_stale_tmp(out)
     write_json(out / "sweep.json", sweep.plan())
     obs = sweep.spec.observables
-    todo = [p for p in sweep.points
-            if not _done(read_point(points_dir / f"{p.identity}.json"), obs, retry_failed)]
-    bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="run",
-               desc=sweep.spec.name, disable=not progress)
+    todo = [p for p in sweep.points if not _done(read_point(points_dir / f"{p.identity}.json"), obs, retry_failed)]
+    bar = tqdm(
+        total=len(sweep.points),
+        initial=len(sweep.points) - len(todo),
+        unit="run",
+        desc=sweep.spec.name,
+        disable=not progress,
+    )
     try:
         if todo:
             with open_pool(workers, scheduler) as pool:
                 bar.set_postfix_str(pool.description, refresh=False)
-                run_points(pool, (_task(p, obs) for p in todo), points_dir, simulator,
-                           lambda rec: bar.update(1))
+                run_points(pool, (_task(p, obs) for p in todo), points_dir, simulator, lambda rec: bar.update(1))
     finally:
         bar.close()
         table = results_table(sweep, out)
         _write_tables(table, out)
-    return SweepResult(table, out, computed=len(todo), skipped=len(sweep.points) - len(todo),
-                       failed=int((table["status"] == "failed").sum()))
+    return SweepResult(
+        table,
+        out,
+        computed=len(todo),
+        skipped=len(sweep.points) - len(todo),
+        failed=int((table["status"] == "failed").sum()),
+    )

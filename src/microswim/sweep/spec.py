@@ -53,9 +53,21 @@ from .errors import SweepError
 from .observables import check_observables
 from .paths import PathError, canonical_keys, scenario_location, set_path
 
-__all__ = ["SweepError", "Axis", "SweepSpec", "Point", "Sweep", "load_sweep", "sweep_from_dict",
-           "spawn_seeds", "with_overrides", "error_text", "resolve_base", "read_toml",
-           "point_scenario"]
+__all__ = [
+    "SweepError",
+    "Axis",
+    "SweepSpec",
+    "Point",
+    "Sweep",
+    "load_sweep",
+    "sweep_from_dict",
+    "spawn_seeds",
+    "with_overrides",
+    "error_text",
+    "resolve_base",
+    "read_toml",
+    "point_scenario",
+]
 
 
 class _Model(BaseModel):
@@ -65,8 +77,9 @@ class _Model(BaseModel):
 class Axis(_Model):
     """The values one scenario field takes (see the module docstring)."""
 
-    values: list[Any] | None = Field(None, description="explicit values (numbers, strings, lists, tables), "
-                                                      "in the field's unit")
+    values: list[Any] | None = Field(
+        None, description="explicit values (numbers, strings, lists, tables), in the field's unit"
+    )
     start: float | None = Field(None, description="range: first value")
     stop: float | None = Field(None, description="range: last value (included when reached)")
     num: int | None = Field(None, ge=1, description="range: number of values")
@@ -81,8 +94,9 @@ class Axis(_Model):
         if isinstance(v, list):
             return {"values": v}
         if not isinstance(v, dict):
-            raise ValueError("an axis is a list of values or a table (values = [...], or start, stop and num or step), "
-                             f"got {v!r}")
+            raise ValueError(
+                f"an axis is a list of values or a table (values = [...], or start, stop and num or step), got {v!r}"
+            )
         return v
 
     @model_validator(mode="after")
@@ -90,8 +104,10 @@ class Axis(_Model):
         rng = [k for k in ("start", "stop", "num", "step") if getattr(self, k) is not None]
         if self.values is not None:
             if rng or self.log or self.integer:
-                raise ValueError("give either 'values' or a range (start, stop, num|step), not both "
-                                 f"(got values and {rng or ['log/integer']})")
+                raise ValueError(
+                    "give either 'values' or a range (start, stop, num|step), not both "
+                    f"(got values and {rng or ['log/integer']})"
+                )
             if not self.values:
                 raise ValueError("'values' is empty")
             return self
@@ -103,8 +119,9 @@ class Axis(_Model):
             if self.num is None:
                 raise ValueError("log = true needs 'num' (geometric spacing), not 'step'")
             if not (self.start > 0 and self.stop > 0):
-                raise ValueError(f"log = true needs start > 0 and stop > 0, got start = {self.start}, "
-                                 f"stop = {self.stop}")
+                raise ValueError(
+                    f"log = true needs start > 0 and stop > 0, got start = {self.start}, stop = {self.stop}"
+                )
         if self.step is not None and self.stop < self.start:
             raise ValueError(f"with 'step', stop ({self.stop}) must be >= start ({self.start})")
         return self
@@ -127,14 +144,18 @@ class SweepSpec(_Model):
 
     name: str = Field("sweep", description="short name")
     description: str = Field("", description="free text")
-    base: Union[str, dict[str, Any]] = Field(description="scenario file (relative to the sweep file) or inline "
-                                                         "scenario table")
+    base: Union[str, dict[str, Any]] = Field(
+        description="scenario file (relative to the sweep file) or inline scenario table"
+    )
     axes: dict[str, Axis] = Field(default_factory=dict, description="dotted scenario path -> values")
     mode: Literal["grid", "zip"] = Field("grid", description="grid: all combinations; zip: axes side by side")
     replicates: int = Field(1, ge=1, description="runs per point, each with its own seed")
     seed: int = Field(0, ge=0, description="root seed of the per-run seeds (SeedSequence)")
-    observables: list[str] = Field(["cmc_steady", "speed_mean_um_s"], min_length=1,
-                                   description="observables to collect (microswim.sweep.observables)")
+    observables: list[str] = Field(
+        ["cmc_steady", "speed_mean_um_s"],
+        min_length=1,
+        description="observables to collect (microswim.sweep.observables)",
+    )
 
     @field_validator("axes")
     @classmethod
@@ -178,12 +199,14 @@ class Point:
 
 def spawn_seeds(root: int, n: int) -> list[int]:
     """``n`` independent 63-bit seeds from ``numpy.random.SeedSequence(root).spawn(n)``."""
-    return [int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))
-            for c in np.random.SeedSequence(int(root)).spawn(n)]
+    return [
+        int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1)) for c in np.random.SeedSequence(int(root)).spawn(n)
+    ]
 
 
 def error_text(err: ValidationError, source: str, what: str, allowed: dict[tuple, list[str]]) -> str:
     """A user-facing message for a pydantic error in a sweep or study file."""
+
     def tag(p):  # the union-branch names pydantic adds to a location ('str', 'list[any]', ...)
         return isinstance(p, str) and (p in ("bool", "int", "float", "str") or "[" in p)
 
@@ -244,13 +267,18 @@ class Sweep:
             "name": self.spec.name,
             "source": self.source,
             "spec": self.spec.model_dump(mode="json"),
-            "axes": {p: {"values": a.expand(), "log": a.log, "group": g}
-                     for g, paths in enumerate(self.spec.groups()) for p in paths
-                     for a in [self.spec.axes[p]]},
+            "axes": {
+                p: {"values": a.expand(), "log": a.log, "group": g}
+                for g, paths in enumerate(self.spec.groups())
+                for p in paths
+                for a in [self.spec.axes[p]]
+            },
             "observables": list(self.spec.observables),
             "base": self.base.to_dict(),
-            "points": [{"index": p.index, "replicate": p.replicate, "seed": p.seed,
-                        "identity": p.identity, "params": p.params} for p in self.points],
+            "points": [
+                {"index": p.index, "replicate": p.replicate, "seed": p.seed, "identity": p.identity, "params": p.params}
+                for p in self.points
+            ],
         }
 
 
@@ -261,15 +289,18 @@ def _combinations(spec: SweepSpec, source: str) -> list[dict[str, Any]]:
         lengths = {p: len(v) for p, v in vals.items()}
         if len(set(lengths.values())) > 1:
             what = "mode = 'zip'" if spec.mode == "zip" else f"group {spec.axes[paths[0]].group!r}"
-            raise SweepError(f"{source}: zipped axes ({what}) must have the same number of values, got "
-                             + ", ".join(f"{p!r}: {n}" for p, n in lengths.items()))
+            raise SweepError(
+                f"{source}: zipped axes ({what}) must have the same number of values, got "
+                + ", ".join(f"{p!r}: {n}" for p, n in lengths.items())
+            )
         n = next(iter(lengths.values()))
         per_group.append([{p: vals[p][i] for p in paths} for i in range(n)])
     return [dict(kv for d in combo for kv in d.items()) for combo in itertools.product(*per_group)]
 
 
-def point_scenario(base: dict[str, Any], params: dict[str, Any], seed: int | None, source: str,
-                   what: str = "axis") -> Scenario:
+def point_scenario(
+    base: dict[str, Any], params: dict[str, Any], seed: int | None, source: str, what: str = "axis"
+) -> Scenario:
     """Validate the base scenario dict with ``params`` (path -> value) and ``seed`` set.
 
     Raises :class:`SweepError` naming the ``what`` (axis, parameter) and value that made the
@@ -287,8 +318,13 @@ def point_scenario(base: dict[str, Any], params: dict[str, Any], seed: int | Non
         return scenario_from_dict(data, source="")
     except ScenarioError as e:
         msg = str(e).replace("invalid scenario :", "invalid scenario:")
-        blamed = [p for p in params if f"  {scenario_location(p)}" in msg
-                  or f"  {scenario_location(p)}." in msg or f"  {scenario_location(p)}[" in msg]
+        blamed = [
+            p
+            for p in params
+            if f"  {scenario_location(p)}" in msg
+            or f"  {scenario_location(p)}." in msg
+            or f"  {scenario_location(p)}[" in msg
+        ]
         who = ", ".join(f"{what} {p!r} = {params[p]!r}" for p in (blamed or params)) or "the base scenario"
         raise SweepError(f"{source}: {who}: {msg}") from None
 
@@ -337,8 +373,14 @@ def load_sweep(path: str | Path, **overrides) -> Sweep:
     return sweep_from_dict(data, source=str(path), folder=Path(path).parent)
 
 
-def with_overrides(data: dict[str, Any], folder: Path | None = None, *, set_base: dict[str, Any] | None = None,
-                   replicates: int | None = None, max_values: int | None = None) -> dict[str, Any]:
+def with_overrides(
+    data: dict[str, Any],
+    folder: Path | None = None,
+    *,
+    set_base: dict[str, Any] | None = None,
+    replicates: int | None = None,
+    max_values: int | None = None,
+) -> dict[str, Any]:
     """A copy of a sweep (or study) dict with its base scenario inlined and changed
     (only where something is given: ``None`` leaves it).
 
@@ -351,8 +393,9 @@ def with_overrides(data: dict[str, Any], folder: Path | None = None, *, set_base
     if set_base:
         base = data.get("base")
         if isinstance(base, str):
-            base = read_toml(Path(base) if Path(base).is_absolute() or folder is None else folder / base,
-                             "base scenario")
+            base = read_toml(
+                Path(base) if Path(base).is_absolute() or folder is None else folder / base, "base scenario"
+            )
         if not isinstance(base, dict):
             raise SweepError("the file has no 'base' scenario to override")
         for k, v in set_base.items():
@@ -369,6 +412,8 @@ def with_overrides(data: dict[str, Any], folder: Path | None = None, *, set_base
                 vals = Axis.model_validate(ax).expand()
             except ValidationError:
                 continue  # reported by the full validation
-            data["axes"][k] = {"values": vals[:max_values],
-                               **{f: ax[f] for f in ("group",) if isinstance(ax, dict) and f in ax}}
+            data["axes"][k] = {
+                "values": vals[:max_values],
+                **{f: ax[f] for f in ("group",) if isinstance(ax, dict) and f in ax},
+            }
     return data
