@@ -14,6 +14,10 @@ exclude_docs: |
   calibration/calibrated/*/*.json
   calibration/calibrated/*/*.toml
   calibration/calibrated/reproduction/*/summary.json
+  calibration/observed/*.json
+  calibration/observed/*/abc.db
+  calibration/observed/*/*.json
+  calibration/observed/*/*.toml
 
 theme:
   name: material
