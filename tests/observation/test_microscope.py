@@ -34,6 +34,17 @@ def _rays_through_cube(rng, n, start_back=3.0):
     return p0, d
 
 
+def _ball_rays(rng, n, radius):
+    """Swimmers started uniformly in a ball of ``radius`` about the unit cube's centre, with isotropic
+    directions: (p0, d)."""
+    u = rng.normal(size=(n, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    p0 = 0.5 + (radius * rng.random(n) ** (1 / 3))[:, None] * u
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    return p0, d
+
+
 def _slab_chords(p0, d):
     """Entry and exit parameters s of the rays p0 + s d through the unit cube (slab method), and the mask
     of rays that meet it ahead of their start."""
@@ -92,12 +103,7 @@ def test_tracks_from_a_ball_start_are_the_analytic_chords():
     at R = 5L (it falls like L/R: longer chords start nearer the ball's edge and are cut more often);
     the test holds the mean within 4 standard errors of the analytic rays' mean."""
     rng = np.random.default_rng(11)
-    n = 60000
-    u = rng.normal(size=(n, 3))
-    u /= np.linalg.norm(u, axis=1, keepdims=True)
-    p0 = 0.5 + (5.0 * rng.random(n) ** (1 / 3))[:, None] * u
-    d = rng.normal(size=(n, 3))
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    p0, d = _ball_rays(rng, 60000, 5.0)
     s_in, s_out, hit = _slab_chords(p0, d)
     h, v = 0.01, 1.0
     t = np.arange(int(11.0 / h) + 1) * h
@@ -113,12 +119,7 @@ def test_tracks_from_a_ball_start_are_the_analytic_chords():
     assert np.all(np.abs(got - want) <= 2 * h * v + 1e-9)  # each track is its chord, to a frame at each end
     assert set(np.flatnonzero(hit & (s_out - s_in > 2 * h))) <= set(idx) <= set(np.flatnonzero(hit))  # every chord
     # the analytic process's mean complete chord (the finite-ball bias included) and Cauchy's
-    n2 = 400000
-    u2 = rng.normal(size=(n2, 3))
-    u2 /= np.linalg.norm(u2, axis=1, keepdims=True)
-    q0 = 0.5 + (5.0 * rng.random(n2) ** (1 / 3))[:, None] * u2
-    e = rng.normal(size=(n2, 3))
-    e /= np.linalg.norm(e, axis=1, keepdims=True)
+    q0, e = _ball_rays(rng, 400000, 5.0)
     a_in, a_out, a_hit = _slab_chords(q0, e)
     ref = (a_out - a_in)[a_hit]
     ref_se = ref.std(ddof=1) / np.sqrt(len(ref))

@@ -40,19 +40,23 @@ class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-class BoxView(_Model):
+class _View(_Model):
+    """A view: its high corner above its low one on every axis."""
+
+    @model_validator(mode="after")
+    def _size(self):
+        if not all(hi > lo for lo, hi in zip(self.low, self.high)):
+            raise ValueError(f"every component of high {list(self.high)} must exceed low {list(self.low)}")
+        return self
+
+
+class BoxView(_View):
     """A 3D view volume, axis-aligned in the lab frame (digital holographic microscopy: the paper's
     is 110 x 110 x 110 um^3; confocal or light-sheet stacks). Tracks are 3D (x, y, z)."""
 
     kind: Literal["box"] = "box"
     low: Vec3 = Field(description="low corner of the view, um")
     high: Vec3 = Field(description="high corner of the view, um (sides typically 50-500 um)")
-
-    @model_validator(mode="after")
-    def _size(self) -> "BoxView":
-        if not all(hi > lo for lo, hi in zip(self.low, self.high)):
-            raise ValueError(f"every component of high {list(self.high)} must exceed low {list(self.low)}")
-        return self
 
     @property
     def dims(self) -> tuple[str, ...]:
@@ -63,7 +67,7 @@ class BoxView(_Model):
         return self.low, self.high
 
 
-class WidefieldView(_Model):
+class WidefieldView(_View):
     """A 2D field of view in the xy plane with a depth of field about a focal plane (widefield or
     phase-contrast microscopy, what most labs have): a body is seen while |z - focal_z| <= depth / 2.
     Tracks are 2D (x, y)."""
@@ -75,12 +79,6 @@ class WidefieldView(_Model):
     depth_of_field: float = Field(
         gt=0, description="full depth of the slice in which a body is seen and tracked, um (about 2-20 um for 10x-60x)"
     )
-
-    @model_validator(mode="after")
-    def _size(self) -> "WidefieldView":
-        if not all(hi > lo for lo, hi in zip(self.low, self.high)):
-            raise ValueError(f"every component of high {list(self.high)} must exceed low {list(self.low)}")
-        return self
 
     @property
     def dims(self) -> tuple[str, ...]:
