@@ -10,7 +10,7 @@ from test_engine import states_equal
 
 from microswim.config import ScenarioError
 from microswim.engine import advance, init
-from microswim.model.pathway import activity_from_energy, adaptation_time, receptor_energy
+from microswim.model.pathway import activity_from_energy, adaptation_time, mixed_energy
 
 KI, KA = 0.0182, 3.0
 
@@ -79,9 +79,8 @@ def test_mixture_energy_and_dose_response():
     _, st = step_response(pathway, lo)
     np.testing.assert_allclose(st.free.a, 0.25, atol=2e-4)
     # the energy function itself, against the two-species sum
-    rpar = np.array([Ns / (N + Ns), Ki2, Ka2])
     L = 0.013
-    assert (N + Ns) * receptor_energy(L, KI, KA, rpar) == pytest.approx(f(L) + math.log(3.0), rel=1e-12)
+    assert (N + Ns) * mixed_energy(L, KI, KA, Ns / (N + Ns), Ki2, Ka2) == pytest.approx(f(L) + math.log(3.0), rel=1e-12)
     # a Tsr that does not bind aspartate (the default K') leaves the Tar dose response: same midpoint as Tar alone
     _, st = step_response({"receptors": "mixture"}, midpoint(6, KI, KA))
     np.testing.assert_allclose(st.free.a, 0.25, atol=3e-4)
@@ -131,7 +130,8 @@ def test_numba_matches_numpy_with_receptor_clusters(receptors):
 def test_defaults_are_the_paper_tar_cluster_and_write_nothing():
     sc = scenario(microswimmers=[{"count": 1}])
     params, _ = init(sc)
-    assert params.ppar[0] == 6.0 and params.ppar[3] == KI and params.ppar[4] == KA and params.rpar[0] == 0.0
+    p = params.pathway
+    assert p.N == 6.0 and p.K_i == KI and p.K_a == KA and p.w_tsr == 0.0
     assert "receptors" not in sc.to_toml() and "K_shift" not in sc.to_toml()
 
 

@@ -14,10 +14,11 @@ from microswim.numerics import libm
 from microswim.numerics.rng import normal_pair
 
 
-def _adapted_methylation_with_math(L, ppar):
-    """pathway.adapted_methylation at each ligand value of L, with math.log (the C library's)."""
-    N, alpha, m0, K_i, K_a, K_R, K_B = ppar[:7]
-    a0 = adapted_activity(K_R, K_B)
+def _adapted_methylation_with_math(L, p):
+    """pathway.adapted_methylation at each ligand value of L, with math.log (the C library's);
+    p the engine's Pathway record (Params.pathway)."""
+    N, alpha, m0, K_i, K_a = p.N, p.alpha, p.m0, p.K_i, p.K_a
+    a0 = adapted_activity(p.K_R, p.K_B)
     return [m0 + (math.log((1.0 + v / K_i) / (1.0 + v / K_a)) - math.log(1.0 / a0 - 1.0) / N) / alpha for v in L]
 
 
@@ -50,7 +51,7 @@ def test_initial_state_uses_the_c_library():
     rng = np.random.default_rng(5)
     rng.random(n)  # the motor draw
     np.testing.assert_array_equal(hazard, [-math.log1p(-u) for u in rng.random(n)])
-    np.testing.assert_array_equal(m, _adapted_methylation_with_math(L, params.ppar))
+    np.testing.assert_array_equal(m, _adapted_methylation_with_math(L, params.pathway))
 
 
 def test_initial_state_of_an_extension_field_uses_the_c_library():
@@ -62,4 +63,4 @@ def test_initial_state_of_an_extension_field_uses_the_c_library():
     params, st = engine.init(sc)
     f = params.fpar
     L = [f[1] * math.exp(f[2] * (f[3] * (x - f[6]) + f[4] * (y - f[7]) + f[5] * (z - f[8]))) for x, y, z in st.free.pos]
-    np.testing.assert_array_equal(st.free.m, _adapted_methylation_with_math(L, params.ppar))
+    np.testing.assert_array_equal(st.free.m, _adapted_methylation_with_math(L, params.pathway))

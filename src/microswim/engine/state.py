@@ -81,14 +81,8 @@ class Box(NamedTuple):
     high: np.ndarray  # (3,) upper corner, um
 
 
-# Positions of the fields in the flat arrays of earlier versions (Params.ppar, Params.gpar,
-# Swimmers.prop's columns), for code that still indexes them.
-P_N, P_ALPHA, P_M0, P_KI, P_KA, P_KR, P_KB, P_BETA, P_OMEGA0, P_G0, P_G1, P_KD = range(12)
-PPAR_SIZE = 12
 # columns of the per-bead propulsion array ``Swimmers.prop`` (S, 6): the fields of Propulsion
 F_RUN, F_TUMBLE, T_RUN, T_TUMBLE, OSC_F, OSC_T = range(6)
-G_V_RUN, G_V_TUMBLE, G_DR, G_ANGLE_MEAN, G_ANGLE_SD, G_DIFF_COS, G_DIFF_SIN, G_BROWN = range(8)
-GPAR_SIZE = 8
 
 
 class Propulsion(NamedTuple):
@@ -211,22 +205,6 @@ class Params:
     @property
     def high(self) -> np.ndarray:
         return self.box.high
-
-    @property
-    def ppar(self) -> np.ndarray:
-        """(12,) the pathway as the flat array of earlier versions (indices P_N ... P_KD)."""
-        return np.array(self.pathway[:PPAR_SIZE])
-
-    @property
-    def rpar(self) -> np.ndarray:
-        """(w_Tsr, K_i', K_a') of the mixed receptor cluster (extension), as an array."""
-        p = self.pathway
-        return np.array([p.w_tsr, p.K_i_tsr, p.K_a_tsr])
-
-    @property
-    def gpar(self) -> np.ndarray:
-        """(G, GPAR_SIZE) the groups as the flat array of earlier versions (columns G_V_RUN ... G_BROWN)."""
-        return np.stack(self.groups, 1).reshape(-1, GPAR_SIZE)
 
     def event_slots(self, n_steps: int) -> int:
         """Events one body can log in n_steps: a trap and a release per hold, plus a trap.

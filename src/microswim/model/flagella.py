@@ -42,9 +42,6 @@ from numba.extending import register_jitable
 
 from .propulsion import cross
 
-STIFF = "stiff"
-SOFT = "soft"
-
 
 def drag_rate(dt: float, bundle_length: float | None) -> float:
     """c = 3 dt / (2 L), s/um: a bundle's tan(theta / 2) shrinks by exp(-c |g|) per step in a flow of speed |g| "

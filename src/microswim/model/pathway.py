@@ -74,12 +74,6 @@ def mixed_energy(L, K_i, K_a, w, K_i2, K_a2):
 
 
 @register_jitable
-def receptor_energy(L, K_i, K_a, rpar):
-    """:func:`mixed_energy` with rpar = (w, K_i', K_a')."""
-    return mixed_energy(L, K_i, K_a, rpar[0], rpar[1], rpar[2])
-
-
-@register_jitable
 def free_energy(m, L, alpha, m0, K_i, K_a):
     """MWC free-energy difference (active - inactive) of one receptor, kT (paper Eq. 5, MODEL.md).
 
