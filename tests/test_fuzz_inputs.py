@@ -142,3 +142,67 @@ def test_fuzzed_scenarios_give_a_scenario_or_a_named_error(tmp_path):
         (tmp_path / f"{case}.nc").unlink(missing_ok=True)
     print(f"fuzzed scenarios (seed {SEED}): {counts}")
     assert counts["cases"] == CASES and counts["refused"] > 0 and counts["ran"] > 0
+
+
+#: the other input files: loader and the one error each may raise (sweeps, the design study,
+#: calibrations, observation tables)
+FILE_CASES = int(os.environ.get("MICROSWIM_FUZZ_FILE_CASES", "160"))
+
+
+def _file_loaders():
+    from microswim.calibration import CalibrationError, calibration_from_dict
+    from microswim.observation import ObservationError, observation_from_dict
+    from microswim.sweep.errors import SweepError
+    from microswim.sweep.optimize import study_from_dict
+    from microswim.sweep.spec import sweep_from_dict
+
+    out = {}
+    for p in sorted((EXAMPLES / "sweeps").glob("*.toml")):
+        d = tomllib.loads(p.read_text())
+        load = study_from_dict if "objective" in d or "search" in d else sweep_from_dict
+        out[p.name] = (d, lambda d, p=p, load=load: load(d, source=p.name, folder=p.parent), SweepError)
+    for p in sorted((EXAMPLES / "calibration").glob("*.toml")):
+        d = tomllib.loads(p.read_text())
+        out[p.name] = (d, lambda d, p=p: calibration_from_dict(d, source=p.name, folder=p.parent), CalibrationError)
+    p = EXAMPLES / "observation" / "holographic_view.toml"
+    d = tomllib.loads(p.read_text())
+    out[p.name] = (d, lambda d, p=p: observation_from_dict(d.get("observation", d), p.name), ObservationError)
+    return out
+
+
+def test_fuzzed_sweep_calibration_and_observation_files_give_a_named_error(monkeypatch):
+    """Every example sweep, design study, calibration and observation file, mutated as the scenarios
+    are above (and as TOML text cut short or bit-flipped, every 8th case): each mutant validates or
+    raises its loader's named error (SweepError, CalibrationError, ObservationError), never another
+    exception. A calibration's pilot simulation (population sizing) is skipped: it is a run, fuzzed
+    through the scenarios above."""
+    import microswim.calibration.spec as cal_spec
+
+    monkeypatch.setattr(cal_spec, "_size_population", lambda spec, base, *a, **k: (base, None))
+    rng = random.Random(SEED + 1)
+    files = _file_loaders()
+    counts = {"cases": 0, "refused": 0, "valid": 0}
+    for case in range(FILE_CASES):
+        name = rng.choice(sorted(files))
+        d, load, error = files[name]
+        if case % 8 == 7:
+            what = "text"
+            try:
+                mutant = tomllib.loads(_text_mutant(d, rng))
+            except tomllib.TOMLDecodeError:
+                counts["cases"] += 1
+                counts["refused"] += 1  # the loaders' TOML reader names this error (read_toml)
+                continue
+        else:
+            mutant, what = _mutate(d, rng)
+        counts["cases"] += 1
+        try:
+            load(mutant)
+            counts["valid"] += 1
+        except error as e:
+            assert str(e).strip(), (name, what)
+            counts["refused"] += 1
+        except Exception as e:  # noqa: BLE001 - the point of the test
+            pytest.fail(f"{name}, {what}: {type(e).__name__}: {e}")
+    print(f"fuzzed sweep, calibration and observation files (seed {SEED + 1}): {counts}")
+    assert counts["cases"] == FILE_CASES and counts["refused"] > 0 and counts["valid"] > 0

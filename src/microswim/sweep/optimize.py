@@ -66,7 +66,7 @@ __all__ = ["StudySpec", "Study", "load_study", "study_from_dict", "run_study", "
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Param(_Model):

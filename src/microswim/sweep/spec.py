@@ -53,6 +53,9 @@ from .errors import SweepError
 from .observables import check_observables
 from .paths import PathError, canonical_keys, scenario_location, set_path
 
+#: the most runs (points x replicates) one sweep may hold
+MAX_RUNS = 1_000_000
+
 __all__ = [
     "SweepError",
     "Axis",
@@ -71,7 +74,7 @@ __all__ = [
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Axis(_Model):
@@ -82,7 +85,7 @@ class Axis(_Model):
     )
     start: float | None = Field(None, description="range: first value")
     stop: float | None = Field(None, description="range: last value (included when reached)")
-    num: int | None = Field(None, ge=1, description="range: number of values")
+    num: int | None = Field(None, ge=1, le=MAX_RUNS, description="range: number of values")
     step: float | None = Field(None, gt=0, description="range: spacing (linear)")
     log: bool = Field(False, description="range with num: geometric spacing (start, stop > 0)")
     integer: bool = Field(False, description="range: round the values to whole numbers")
@@ -124,6 +127,9 @@ class Axis(_Model):
                 )
         if self.step is not None and self.stop < self.start:
             raise ValueError(f"with 'step', stop ({self.stop}) must be >= start ({self.start})")
+        n = self.num if self.num is not None else (self.stop - self.start) / self.step + 1
+        if n > MAX_RUNS:
+            raise ValueError(f"the range has {n:.3g} values; an axis holds at most {MAX_RUNS}")
         return self
 
     def expand(self) -> list[Any]:
@@ -149,7 +155,7 @@ class SweepSpec(_Model):
     )
     axes: dict[str, Axis] = Field(default_factory=dict, description="dotted scenario path -> values")
     mode: Literal["grid", "zip"] = Field("grid", description="grid: all combinations; zip: axes side by side")
-    replicates: int = Field(1, ge=1, description="runs per point, each with its own seed")
+    replicates: int = Field(1, ge=1, le=MAX_RUNS, description="runs per point, each with its own seed")
     seed: int = Field(0, ge=0, description="root seed of the per-run seeds (SeedSequence)")
     observables: list[str] = Field(
         ["cmc_steady", "speed_mean_um_s"],
@@ -342,6 +348,11 @@ def sweep_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path |
     base = resolve_base(spec.base, folder, source)
     check_observables(spec.observables, base, source)
     combos = _combinations(spec, source)
+    if len(combos) * spec.replicates > MAX_RUNS:
+        raise SweepError(
+            f"{source}: {len(combos)} point(s) x {spec.replicates} replicate(s) = {len(combos) * spec.replicates} "
+            f"runs; a sweep holds at most {MAX_RUNS} (split it, or use `microswim optimize` to search a large space)"
+        )
     seeds = spawn_seeds(spec.seed, len(combos) * spec.replicates)
     base_dict = base.to_dict()
     points = []
