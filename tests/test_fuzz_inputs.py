@@ -20,6 +20,8 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from microswim.config import ScenarioError, dumps_toml, scenario_from_dict, scenario_from_toml
 from microswim.io import ResultError
@@ -206,3 +208,50 @@ def test_fuzzed_sweep_calibration_and_observation_files_give_a_named_error(monke
             pytest.fail(f"{name}, {what}: {type(e).__name__}: {e}")
     print(f"fuzzed sweep, calibration and observation files (seed {SEED + 1}): {counts}")
     assert counts["cases"] == FILE_CASES and counts["refused"] > 0 and counts["valid"] > 0
+
+
+#: examples hypothesis draws per run of the property test (derandomized: the same cases every run)
+HYPOTHESIS_CASES = int(os.environ.get("MICROSWIM_FUZZ_HYPOTHESIS", "120"))
+
+
+def _every_file():
+    """name -> (dict, loader, named error) for every example scenario (shrunk), sweep, study,
+    calibration and observation file."""
+    files = dict(_file_loaders())
+    for p in FILES:
+        files[p.name] = (_shrunk(p), lambda d, p=p: scenario_from_dict(d, source=p.name, base=EXAMPLES), ScenarioError)
+    return files
+
+
+EVERY_FILE = _every_file()
+
+
+@settings(
+    max_examples=HYPOTHESIS_CASES,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(name=st.sampled_from(sorted(EVERY_FILE)), rnd=st.randoms(use_true_random=False), steps=st.integers(1, 3))
+def test_property_mutated_files_validate_or_name_their_error(name, rnd, steps):
+    """Property (hypothesis): any file of examples/, mutated at 1-3 random leaves (keys removed and
+    added, wrong types, NaN, inf, huge, tiny and negative numbers, odd values), validates or raises its
+    loader's named error, never another exception; hypothesis shrinks a failure to its smallest case.
+    The random choices come from hypothesis (``st.randoms``), so a failing case is reproducible and
+    minimal. A calibration's pilot simulation is skipped (the runs are fuzzed above)."""
+    import microswim.calibration.spec as cal_spec
+
+    d, load, error = EVERY_FILE[name]
+    what = []
+    for _ in range(steps):
+        d, w = _mutate(d, rnd)
+        what.append(w)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(cal_spec, "_size_population", lambda spec, base, *a, **k: (base, None))
+        try:
+            load(d)
+        except error as e:
+            assert str(e).strip(), (name, what)
+        except Exception as e:  # noqa: BLE001 - the point of the test
+            pytest.fail(f"{name}, {'; '.join(what)}: {type(e).__name__}: {e}")
