@@ -4,9 +4,11 @@ saying what the file is and what is wrong, exit status 2, no traceback, the file
 from __future__ import annotations
 
 import hashlib
+import os
 import shutil
 import subprocess
 import sys
+import warnings
 
 import h5py
 import numpy as np
@@ -169,3 +171,37 @@ def test_the_good_file_still_reads(good):
     """The control: the same commands accept the undamaged file."""
     r = CliRunner().invoke(main, ["info", str(good)])
     assert r.exit_code == 0 and "status:            complete" in r.output
+
+
+FLIPS = int(os.environ.get("MICROSWIM_FUZZ_FLIPS", "24"))
+
+
+def test_bit_flipped_result_files_give_a_result_or_one_clear_line(good, tmp_path):
+    """A good result file with 1-8 bits flipped at random places (seeded; the HDF5 superblock and
+    object headers included): info and analyze either read it (a flip in the data gives other
+    numbers, a valid result) or say in one line what is wrong (exit status 2 for a damaged file, 1 for
+    analyze's named error on tracks it cannot use, e.g. a position of 1e77 um); never a traceback."""
+    rng = np.random.default_rng(13)
+    data = bytearray(good.read_bytes())
+    cli = CliRunner()
+    outcomes = {0: 0, 2: 0}
+    for case in range(FLIPS):
+        b = bytearray(data)
+        for _ in range(int(rng.integers(1, 9))):
+            i = int(rng.integers(0, len(b) if case % 2 else min(len(b), 4096)))  # every other case: the metadata
+            b[i] ^= 1 << int(rng.integers(0, 8))
+        p = tmp_path / f"flip{case}.nc"
+        p.write_bytes(bytes(b))
+        for args in (["info", str(p)], ["analyze", str(p), "-o", str(tmp_path / f"a{case}"), "--no-plots"]):
+            with warnings.catch_warnings():  # a flipped exponent bit in the data makes huge positions, whose
+                warnings.simplefilter("ignore", RuntimeWarning)  # fits overflow: a (garbage) result, as asked
+                r = cli.invoke(main, args)
+            # 2: a damaged file (info, analyze); 1: analyze's named error for tracks it cannot use
+            assert r.exit_code in (0, 1, 2), (case, args[0], r.output[-2000:], r.exception)
+            assert r.exception is None or isinstance(r.exception, SystemExit), (case, args[0], repr(r.exception))
+            assert "Traceback" not in r.output
+            if r.exit_code:
+                lines = r.output.strip().splitlines()
+                assert lines and lines[-1].lower().startswith("error"), (case, args[0], r.output)
+            outcomes[r.exit_code] = outcomes.get(r.exit_code, 0) + 1
+    assert sum(outcomes.values()) == 2 * FLIPS

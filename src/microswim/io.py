@@ -48,6 +48,7 @@ import os
 import re
 import shutil
 import time as _time
+import tomllib
 from pathlib import Path
 
 import h5netcdf
@@ -647,59 +648,73 @@ def check_result_file(path: str | Path) -> None:
         ) from None
     with f:
         try:
-            attrs = set(f.attrs.keys())
-            keys = list(f.keys())
-        except Exception as e:  # noqa: BLE001
-            raise ResultError(
-                f"cannot open {path} as a microswim result: it is a damaged HDF5 file ({_hdf5_reason(e, size)})"
-            ) from None
-        if "scenario_toml" not in attrs:
-            netcdf = "_NCProperties" in attrs or any(
-                _attr_text(f[k].attrs.get("CLASS", "")) == "DIMENSION_SCALE"
-                for k in keys
-                if isinstance(f[k], h5py.Dataset)
-            )
-            kind = "a netCDF-4 file" if netcdf else "an HDF5 file"
-            raise ResultError(
-                f"cannot open {path} as a microswim result: it is {kind} from another program "
-                f"(no scenario_toml attribute; it holds {_names(keys)})"
-            )
-        version = _attr_text(f.attrs.get("microswim_version", "unknown"))
-        fmt = f.attrs.get("result_format")
-        fmt = int(np.asarray(fmt).ravel()[0]) if fmt is not None else 1
-        if fmt > RESULT_FORMAT:
-            raise ResultError(
-                f"cannot open {path}: it is a microswim result of a newer format ({fmt}, "
-                f"microswim {version}); this version reads formats up to {RESULT_FORMAT}: upgrade microswim"
-            )
-        missing = [a for a in _REQUIRED_ATTRS if a not in attrs] + [v for v in _REQUIRED_VARS if v not in keys]
-        if missing:
-            raise ResultError(
-                f"cannot open {path}: it is a microswim result of an older or damaged format "
-                f"(microswim {version}) that lacks {_names(missing)}"
-            )
-        try:
-            n = int(np.asarray(f.attrs["frames_committed"]).ravel()[0])
-            nt = f["time"].shape[0]
-            n_body = f["body_kind"].shape[0]
-        except Exception as e:  # noqa: BLE001
+            _check_contents(f, path, size)
+        except ResultError:
+            raise
+        except Exception as e:  # noqa: BLE001 - an object of the file that HDF5 cannot read is the file's fault
             raise ResultError(
                 f"cannot open {path}: it is a damaged microswim result ({_hdf5_reason(e, size)})"
             ) from None
-        if not 0 <= n <= nt:
+
+
+def _check_contents(f, path: Path, size: int) -> None:
+    """The checks of :func:`check_result_file` on the open file ``f``: raises ResultError saying what
+    it is and what is wrong."""
+    try:
+        attrs = set(f.attrs.keys())
+        keys = list(f.keys())
+    except Exception as e:  # noqa: BLE001
+        raise ResultError(
+            f"cannot open {path} as a microswim result: it is a damaged HDF5 file ({_hdf5_reason(e, size)})"
+        ) from None
+    if "scenario_toml" not in attrs:
+        netcdf = "_NCProperties" in attrs or any(
+            _attr_text(f[k].attrs.get("CLASS", "")) == "DIMENSION_SCALE" for k in keys if isinstance(f[k], h5py.Dataset)
+        )
+        kind = "a netCDF-4 file" if netcdf else "an HDF5 file"
+        raise ResultError(
+            f"cannot open {path} as a microswim result: it is {kind} from another program "
+            f"(no scenario_toml attribute; it holds {_names(keys)})"
+        )
+    version = _attr_text(f.attrs.get("microswim_version", "unknown"))
+    fmt = f.attrs.get("result_format")
+    fmt = int(np.asarray(fmt).ravel()[0]) if fmt is not None else 1
+    if fmt > RESULT_FORMAT:
+        raise ResultError(
+            f"cannot open {path}: it is a microswim result of a newer format ({fmt}, "
+            f"microswim {version}); this version reads formats up to {RESULT_FORMAT}: upgrade microswim"
+        )
+    missing = [a for a in _REQUIRED_ATTRS if a not in attrs] + [v for v in _REQUIRED_VARS if v not in keys]
+    if missing:
+        raise ResultError(
+            f"cannot open {path}: it is a microswim result of an older or damaged format "
+            f"(microswim {version}) that lacks {_names(missing)}"
+        )
+    try:  # the scenario the file holds must be text that parses (a flipped bit may break it)
+        tomllib.loads(_attr_text(f.attrs["scenario_toml"]).encode("utf-8").decode("utf-8"))
+    except (UnicodeError, tomllib.TOMLDecodeError) as e:
+        raise ResultError(
+            f"cannot open {path}: it is a damaged microswim result whose scenario_toml attribute is not "
+            f"readable TOML ({type(e).__name__}: {' '.join(str(e).split())[:120]})"
+        ) from None
+    try:
+        n = int(np.asarray(f.attrs["frames_committed"]).ravel()[0])
+        nt = f["time"].shape[0]
+        n_body = f["body_kind"].shape[0]
+    except Exception as e:  # noqa: BLE001
+        raise ResultError(f"cannot open {path}: it is a damaged microswim result ({_hdf5_reason(e, size)})") from None
+    if not 0 <= n <= nt:
+        raise ResultError(
+            f"cannot open {path}: it is a damaged microswim result that says {n} frames are committed but holds {nt}"
+        )
+    for name in _VARS:
+        if name in keys and (
+            f[name].shape[0] < n or (f[name].ndim > 1 and _VARS[name][0][0] == "body" and f[name].shape[1] != n_body)
+        ):
             raise ResultError(
-                f"cannot open {path}: it is a damaged microswim result that says {n} frames "
-                f"are committed but holds {nt}"
+                f"cannot open {path}: it is a damaged microswim result whose '{name}' has shape "
+                f"{f[name].shape} for {n} frames of {n_body} bodies"
             )
-        for name in _VARS:
-            if name in keys and (
-                f[name].shape[0] < n
-                or (f[name].ndim > 1 and _VARS[name][0][0] == "body" and f[name].shape[1] != n_body)
-            ):
-                raise ResultError(
-                    f"cannot open {path}: it is a damaged microswim result whose '{name}' has shape "
-                    f"{f[name].shape} for {n} frames of {n_body} bodies"
-                )
 
 
 def _attr_text(v) -> str:

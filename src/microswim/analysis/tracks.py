@@ -54,6 +54,9 @@ LENGTH_UNITS = {"um": 1.0, "nm": 1e-3, "mm": 1e3, "m": 1e6}
 #: Seconds per unit, for ``time_unit`` strings.
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "min": 60.0, "h": 3600.0}
 
+#: Positions beyond this (um; 1 km) are refused: no microscope sees them, and their squares overflow the fits.
+MAX_POSITION_UM = 1e9
+
 #: Relative tolerance (of the frame interval) for times to count as on the grid.
 GRID_RTOL = 1e-6
 
@@ -188,6 +191,14 @@ def as_tracks(
         out["t"] = _numeric(tracks, "frame") * float(frame_interval) * tscale
     for c in columns:
         out[c] = _numeric(tracks, c) * lscale
+        far = np.abs(out[c].to_numpy()) > MAX_POSITION_UM
+        if far.any():
+            i = int(np.flatnonzero(far)[0])
+            raise AnalysisInputError(
+                f"column {c!r} has {int(far.sum())} position(s) beyond {MAX_POSITION_UM:g} um (1 km), first "
+                f"{float(out[c].iloc[i]):.6g} um at particle {_pid(out['particle'].iloc[i])!r}: a damaged file or a "
+                "wrong length unit"
+            )
     out = out.sort_values(["particle", "t"], kind="stable").reset_index(drop=True)
 
     dup = out.duplicated(["particle", "t"])
