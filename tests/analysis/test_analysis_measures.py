@@ -10,7 +10,7 @@ import pytest
 from click.testing import CliRunner
 from test_analysis_summary import _dataset
 
-from microswim.analysis import MEASURES, AnalysisInputError, analyze, synthetic
+from microswim.analysis import MEASURES, AnalysisInputError, analyze, as_tracks, speed, synthetic
 from microswim.analysis.cli import analyze as analyze_cli
 from microswim.analysis.measures import (
     ACTIVITY,
@@ -23,6 +23,7 @@ from microswim.analysis.measures import (
     Measure,
     input_error,
 )
+from microswim.analysis.pertrack import CombineOptions, TrackSet
 from microswim.calibration import CalibrationError, calibration_from_dict
 from microswim.calibration.statistics import FAST, SLOW, VECTORS, SummaryPlan, known_statistics, statistic_unit
 from microswim.config import scenario_from_dict
@@ -219,3 +220,43 @@ def test_calibration_needs_3d_target_tracks(tmp_path):
         plan.pieces(flat)
     with pytest.raises(AnalysisInputError, match="needs 3D tracks"):
         plan.pieces_from_arrays(t, np.zeros((len(t), 3, 2)))
+
+
+def test_analyze_is_the_per_track_combine_with_equal_weights(helical):
+    """analyze's numbers of the per-track measures are their ``combine`` of per-track pieces with
+    each track once, bit for bit; the pieces here are rebuilt track by track from analyze's tables."""
+    tr = as_tracks(helical)
+    res = analyze(tr, what=["msd", "speed", "turning", "helix", "tumbles"], plots_on=False)
+    tables = res["tables"]
+    particles = list(pd.unique(tr["particle"]))
+    v = speed.instantaneous_speed(tr)
+
+    def per(table, col, p):
+        return table.loc[table["particle"] == p, col].to_numpy(np.float64)
+
+    ev = tables["reorientations"]
+    segs = tables["helix_segments"]
+    ts = TrackSet(np.array(particles), tr.attrs["frame_interval_s"], 3)
+    ts.speeds = [per(v, "speed_um_s", p) for p in particles]
+    ts.turns = [per(tables["turning_angles"], "angle_deg", p) for p in particles]
+    ts.helix = [
+        segs.loc[segs["particle"] == p, ["radius_um", "pitch_um", "frequency_hz", "turns"]].to_numpy()
+        for p in particles
+    ]
+    ts.angles = [a[np.isfinite(a)] for a in (per(ev, "angle_deg", p) for p in particles)]
+    ts.n_events = np.array([(ev["particle"] == p).sum() for p in particles])
+    ts.duration_s = np.array([np.ptp(per(tr, "t", p)) for p in particles])
+    w = np.ones(len(particles), dtype=np.int64)
+    opts = CombineOptions(total_s=res["duration_total_s"])
+    assert sum(map(len, ts.helix)) and sum(map(len, ts.angles)) and sum(map(len, ts.turns))
+    for name in ("speed", "turning", "helix", "tumbles"):
+        got = REGISTRY[name].combine(ts, w, opts)
+        assert got and all(type(res[k]) is type(x) and (res[k] == x or x != x) for k, x in got.items()), name
+    # the calibration's evaluate is the same combine, with weights
+    plan = SummaryPlan(("speed_mean_um_s", "turn_angle_median_deg", "helix_radius_um", "angle_mean_deg"), 10)
+    wr = np.array([2, 0, 1, 1, 0, 2], dtype=np.float64)
+    got = plan.evaluate(ts, wr)
+    assert got["speed_mean_um_s"] == REGISTRY["speed"].combine(ts, wr, opts)["speed_mean_um_s"]
+    assert got["helix_radius_um"] == REGISTRY["helix"].combine(ts, wr, opts)["helix_radius_um"]
+    pooled = np.concatenate([np.repeat(x, int(k)) for x, k in zip(ts.speeds, wr)])  # each piece k times
+    assert got["speed_mean_um_s"] == np.mean(pooled)

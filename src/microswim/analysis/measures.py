@@ -38,6 +38,17 @@ from . import chemotaxis, plots, reorientation, speed, synchrony, turning
 from .helix import segment_tracks
 from .msd import bootstrap_over_tracks, ensemble_msd, fit_ballistic, fit_diffusive, fit_persistent_random_walk
 from .msd import msd as msd_table
+from .pertrack import (
+    CombineOptions,
+    TrackSet,
+    by_track,
+    combine_helix,
+    combine_msd,
+    combine_speed,
+    combine_tumbles,
+    combine_turning,
+    msd_fits,
+)
 from .tracks import AnalysisInputError
 
 __all__ = [
@@ -128,6 +139,7 @@ class Run:
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figs: list = field(default_factory=list)
     _segments: tuple | None = field(default=None, repr=False)
+    _pieces: TrackSet | None = field(default=None, repr=False)
 
     def has(self) -> set[str]:
         """The names of the :class:`Need` s this input meets."""
@@ -140,6 +152,19 @@ class Run:
             self._segments = segment_tracks(self.tracks, period_s=self.period_s, min_angle_deg=self.min_angle_deg)
         return self._segments
 
+    def pieces(self) -> TrackSet:
+        """The per-track pieces (:mod:`.pertrack`) the per-track measures of this run have filled in,
+        one entry per track in :func:`~microswim.analysis.iter_tracks` order."""
+        if self._pieces is None:
+            tr = self.tracks
+            particles = pd.unique(tr["particle"])
+            self._pieces = TrackSet(np.asarray(particles), float(tr.attrs["frame_interval_s"]), len(tr.attrs["dims"]))
+        return self._pieces
+
+    def weights(self) -> np.ndarray:
+        """Equal weights: each track once."""
+        return np.ones(self.pieces().n, dtype=np.int64)
+
 
 # ---------------------------------------------------------------- the measures
 def _msd(run: Run) -> None:
@@ -150,10 +175,8 @@ def _msd(run: Run) -> None:
     run.tables["msd"] = em
     dims = len(tr.attrs["dims"])
     sig = em["msd_sem_um2"].to_numpy()
-    prw = fit_persistent_random_walk(em["lag_s"], em["msd_um2"], dims=dims, sigma=sig)
+    prw, bal, dif = msd_fits(em["lag_s"], em["msd_um2"], sig, dims)
     tau = prw.tau
-    bal = fit_ballistic(em["lag_s"], em["msd_um2"], max_lag_s=tau / 3, sigma=sig)
-    dif = fit_diffusive(em["lag_s"], em["msd_um2"], min_lag_s=3 * tau, dims=dims, sigma=sig)
     err = {"tau": prw.tau_err, "v_prw": prw.v_err, "D_prw": prw.D_err, "v_bal": bal.v_err, "D_dif": dif.D_err}
     n_tracks = table["particle"].nunique()
     if n_tracks >= MIN_BOOTSTRAP_TRACKS:
@@ -199,12 +222,11 @@ def _msd(run: Run) -> None:
 
 
 def _speed(run: Run) -> None:
-    s = speed.instantaneous_speed(run.tracks)["speed_um_s"].to_numpy()
-    run.res.update(
-        speed_mean_um_s=float(np.mean(s)) if len(s) else math.nan,
-        speed_median_um_s=float(np.median(s)) if len(s) else math.nan,
-        speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan,
-    )
+    v = speed.instantaneous_speed(run.tracks)
+    s = v["speed_um_s"].to_numpy()
+    ts = run.pieces()
+    ts.speeds = by_track(run.tracks, v["particle"].to_numpy(), s)
+    run.res.update(combine_speed(ts, run.weights(), CombineOptions()))
     if run.out:
         run.figs.append(plots.plot_histogram(s, run.out / "speed_hist.png", xlabel="speed (um/s)", bins=30))
 
@@ -213,13 +235,10 @@ def _turning(run: Run) -> None:
     ta = turning.turning_angles(run.tracks, step_s=run.turn_step_s, min_displacement_um=run.turn_min_displacement_um)
     run.tables["turning_angles"] = ta
     a = ta["angle_deg"].to_numpy(np.float64)
-    run.res.update(
-        turn_step_s=ta.attrs["step_s"],
-        turn_min_displacement_um=float(run.turn_min_displacement_um),
-        turn_angle_mean_deg=float(np.mean(a)) if len(a) else math.nan,
-        turn_angle_median_deg=float(np.median(a)) if len(a) else math.nan,
-        n_turn_angles=len(a),
-    )
+    ts = run.pieces()
+    ts.turns = by_track(run.tracks, ta["particle"].to_numpy(), a)
+    run.res.update(turn_step_s=ta.attrs["step_s"], turn_min_displacement_um=float(run.turn_min_displacement_um))
+    run.res.update(combine_turning(ts, run.weights(), CombineOptions()))
     if run.out:
         run.figs.append(
             plots.plot_histogram(
@@ -234,14 +253,12 @@ def _turning(run: Run) -> None:
 def _helix(run: Run) -> None:
     segs, _ = run.segments()
     run.tables["helix_segments"] = segs
-    full = segs[segs["turns"] >= 1] if len(segs) else segs
-    med = {c: float(full[c].median()) if len(full) else math.nan for c in ("radius_um", "pitch_um", "frequency_hz")}
-    run.res.update(
-        helix_radius_um=med["radius_um"],
-        helix_pitch_um=med["pitch_um"],
-        helix_frequency_hz=med["frequency_hz"],
-        n_helix_segments=len(full),
+    ts = run.pieces()
+    rows = (
+        segs[["radius_um", "pitch_um", "frequency_hz", "turns"]].to_numpy(np.float64) if len(segs) else np.empty((0, 4))
     )
+    ts.helix = by_track(run.tracks, segs["particle"].to_numpy() if len(segs) else np.empty(0), rows)
+    run.res.update(combine_helix(ts, run.weights(), CombineOptions()))
 
 
 def _tumbles(run: Run) -> None:
@@ -249,15 +266,13 @@ def _tumbles(run: Run) -> None:
     ev = reorientation.angles_between_segments(segs, events)  # the helix segmentation, not again
     run.tables["reorientations"] = ev
     ang = ev["angle_deg"].to_numpy(np.float64)
-    ang = ang[np.isfinite(ang)]
-    total = run.res["duration_total_s"]
-    run.res.update(
-        reorientation_angles_deg=[float(a) for a in ang],
-        angle_mode_deg=reorientation.angle_mode(ang),
-        angle_mean_deg=float(ang.mean()) if len(ang) else math.nan,
-        n_reorientations=len(ev),
-        reorientation_rate_hz=len(ev) / total if total > 0 else math.nan,
-    )
+    finite = np.isfinite(ang)
+    ts = run.pieces()
+    ts.angles = by_track(run.tracks, ev["particle"].to_numpy()[finite], ang[finite])
+    ts.n_events = np.array([len(e) for e in by_track(run.tracks, ev["particle"].to_numpy(), ang)], dtype=np.int64)
+    ang = ang[finite]
+    run.res["reorientation_angles_deg"] = [float(a) for a in ang]
+    run.res.update(combine_tumbles(ts, run.weights(), CombineOptions(total_s=run.res["duration_total_s"])))
     if run.out:
         run.figs.append(
             plots.plot_histogram(ang, run.out / "angles_hist.png", range_=(0, 180), xlabel="reorientation angle (deg)")
@@ -328,8 +343,12 @@ class Measure:
     includes : measures whose keys it reports too (run before it, even when not asked for).
     observables : the keys a sweep may collect.  statistics : the keys a calibration may fit.
     vectors : calibration-only vector statistics -> unit.
-    per_track : the calibration combines its statistics from per-track pieces (fast); otherwise it
-    runs ``analyze`` on the (resampled) tracks (slow).
+    combine : for a per-track measure, ``combine(ts, w, opts)``: its numbers from the per-track
+    pieces ``ts`` (a :class:`~microswim.analysis.pertrack.TrackSet`) over the multiset of tracks
+    with multiplicities ``w`` (:mod:`.pertrack`); ``compute`` fills the pieces from the tracks and
+    combines them with equal weights, the calibration with its (resampled) weights.
+    per_track : it has a ``combine``: the calibration combines its statistics from per-track pieces
+    (fast); otherwise it runs ``analyze`` on the (resampled) tracks (slow).
     """
 
     name: str
@@ -341,7 +360,11 @@ class Measure:
     observables: tuple[str, ...] = ()
     statistics: tuple[str, ...] = ()
     vectors: dict[str, str] = field(default_factory=dict)
-    per_track: bool = False
+    combine: Callable[[TrackSet, np.ndarray, CombineOptions], dict] | None = None
+
+    @property
+    def per_track(self) -> bool:
+        return self.combine is not None
 
     def __post_init__(self):
         for what in ("observables", "statistics"):
@@ -385,7 +408,7 @@ _MEASURES = (
         ),
         statistics=("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s", "speed_ballistic_um_s", "diffusion_um2_s"),
         vectors={"msd": "log10(um^2)"},
-        per_track=True,
+        combine=combine_msd,
     ),
     Measure(
         "speed",
@@ -394,7 +417,7 @@ _MEASURES = (
         compute=_speed,
         observables=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
         statistics=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
-        per_track=True,
+        combine=combine_speed,
     ),
     Measure(
         "turning",
@@ -411,7 +434,7 @@ _MEASURES = (
         observables=("turn_angle_mean_deg", "turn_angle_median_deg"),
         statistics=("turn_angle_mean_deg", "turn_angle_median_deg"),
         vectors={"turn_angle_histogram": "1"},
-        per_track=True,
+        combine=combine_turning,
     ),
     Measure(
         "helix",
@@ -421,7 +444,7 @@ _MEASURES = (
         needs=(THREE_D,),
         observables=("helix_radius_um", "helix_pitch_um", "helix_frequency_hz"),
         statistics=("helix_radius_um", "helix_pitch_um", "helix_frequency_hz", "n_helix_segments"),
-        per_track=True,
+        combine=combine_helix,
     ),
     Measure(
         "tumbles",
@@ -439,7 +462,7 @@ _MEASURES = (
         observables=("angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz"),
         statistics=("angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz", "n_reorientations"),
         vectors={"angle_histogram": "1"},
-        per_track=True,
+        combine=combine_tumbles,
     ),
     Measure(
         "cmc",

@@ -37,18 +37,18 @@ Any other ``analyze`` summary key (e.g. ``cmc_steady``, ``reversal_bias``) is co
 from __future__ import annotations
 
 import math
-import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 from scipy import fft as sp_fft
 
-from ..analysis import reorientation, turning
+from ..analysis import pertrack, reorientation, turning
 from ..analysis.helix import segment_pieces, segment_tracks
 from ..analysis.helix_constants import FIT_FIELDS
 from ..analysis.measures import REGISTRY, THREE_D, UNITS, tracks_errors
-from ..analysis.msd import fit_ballistic, fit_diffusive, fit_persistent_random_walk, msd_fft
+from ..analysis.msd import msd_fft
+from ..analysis.pertrack import CombineOptions, TrackSet
 from ..analysis.summary import analyze
 from ..analysis.tracks import AnalysisInputError, as_tracks, iter_tracks
 
@@ -70,43 +70,6 @@ def known_statistics() -> list[str]:
 
 def statistic_unit(name: str) -> str:
     return VECTORS.get(name) or UNITS.get(name, "1")
-
-
-def _weighted_std(x, w):
-    """Standard deviation (ddof = 1) of the multiset with values x and multiplicities w."""
-    c = w.sum(axis=0)
-    m = (w * x).sum(axis=0) / np.where(c > 0, c, 1)
-    var = (w * (x - m) ** 2).sum(axis=0) / np.where(c > 1, c - 1, 1)
-    return np.sqrt(var), c
-
-
-@dataclass
-class TrackSet:
-    """Per-track pieces of every statistic of a :class:`SummaryPlan` (see the module docstring).
-
-    ``particles`` (n,); ``S``, ``N`` (n, K + 1) MSD sums (um^2) and pair counts; ``speeds`` list of
-    (m_i,) um/s; ``helix`` list of (s_i, 4) [radius um, pitch um, frequency Hz, turns];
-    ``angles`` list of (a_i,) finite reorientation angles (deg); ``n_events`` (n,) interruptions
-    (with or without an angle); ``duration_s`` (n,); ``table`` the canonical tracks table (for the
-    slow statistics); ``turns`` list of (u_i,) turning angles (deg).
-    """
-
-    particles: np.ndarray
-    dt: float
-    dims: int
-    S: np.ndarray | None = None
-    N: np.ndarray | None = None
-    speeds: list = field(default_factory=list)
-    helix: list = field(default_factory=list)
-    angles: list = field(default_factory=list)
-    n_events: np.ndarray | None = None
-    duration_s: np.ndarray | None = None
-    table: pd.DataFrame | None = None
-    turns: list = field(default_factory=list)
-
-    @property
-    def n(self) -> int:
-        return len(self.particles)
 
 
 @dataclass(frozen=True)
@@ -352,106 +315,29 @@ class SummaryPlan:
     # ---------------------------------------------------------------- combination
     def evaluate(self, ts: TrackSet, weights=None) -> dict:
         """The statistics over the multiset of tracks with multiplicities ``weights`` (n,)
-        (default: each track once). Returns name -> float (or array for vectors); NaN where
-        ``analyze`` would give none."""
+        (default: each track once), each per-track measure's ``combine``
+        (:mod:`microswim.analysis.pertrack`). Returns name -> float (or array for vectors); NaN
+        where ``analyze`` would give none."""
         w = np.ones(ts.n) if weights is None else np.asarray(weights, dtype=np.float64)
         need = self.measures
+        opts = CombineOptions(
+            bins=self.angle_bins,
+            mode="angle_mode_deg" in self.statistics,  # a kernel density on a grid: only when asked for
+            lags=self.lag_indices() if "msd" in self.statistics else None,
+        )
         out: dict = {}
-        if "msd" in need:
-            out.update(self._msd(ts, w))
-        if "speed" in need:
-            s = np.concatenate([np.repeat(x, int(k)) for x, k in zip(ts.speeds, w)]) if ts.n else np.empty(0)
-            out.update(
-                speed_mean_um_s=float(np.mean(s)) if len(s) else math.nan,
-                speed_median_um_s=float(np.median(s)) if len(s) else math.nan,
-                speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan,
-            )
-        if "turning" in need:
-            u = np.concatenate([np.repeat(x, int(k)) for x, k in zip(ts.turns, w)]) if ts.n else np.empty(0)
-            out.update(
-                turn_angle_mean_deg=float(np.mean(u)) if len(u) else math.nan,
-                turn_angle_median_deg=float(np.median(u)) if len(u) else math.nan,
-                turn_angle_histogram=(
-                    np.histogram(u, bins=self.angle_bins, range=(0.0, 180.0))[0] / len(u)
-                    if len(u)
-                    else np.full(self.angle_bins, math.nan)
-                ),
-            )
-        if "helix" in need:
-            h = np.concatenate([np.repeat(x, int(k), axis=0) for x, k in zip(ts.helix, w)])
-            full = h[h[:, 3] >= 1]
-            med = np.median(full[:, :3], axis=0) if len(full) else np.full(3, math.nan)
-            out.update(
-                helix_radius_um=float(med[0]),
-                helix_pitch_um=float(med[1]),
-                helix_frequency_hz=float(med[2]),
-                n_helix_segments=float(len(full)),
-            )
-        if "tumbles" in need:
-            a = np.concatenate([np.repeat(x, int(k)) for x, k in zip(ts.angles, w)])
-            total = float(w @ ts.duration_s)
-            n_ev = float(w @ ts.n_events)
-            hist = (
-                np.histogram(a, bins=self.angle_bins, range=(0.0, 180.0))[0] / len(a)
-                if len(a)
-                else np.full(self.angle_bins, math.nan)
-            )
-            if "angle_mode_deg" in self.statistics:  # a kernel density on a grid: only when asked for
-                out["angle_mode_deg"] = reorientation.angle_mode(a)
-            out.update(
-                angle_mean_deg=float(a.mean()) if len(a) else math.nan,
-                n_reorientations=n_ev,
-                angle_histogram=hist,
-                reorientation_rate_hz=n_ev / total if total > 0 else math.nan,
-            )
+        for m in REGISTRY.values():  # registry order
+            if m.per_track and m.name in need:
+                out.update(m.combine(ts, w, opts))
         slow = [s for s in self.statistics if s in SLOW]
         if slow:
             out.update(self._slow(ts, w, slow))
-        return {s: out[s] for s in self.statistics}
+        return {s: float(out[s]) if isinstance(out[s], int) else out[s] for s in self.statistics}
 
     def ensemble_msd(self, ts: TrackSet, w) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Lags (s), ensemble MSD (um^2) and its standard error over tracks (um^2) of the
         multiset ``w``, on the lags >= 1 frame with a pair (``analyze``'s MSD table)."""
-        num, den = w @ ts.S, w @ ts.N
-        lag = np.arange(len(num))
-        keep = (lag > 0) & (den > 0)
-        per = ts.S / np.where(ts.N > 0, ts.N, 1)
-        std, count = _weighted_std(per, w[:, None] * (ts.N > 0))
-        sem = np.where(count > 1, std / np.sqrt(np.where(count > 0, count, 1)), np.nan)
-        return lag[keep] * ts.dt, num[keep] / den[keep], sem[keep]
-
-    def _msd(self, ts: TrackSet, w) -> dict:
-        lag_s, m, sig = self.ensemble_msd(ts, w)
-        res = {}
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                prw = fit_persistent_random_walk(lag_s, m, dims=ts.dims, sigma=sig)
-                tau = prw.tau
-                bal = fit_ballistic(lag_s, m, max_lag_s=tau / 3, sigma=sig)
-                dif = fit_diffusive(lag_s, m, min_lag_s=3 * tau, dims=ts.dims, sigma=sig)
-                res.update(
-                    tau_R_s=tau,
-                    speed_prw_um_s=prw.v,
-                    diffusion_prw_um2_s=prw.D,
-                    speed_ballistic_um_s=bal.v,
-                    diffusion_um2_s=dif.D,
-                )
-            except (RuntimeError, ValueError, TypeError):
-                res.update(
-                    dict.fromkeys(
-                        ("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s", "speed_ballistic_um_s", "diffusion_um2_s"),
-                        math.nan,
-                    )
-                )
-        k = self.lag_indices()
-        full = np.full(ts.S.shape[1], np.nan)  # the ensemble MSD by lag in frames, NaN without a pair
-        full[np.rint(lag_s / ts.dt).astype(np.int64)] = m
-        with np.errstate(divide="ignore", invalid="ignore"):
-            res["msd"] = (
-                np.log10(full[np.clip(k, 0, len(full) - 1)]) if len(full) > k.max() else np.full(len(k), np.nan)
-            )
-        return {key: float(v) if np.ndim(v) == 0 else v for key, v in res.items()}
+        return pertrack.ensemble_msd(ts, w)
 
     def _slow(self, ts: TrackSet, w, names) -> dict:
         tr = ts.table
