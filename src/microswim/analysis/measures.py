@@ -138,6 +138,8 @@ class Run:
     res: dict[str, Any] = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figs: list = field(default_factory=list)
+    #: what a measure's plot draws beyond its tables (fits, pooled values), by measure name
+    drawn: dict[str, Any] = field(default_factory=dict)
     _segments: tuple | None = field(default=None, repr=False)
     _pieces: TrackSet | None = field(default=None, repr=False)
 
@@ -217,8 +219,11 @@ def _msd(run: Run) -> None:
         diffusion_err_um2_s=err["D_dif"],
         diffusive_min_lag_s=3 * tau,
     )
-    if run.out:
-        run.figs.append(plots.plot_msd(em, run.out / "msd.png", prw=prw, ballistic=bal, diffusive=dif, dims=dims))
+    run.drawn["msd"] = {"prw": prw, "ballistic": bal, "diffusive": dif, "dims": dims}
+
+
+def _plot_msd(run: Run) -> None:
+    run.figs.append(plots.plot_msd(run.tables["msd"], run.out / "msd.png", **run.drawn["msd"]))
 
 
 def _speed(run: Run) -> None:
@@ -227,8 +232,13 @@ def _speed(run: Run) -> None:
     ts = run.pieces()
     ts.speeds = by_track(run.tracks, v["particle"].to_numpy(), s)
     run.res.update(combine_speed(ts, run.weights(), CombineOptions()))
-    if run.out:
-        run.figs.append(plots.plot_histogram(s, run.out / "speed_hist.png", xlabel="speed (um/s)", bins=30))
+    run.drawn["speed"] = s
+
+
+def _plot_speed(run: Run) -> None:
+    run.figs.append(
+        plots.plot_histogram(run.drawn["speed"], run.out / "speed_hist.png", xlabel="speed (um/s)", bins=30)
+    )
 
 
 def _turning(run: Run) -> None:
@@ -239,15 +249,18 @@ def _turning(run: Run) -> None:
     ts.turns = by_track(run.tracks, ta["particle"].to_numpy(), a)
     run.res.update(turn_step_s=ta.attrs["step_s"], turn_min_displacement_um=float(run.turn_min_displacement_um))
     run.res.update(combine_turning(ts, run.weights(), CombineOptions()))
-    if run.out:
-        run.figs.append(
-            plots.plot_histogram(
-                a,
-                run.out / "turn_angles_hist.png",
-                range_=(0, 180),
-                xlabel=f"turning angle over {ta.attrs['step_s']:.3g} s (deg)",
-            )
+
+
+def _plot_turning(run: Run) -> None:
+    ta = run.tables["turning_angles"]
+    run.figs.append(
+        plots.plot_histogram(
+            ta["angle_deg"].to_numpy(np.float64),
+            run.out / "turn_angles_hist.png",
+            range_=(0, 180),
+            xlabel=f"turning angle over {ta.attrs['step_s']:.3g} s (deg)",
         )
+    )
 
 
 def _helix(run: Run) -> None:
@@ -273,10 +286,15 @@ def _tumbles(run: Run) -> None:
     ang = ang[finite]
     run.res["reorientation_angles_deg"] = [float(a) for a in ang]
     run.res.update(combine_tumbles(ts, run.weights(), CombineOptions(total_s=run.res["duration_total_s"])))
-    if run.out:
-        run.figs.append(
-            plots.plot_histogram(ang, run.out / "angles_hist.png", range_=(0, 180), xlabel="reorientation angle (deg)")
+    run.drawn["tumbles"] = ang
+
+
+def _plot_tumbles(run: Run) -> None:
+    run.figs.append(
+        plots.plot_histogram(
+            run.drawn["tumbles"], run.out / "angles_hist.png", range_=(0, 180), xlabel="reorientation angle (deg)"
         )
+    )
 
 
 def _cmc(run: Run) -> None:
@@ -297,8 +315,11 @@ def _cmc(run: Run) -> None:
         drift_um_s=run.up * dr["drift_um_s"],
         drift_err_um_s=dr["drift_err_um_s"],
     )
-    if run.out:
-        run.figs.append(plots.plot_cmc(c, run.out / "cmc.png", steady=st))
+    run.drawn["cmc"] = st
+
+
+def _plot_cmc(run: Run) -> None:
+    run.figs.append(plots.plot_cmc(run.tables["cmc"], run.out / "cmc.png", steady=run.drawn["cmc"]))
 
 
 def _reversal(run: Run) -> None:
@@ -312,7 +333,11 @@ def _reversal(run: Run) -> None:
         reversal_rate_down_hz=b["rate_down_hz"],
         reversal_smoothing_s=run.smoothing_s,
     )
-    if run.out and len(rates) >= 2:
+
+
+def _plot_reversal(run: Run) -> None:
+    rates = run.tables["reversal_rates"]
+    if len(rates) >= 2:  # the binned bias is the plot's (a table only with plots, as before)
         binned = chemotaxis.reversal_bias_vs_speed(rates, bins=min(5, len(rates)))
         run.tables["reversal_bias_vs_speed"] = binned
         run.figs.append(plots.plot_reversal_bias(binned, run.out / "reversal_bias.png"))
@@ -327,8 +352,10 @@ def _sync(run: Run) -> None:
         sync_pairs_within=sy["n_pairs_within"],
         sync_pairs_between=sy["n_pairs_between"],
     )
-    if run.out:
-        run.figs.append(plots.plot_activity(run.time, run.activity, run.bacterium_body, run.out / "activity.png"))
+
+
+def _plot_sync(run: Run) -> None:
+    run.figs.append(plots.plot_activity(run.time, run.activity, run.bacterium_body, run.out / "activity.png"))
 
 
 @dataclass(frozen=True)
@@ -338,8 +365,10 @@ class Measure:
     name : the name ``what`` takes.  description : one line, for help texts.
     keys : summary key -> unit, in the order ``compute`` writes them.
     needs : the :class:`Need` s it has beyond 2D tracks.
-    compute : ``compute(run)`` writes ``keys`` into ``run.res`` (tables into ``run.tables``, plots
-    into ``run.figs`` when ``run.out``).
+    compute : ``compute(run)`` writes ``keys`` into ``run.res`` (tables into ``run.tables``, what
+    its plot draws beyond them into ``run.drawn[name]``); it draws nothing.
+    plot : ``plot(run)`` draws what ``compute`` left into ``run.out`` (``run.figs``); ``analyze``
+    calls it after ``compute`` when it writes plots (None: the measure has no plot).
     includes : measures whose keys it reports too (run before it, even when not asked for).
     observables : the keys a sweep may collect.  statistics : the keys a calibration may fit.
     vectors : calibration-only vector statistics -> unit.
@@ -361,6 +390,7 @@ class Measure:
     statistics: tuple[str, ...] = ()
     vectors: dict[str, str] = field(default_factory=dict)
     combine: Callable[[TrackSet, np.ndarray, CombineOptions], dict] | None = None
+    plot: Callable[[Run], None] | None = None
 
     @property
     def per_track(self) -> bool:
@@ -396,6 +426,7 @@ _MEASURES = (
             "diffusive_min_lag_s": "s",
         },
         compute=_msd,
+        plot=_plot_msd,
         observables=(
             "speed_ballistic_um_s",
             "speed_ballistic_err_um_s",
@@ -415,6 +446,7 @@ _MEASURES = (
         "instantaneous speed between consecutive frames: mean, median, standard deviation",
         keys={"speed_mean_um_s": "um/s", "speed_median_um_s": "um/s", "speed_std_um_s": "um/s"},
         compute=_speed,
+        plot=_plot_speed,
         observables=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
         statistics=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
         combine=combine_speed,
@@ -431,6 +463,7 @@ _MEASURES = (
             "n_turn_angles": "1",
         },
         compute=_turning,
+        plot=_plot_turning,
         observables=("turn_angle_mean_deg", "turn_angle_median_deg"),
         statistics=("turn_angle_mean_deg", "turn_angle_median_deg"),
         vectors={"turn_angle_histogram": "1"},
@@ -457,6 +490,7 @@ _MEASURES = (
             "reorientation_rate_hz": "1/s",
         },
         compute=_tumbles,
+        plot=_plot_tumbles,
         needs=(THREE_D,),
         includes=("helix",),
         observables=("angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz"),
@@ -476,6 +510,7 @@ _MEASURES = (
             "drift_err_um_s": "um/s",
         },
         compute=_cmc,
+        plot=_plot_cmc,
         needs=(BOX,),
         observables=(
             "cmc_steady",
@@ -498,6 +533,7 @@ _MEASURES = (
             "reversal_smoothing_s": "s",
         },
         compute=_reversal,
+        plot=_plot_reversal,
         observables=("reversal_bias", "reversal_bias_err", "reversal_rate_up_hz", "reversal_rate_down_hz"),
         statistics=("reversal_bias", "reversal_rate_up_hz", "reversal_rate_down_hz"),
     ),
@@ -506,6 +542,7 @@ _MEASURES = (
         "kinase-activity correlation of bacteria on the same swimmer and on different ones",
         keys={"sync_within": "1", "sync_between": "1", "sync_pairs_within": "1", "sync_pairs_between": "1"},
         compute=_sync,
+        plot=_plot_sync,
         needs=(ACTIVITY,),
         observables=("sync_within", "sync_between"),
     ),

@@ -177,6 +177,8 @@ def analyze(
     for m in NAMES:  # registry order, whatever the order asked
         if m in runs:
             REGISTRY[m].compute(run)
+            if run.out and REGISTRY[m].plot is not None:
+                REGISTRY[m].plot(run)
     tables, figs = run.tables, run.figs
     res = {k: _plain(v) for k, v in res.items()}
     res["units"] = {k: UNITS[k] for k in res}
