@@ -45,6 +45,7 @@ nav:
       - Results: results.md
       - Looking at a run: viewing.md
       - Analysis: analysis.md
+      - Measures reference: reference/measures.md
       - Seeing as your microscope does: observation.md
       - Sweeps and optimisation: sweeps.md
       - Fitting to experiments: calibration.md

@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from microswim import config, scenario_reference
+from microswim.analysis import measures
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -30,6 +31,19 @@ def test_scenario_reference_covers_every_field_with_its_unit():
     ]
     assert missing == [], f"numeric fields whose description gives no unit: {missing}"
     assert config.Scenario in scenario_reference.models() and config.Pathway in scenario_reference.models()
+
+
+def test_measures_reference_covers_every_key_with_its_unit():
+    """The measures page is generated from the registry: every key, vector and statistic with its unit."""
+    page = measures.markdown()
+    for m in measures.REGISTRY.values():
+        assert f"## {m.name}" in page
+        for k, u in {**m.keys, **m.vectors}.items():
+            assert f"| `{k}`" in page and f"| {u} |" in page, (m.name, k)
+        for s in (*m.statistics, *m.vectors):
+            assert f"| `{s}` | {measures.UNITS.get(s) or m.vectors[s]} | {m.name} |" in page, s
+    for k, u in measures.COMMON_KEYS.items():
+        assert f"| `{k}` | {u} |" in page
 
 
 def test_unit_of_reads_the_description():
@@ -67,6 +81,7 @@ def test_site_builds_strict(tmp_path):
         "index.html",
         "getting-started.html",
         "reference/scenario.html",
+        "reference/measures.html",
         "api.html",
         "tutorials/first_microswimmer.html",
         "reproduction/REPORT.html",

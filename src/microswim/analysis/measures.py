@@ -612,3 +612,68 @@ def tracks_errors(kind: str, keys: dict[str, str], has: set[str], among: tuple[N
         for n in REGISTRY[m].needs
         if n.name not in has and (among is None or n in among)
     ]
+
+
+# ---------------------------------------------------------------- the reference page
+def _row(*cells) -> str:
+    return "| " + " | ".join(cells) + " |"
+
+
+def markdown() -> str:
+    """The measures reference page (docs: ``reference/measures.md``, built by ``docs/gen_reference.py``):
+    every measure's keys with their units, what it needs, which keys a sweep may collect and a
+    calibration may fit, all read from this registry, so the tables cannot drift from the code."""
+    out = [
+        "# Measures reference",
+        "",
+        "Generated from the measure registry (`microswim.analysis.measures`): every number "
+        "`microswim analyze` writes to `summary.json`, with its unit, the keys a sweep may collect "
+        "(`observables`) and those a calibration may fit (`statistics`). Units: `1` dimensionless, "
+        "`text` a sentence.",
+        "",
+        "## Every summary",
+        "",
+        _row("key", "unit"),
+        _row("---", "---"),
+        *(_row(f"`{k}`", u) for k, u in COMMON_KEYS.items()),
+    ]
+    for m in _MEASURES:
+        needs = " and ".join(n.tracks for n in m.needs) or "2D or 3D tracks"
+        how = (
+            "combined from per-track pieces (fast)"
+            if m.per_track
+            else "computed by `analyze` on the (resampled) tracks (slow)"
+        )
+        out += [
+            "",
+            f"## {m.name}",
+            "",
+            f"{m.description[0].upper()}{m.description[1:]}.",
+            "",
+            f"Needs: {needs}."
+            + (f" Reports the keys of {', '.join(m.includes)} too." if m.includes else "")
+            + f" Calibration: {how}.",
+            "",
+            _row("key", "unit", "sweep observable", "calibration statistic"),
+            _row("---", "---", "---", "---"),
+            *(
+                _row(f"`{k}`", u, "yes" if k in m.observables else "", "yes" if k in m.statistics else "")
+                for k, u in m.keys.items()
+            ),
+            *(_row(f"`{v}` (vector)", u, "", "yes") for v, u in m.vectors.items()),
+        ]
+    out += [
+        "",
+        "## Calibration statistics",
+        "",
+        "Every name a calibration file's `statistics` may use.",
+        "",
+        _row("statistic", "unit", "measure", "computed"),
+        _row("---", "---", "---", "---"),
+    ]
+    rows = {s: (UNITS[s], m) for m in _MEASURES for s in m.statistics}
+    rows.update({v: (u, m) for m in _MEASURES for v, u in m.vectors.items()})
+    for s in sorted(rows):
+        u, m = rows[s]
+        out.append(_row(f"`{s}`", u, m.name, "per track" if m.per_track else "by `analyze`"))
+    return "\n".join(out) + "\n"

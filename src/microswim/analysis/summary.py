@@ -1,34 +1,15 @@
 """Run a selection of measures on tracks or a result dataset; write
 ``DIR/summary.json`` and PNG plots.
 
-Headline numbers (names shared with the figure reproductions):
-
-============================  =========  ====================================
-key                           unit       meaning
-============================  =========  ====================================
-``speed_ballistic_um_s``      um/s       MSD = v^2 t^2 fit on lags <= tau_R/3
-``diffusion_um2_s``           um^2/s     MSD = 6 D t + c fit on lags >= 3 tau_R
-``tau_R_s``                   s          persistent-random-walk fit
-``speed_mean_um_s``           um/s       mean instantaneous speed
-``turn_angle_mean_deg``       deg        mean turning angle over turn_step_s (2D: projected)
-``turn_angle_median_deg``     deg        median turning angle over turn_step_s
-``helix_radius_um``           um         median over helical segments
-``helix_pitch_um``            um         median over helical segments
-``helix_frequency_hz``        Hz         median over helical segments
-``reorientation_angles_deg``  deg        list, one per interruption
-``angle_mode_deg``            deg        kernel-density mode of the angles
-``angle_mean_deg``            deg        mean of the angles
-``cmc_steady``                1          steady-state CMC (scale -0.5..0.5)
-``reversal_bias``             1          relative reversing rate bias
-``sync_within``               1          mean activity correlation, same swimmer
-``sync_between``              1          mean activity correlation, different swimmers
-============================  =========  ====================================
+Every number has a key naming its unit (``speed_ballistic_um_s``, ``diffusion_um2_s``,
+``tau_R_s``, ``helix_radius_um``, ``cmc_steady``, ...); the keys, their units and what each
+measure needs are declared once, in :mod:`.measures` (the docs' measures reference is generated
+from it, :func:`microswim.analysis.measures.markdown`).
 
 Helix medians use the segments covering at least one full turn. Numbers that
-cannot be computed are ``null`` in the JSON (NaN in the returned dict).
-
-Every measure, its keys and units, what it needs and the function that computes it are
-declared once, in :mod:`.measures`; :func:`analyze` runs those asked for in registry order.
+cannot be computed are ``null`` in the JSON (NaN in the returned dict). :func:`analyze` runs
+the measures asked for in registry order: each one's ``compute`` (numbers and tables), then, when
+it writes plots, its ``plot``.
 """
 
 from __future__ import annotations
