@@ -47,7 +47,9 @@ from .pertrack import (
     combine_speed,
     combine_tumbles,
     combine_turning,
+    helix_pieces,
     msd_fits,
+    tumble_pieces,
 )
 from .tracks import AnalysisInputError
 
@@ -267,10 +269,7 @@ def _helix(run: Run) -> None:
     segs, _ = run.segments()
     run.tables["helix_segments"] = segs
     ts = run.pieces()
-    rows = (
-        segs[["radius_um", "pitch_um", "frequency_hz", "turns"]].to_numpy(np.float64) if len(segs) else np.empty((0, 4))
-    )
-    ts.helix = by_track(run.tracks, segs["particle"].to_numpy() if len(segs) else np.empty(0), rows)
+    ts.helix = helix_pieces(run.tracks, segs)
     run.res.update(combine_helix(ts, run.weights(), CombineOptions()))
 
 
@@ -278,12 +277,10 @@ def _tumbles(run: Run) -> None:
     segs, events = run.segments()
     ev = reorientation.angles_between_segments(segs, events)  # the helix segmentation, not again
     run.tables["reorientations"] = ev
-    ang = ev["angle_deg"].to_numpy(np.float64)
-    finite = np.isfinite(ang)
     ts = run.pieces()
-    ts.angles = by_track(run.tracks, ev["particle"].to_numpy()[finite], ang[finite])
-    ts.n_events = np.array([len(e) for e in by_track(run.tracks, ev["particle"].to_numpy(), ang)], dtype=np.int64)
-    ang = ang[finite]
+    ts.angles, ts.n_events = tumble_pieces(run.tracks, ev)
+    ang = ev["angle_deg"].to_numpy(np.float64)
+    ang = ang[np.isfinite(ang)]
     run.res["reorientation_angles_deg"] = [float(a) for a in ang]
     run.res.update(combine_tumbles(ts, run.weights(), CombineOptions(total_s=run.res["duration_total_s"])))
     run.drawn["tumbles"] = ang

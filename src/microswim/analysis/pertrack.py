@@ -35,6 +35,9 @@ __all__ = [
     "CombineOptions",
     "pool",
     "by_track",
+    "HELIX_COLUMNS",
+    "helix_pieces",
+    "tumble_pieces",
     "msd_fits",
     "ensemble_msd",
     "combine_msd",
@@ -108,6 +111,28 @@ def by_track(tracks: pd.DataFrame, particle, values) -> list:
     cut = np.searchsorted(code[order], np.arange(len(uniq) + 1))
     v = np.asarray(values)[order]
     return [v[cut[i] : cut[i + 1]] for i in range(len(uniq))]
+
+
+HELIX_COLUMNS = ["radius_um", "pitch_um", "frequency_hz", "turns"]
+
+
+def helix_pieces(tracks: pd.DataFrame, segments: pd.DataFrame) -> list:
+    """Per track of ``tracks``, its rows of :data:`HELIX_COLUMNS` of the fitted helical segments
+    (:func:`microswim.analysis.segment_tracks`), (s_i, 4)."""
+    if not len(segments):
+        return by_track(tracks, np.empty(0), np.empty((0, 4)))
+    return by_track(tracks, segments["particle"].to_numpy(), segments[HELIX_COLUMNS].to_numpy(np.float64))
+
+
+def tumble_pieces(tracks: pd.DataFrame, reorientations: pd.DataFrame) -> tuple[list, np.ndarray]:
+    """Per track of ``tracks``, its finite reorientation angles (deg) and its number of
+    interruptions (with or without an angle), from
+    :func:`microswim.analysis.reorientation.angles_between_segments`."""
+    ang = reorientations["angle_deg"].to_numpy(np.float64)
+    particle = reorientations["particle"].to_numpy()
+    finite = np.isfinite(ang)
+    n_events = np.array([len(e) for e in by_track(tracks, particle, ang)], dtype=np.int64)
+    return by_track(tracks, particle[finite], ang[finite]), n_events
 
 
 # ---------------------------------------------------------------- msd

@@ -294,21 +294,11 @@ class SummaryPlan:
 
     def _segments(self, ts: TrackSet, tr: pd.DataFrame) -> None:
         if self.measures & {"helix", "tumbles"}:
-            index = {p: i for i, p in enumerate(ts.particles)}
+            # the same segments and pieces as analyze's helix and tumbles measures
             segs, events = segment_tracks(tr, period_s=self.period_s, min_angle_deg=self.min_angle_deg)
-            ts.helix = [np.empty((0, 4)) for _ in range(ts.n)]
-            if len(segs):
-                cols = segs[["radius_um", "pitch_um", "frequency_hz", "turns"]].to_numpy(np.float64)
-                for p, rows in segs.groupby("particle", sort=False).indices.items():
-                    ts.helix[index[p]] = cols[rows]
-            ev = reorientation.angles_between_segments(segs, events)
-            ts.angles = [np.empty(0) for _ in range(ts.n)]
-            ts.n_events = np.zeros(ts.n)
-            ang = ev["angle_deg"].to_numpy(np.float64)
-            for p, rows in ev.groupby("particle", sort=False).indices.items():
-                a = ang[rows]
-                ts.angles[index[p]] = a[np.isfinite(a)]
-                ts.n_events[index[p]] = len(rows)
+            ts.helix = pertrack.helix_pieces(tr, segs)
+            ts.angles, n_events = pertrack.tumble_pieces(tr, reorientation.angles_between_segments(segs, events))
+            ts.n_events = n_events.astype(np.float64)
         if self.measures & set(SLOW.values()):
             ts.table = tr
 
