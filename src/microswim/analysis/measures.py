@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from . import chemotaxis, plots, reorientation, speed, synchrony, turning
+from . import chemotaxis, plots, reorientation, synchrony, turning
 from .helix import segment_tracks
 from .msd import bootstrap_over_tracks, ensemble_msd, fit_ballistic, fit_diffusive, fit_persistent_random_walk
 from .msd import msd as msd_table
@@ -49,6 +49,7 @@ from .pertrack import (
     combine_turning,
     helix_pieces,
     msd_fits,
+    speed_pieces,
     tumble_pieces,
 )
 from .tracks import AnalysisInputError
@@ -229,10 +230,8 @@ def _plot_msd(run: Run) -> None:
 
 
 def _speed(run: Run) -> None:
-    v = speed.instantaneous_speed(run.tracks)
-    s = v["speed_um_s"].to_numpy()
     ts = run.pieces()
-    ts.speeds = by_track(run.tracks, v["particle"].to_numpy(), s)
+    ts.speeds, s = speed_pieces(run.tracks)
     run.res.update(combine_speed(ts, run.weights(), CombineOptions()))
     run.drawn["speed"] = s
 

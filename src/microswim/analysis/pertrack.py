@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from . import reorientation
+from . import reorientation, speed
 from .msd import fit_ballistic, fit_diffusive, fit_persistent_random_walk
 
 __all__ = [
@@ -35,6 +35,7 @@ __all__ = [
     "CombineOptions",
     "pool",
     "by_track",
+    "speed_pieces",
     "HELIX_COLUMNS",
     "helix_pieces",
     "tumble_pieces",
@@ -111,6 +112,14 @@ def by_track(tracks: pd.DataFrame, particle, values) -> list:
     cut = np.searchsorted(code[order], np.arange(len(uniq) + 1))
     v = np.asarray(values)[order]
     return [v[cut[i] : cut[i + 1]] for i in range(len(uniq))]
+
+
+def speed_pieces(tracks: pd.DataFrame) -> tuple[list, np.ndarray]:
+    """Per track of ``tracks`` (a canonical tracks table), its instantaneous speeds (um/s,
+    :func:`microswim.analysis.speed.instantaneous_speed`), and all of them in table order."""
+    v = speed.instantaneous_speed(tracks)
+    s = v["speed_um_s"].to_numpy()
+    return by_track(tracks, v["particle"].to_numpy(), s), s
 
 
 HELIX_COLUMNS = ["radius_um", "pitch_um", "frequency_hz", "turns"]

@@ -160,9 +160,7 @@ class SummaryPlan:
                 [t.gridded() for t in trks if len(t.t) >= 2], [i for i, t in enumerate(trks) if len(t.t) >= 2], ts.n
             )
         if "speed" in self.measures:
-            for t in trks:
-                step = np.diff(t.frame) == 1
-                ts.speeds.append(np.linalg.norm(np.diff(t.pos, axis=0)[step], axis=1) / np.diff(t.t)[step])
+            ts.speeds = pertrack.speed_pieces(tr)[0]  # analyze's speed pieces
         if "turning" in self.measures:
             track = pd.factorize(tr["particle"], sort=False)[0]  # iter_tracks' order
             lo, hi = turning.gap_free_pieces(tr["particle"].to_numpy(), tr["frame"].to_numpy())
