@@ -2,9 +2,12 @@
 and combined over any multiset of tracks, so that the uncertainty of a measured statistic is a
 cheap bootstrap over tracks and every simulation is summarised without plots or refits.
 
-Definitions are those of :func:`microswim.analysis.analyze` (``summary.json`` keys, same units);
-``tests/calibration/test_statistics.py`` holds the two equal on the same tracks. Per track ``i``
-the set keeps (lags k = 0 .. K in frames, dt the frame interval):
+Definitions are those of :func:`microswim.analysis.analyze` (``summary.json`` keys, same units):
+each per-track measure's pieces and the way they combine over weighted tracks are defined once
+(:mod:`microswim.analysis.pertrack`, the measures' ``combine``); ``analyze`` combines with equal
+weights, :meth:`SummaryPlan.evaluate` with the given ones.
+``tests/calibration/test_calibration_statistics.py`` holds the two equal on the same tracks.
+Per track ``i`` the set keeps (lags k = 0 .. K in frames, dt the frame interval):
 
 - ``S[i, k] = N_i(k) MSD_i(k)`` and ``N[i, k]``, the displacement sums and pair counts of the
   time-averaged MSD (:func:`microswim.analysis.msd.msd_fft`); the ensemble MSD over a multiset of
