@@ -34,10 +34,24 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from . import chemotaxis, plots, reorientation, speed, synchrony, turning
+from . import chemotaxis, plots, reorientation, synchrony, turning
 from .helix import segment_tracks
 from .msd import bootstrap_over_tracks, ensemble_msd, fit_ballistic, fit_diffusive, fit_persistent_random_walk
 from .msd import msd as msd_table
+from .pertrack import (
+    CombineOptions,
+    TrackSet,
+    by_track,
+    combine_helix,
+    combine_msd,
+    combine_speed,
+    combine_tumbles,
+    combine_turning,
+    helix_pieces,
+    msd_fits,
+    speed_pieces,
+    tumble_pieces,
+)
 from .tracks import AnalysisInputError
 
 __all__ = [
@@ -127,7 +141,10 @@ class Run:
     res: dict[str, Any] = field(default_factory=dict)
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
     figs: list = field(default_factory=list)
+    #: what a measure's plot draws beyond its tables (fits, pooled values), by measure name
+    drawn: dict[str, Any] = field(default_factory=dict)
     _segments: tuple | None = field(default=None, repr=False)
+    _pieces: TrackSet | None = field(default=None, repr=False)
 
     def has(self) -> set[str]:
         """The names of the :class:`Need` s this input meets."""
@@ -140,6 +157,19 @@ class Run:
             self._segments = segment_tracks(self.tracks, period_s=self.period_s, min_angle_deg=self.min_angle_deg)
         return self._segments
 
+    def pieces(self) -> TrackSet:
+        """The per-track pieces (:mod:`.pertrack`) the per-track measures of this run have filled in,
+        one entry per track in :func:`~microswim.analysis.iter_tracks` order."""
+        if self._pieces is None:
+            tr = self.tracks
+            particles = pd.unique(tr["particle"])
+            self._pieces = TrackSet(np.asarray(particles), float(tr.attrs["frame_interval_s"]), len(tr.attrs["dims"]))
+        return self._pieces
+
+    def weights(self) -> np.ndarray:
+        """Equal weights: each track once."""
+        return np.ones(self.pieces().n, dtype=np.int64)
+
 
 # ---------------------------------------------------------------- the measures
 def _msd(run: Run) -> None:
@@ -150,10 +180,8 @@ def _msd(run: Run) -> None:
     run.tables["msd"] = em
     dims = len(tr.attrs["dims"])
     sig = em["msd_sem_um2"].to_numpy()
-    prw = fit_persistent_random_walk(em["lag_s"], em["msd_um2"], dims=dims, sigma=sig)
+    prw, bal, dif = msd_fits(em["lag_s"], em["msd_um2"], sig, dims)
     tau = prw.tau
-    bal = fit_ballistic(em["lag_s"], em["msd_um2"], max_lag_s=tau / 3, sigma=sig)
-    dif = fit_diffusive(em["lag_s"], em["msd_um2"], min_lag_s=3 * tau, dims=dims, sigma=sig)
     err = {"tau": prw.tau_err, "v_prw": prw.v_err, "D_prw": prw.D_err, "v_bal": bal.v_err, "D_dif": dif.D_err}
     n_tracks = table["particle"].nunique()
     if n_tracks >= MIN_BOOTSTRAP_TRACKS:
@@ -194,74 +222,75 @@ def _msd(run: Run) -> None:
         diffusion_err_um2_s=err["D_dif"],
         diffusive_min_lag_s=3 * tau,
     )
-    if run.out:
-        run.figs.append(plots.plot_msd(em, run.out / "msd.png", prw=prw, ballistic=bal, diffusive=dif, dims=dims))
+    run.drawn["msd"] = {"prw": prw, "ballistic": bal, "diffusive": dif, "dims": dims}
+
+
+def _plot_msd(run: Run) -> None:
+    run.figs.append(plots.plot_msd(run.tables["msd"], run.out / "msd.png", **run.drawn["msd"]))
 
 
 def _speed(run: Run) -> None:
-    s = speed.instantaneous_speed(run.tracks)["speed_um_s"].to_numpy()
-    run.res.update(
-        speed_mean_um_s=float(np.mean(s)) if len(s) else math.nan,
-        speed_median_um_s=float(np.median(s)) if len(s) else math.nan,
-        speed_std_um_s=float(np.std(s)) if len(s) > 1 else math.nan,
+    ts = run.pieces()
+    ts.speeds, s = speed_pieces(run.tracks)
+    run.res.update(combine_speed(ts, run.weights(), CombineOptions()))
+    run.drawn["speed"] = s
+
+
+def _plot_speed(run: Run) -> None:
+    run.figs.append(
+        plots.plot_histogram(run.drawn["speed"], run.out / "speed_hist.png", xlabel="speed (um/s)", bins=30)
     )
-    if run.out:
-        run.figs.append(plots.plot_histogram(s, run.out / "speed_hist.png", xlabel="speed (um/s)", bins=30))
 
 
 def _turning(run: Run) -> None:
     ta = turning.turning_angles(run.tracks, step_s=run.turn_step_s, min_displacement_um=run.turn_min_displacement_um)
     run.tables["turning_angles"] = ta
     a = ta["angle_deg"].to_numpy(np.float64)
-    run.res.update(
-        turn_step_s=ta.attrs["step_s"],
-        turn_min_displacement_um=float(run.turn_min_displacement_um),
-        turn_angle_mean_deg=float(np.mean(a)) if len(a) else math.nan,
-        turn_angle_median_deg=float(np.median(a)) if len(a) else math.nan,
-        n_turn_angles=len(a),
-    )
-    if run.out:
-        run.figs.append(
-            plots.plot_histogram(
-                a,
-                run.out / "turn_angles_hist.png",
-                range_=(0, 180),
-                xlabel=f"turning angle over {ta.attrs['step_s']:.3g} s (deg)",
-            )
+    ts = run.pieces()
+    ts.turns = by_track(run.tracks, ta["particle"].to_numpy(), a)
+    run.res.update(turn_step_s=ta.attrs["step_s"], turn_min_displacement_um=float(run.turn_min_displacement_um))
+    run.res.update(combine_turning(ts, run.weights(), CombineOptions()))
+
+
+def _plot_turning(run: Run) -> None:
+    ta = run.tables["turning_angles"]
+    run.figs.append(
+        plots.plot_histogram(
+            ta["angle_deg"].to_numpy(np.float64),
+            run.out / "turn_angles_hist.png",
+            range_=(0, 180),
+            xlabel=f"turning angle over {ta.attrs['step_s']:.3g} s (deg)",
         )
+    )
 
 
 def _helix(run: Run) -> None:
     segs, _ = run.segments()
     run.tables["helix_segments"] = segs
-    full = segs[segs["turns"] >= 1] if len(segs) else segs
-    med = {c: float(full[c].median()) if len(full) else math.nan for c in ("radius_um", "pitch_um", "frequency_hz")}
-    run.res.update(
-        helix_radius_um=med["radius_um"],
-        helix_pitch_um=med["pitch_um"],
-        helix_frequency_hz=med["frequency_hz"],
-        n_helix_segments=len(full),
-    )
+    ts = run.pieces()
+    ts.helix = helix_pieces(run.tracks, segs)
+    run.res.update(combine_helix(ts, run.weights(), CombineOptions()))
 
 
 def _tumbles(run: Run) -> None:
     segs, events = run.segments()
     ev = reorientation.angles_between_segments(segs, events)  # the helix segmentation, not again
     run.tables["reorientations"] = ev
+    ts = run.pieces()
+    ts.angles, ts.n_events = tumble_pieces(run.tracks, ev)
     ang = ev["angle_deg"].to_numpy(np.float64)
     ang = ang[np.isfinite(ang)]
-    total = run.res["duration_total_s"]
-    run.res.update(
-        reorientation_angles_deg=[float(a) for a in ang],
-        angle_mode_deg=reorientation.angle_mode(ang),
-        angle_mean_deg=float(ang.mean()) if len(ang) else math.nan,
-        n_reorientations=len(ev),
-        reorientation_rate_hz=len(ev) / total if total > 0 else math.nan,
-    )
-    if run.out:
-        run.figs.append(
-            plots.plot_histogram(ang, run.out / "angles_hist.png", range_=(0, 180), xlabel="reorientation angle (deg)")
+    run.res["reorientation_angles_deg"] = [float(a) for a in ang]
+    run.res.update(combine_tumbles(ts, run.weights(), CombineOptions(total_s=run.res["duration_total_s"])))
+    run.drawn["tumbles"] = ang
+
+
+def _plot_tumbles(run: Run) -> None:
+    run.figs.append(
+        plots.plot_histogram(
+            run.drawn["tumbles"], run.out / "angles_hist.png", range_=(0, 180), xlabel="reorientation angle (deg)"
         )
+    )
 
 
 def _cmc(run: Run) -> None:
@@ -282,8 +311,11 @@ def _cmc(run: Run) -> None:
         drift_um_s=run.up * dr["drift_um_s"],
         drift_err_um_s=dr["drift_err_um_s"],
     )
-    if run.out:
-        run.figs.append(plots.plot_cmc(c, run.out / "cmc.png", steady=st))
+    run.drawn["cmc"] = st
+
+
+def _plot_cmc(run: Run) -> None:
+    run.figs.append(plots.plot_cmc(run.tables["cmc"], run.out / "cmc.png", steady=run.drawn["cmc"]))
 
 
 def _reversal(run: Run) -> None:
@@ -297,7 +329,11 @@ def _reversal(run: Run) -> None:
         reversal_rate_down_hz=b["rate_down_hz"],
         reversal_smoothing_s=run.smoothing_s,
     )
-    if run.out and len(rates) >= 2:
+
+
+def _plot_reversal(run: Run) -> None:
+    rates = run.tables["reversal_rates"]
+    if len(rates) >= 2:  # the binned bias is the plot's (a table only with plots, as before)
         binned = chemotaxis.reversal_bias_vs_speed(rates, bins=min(5, len(rates)))
         run.tables["reversal_bias_vs_speed"] = binned
         run.figs.append(plots.plot_reversal_bias(binned, run.out / "reversal_bias.png"))
@@ -312,8 +348,10 @@ def _sync(run: Run) -> None:
         sync_pairs_within=sy["n_pairs_within"],
         sync_pairs_between=sy["n_pairs_between"],
     )
-    if run.out:
-        run.figs.append(plots.plot_activity(run.time, run.activity, run.bacterium_body, run.out / "activity.png"))
+
+
+def _plot_sync(run: Run) -> None:
+    run.figs.append(plots.plot_activity(run.time, run.activity, run.bacterium_body, run.out / "activity.png"))
 
 
 @dataclass(frozen=True)
@@ -323,13 +361,19 @@ class Measure:
     name : the name ``what`` takes.  description : one line, for help texts.
     keys : summary key -> unit, in the order ``compute`` writes them.
     needs : the :class:`Need` s it has beyond 2D tracks.
-    compute : ``compute(run)`` writes ``keys`` into ``run.res`` (tables into ``run.tables``, plots
-    into ``run.figs`` when ``run.out``).
+    compute : ``compute(run)`` writes ``keys`` into ``run.res`` (tables into ``run.tables``, what
+    its plot draws beyond them into ``run.drawn[name]``); it draws nothing.
+    plot : ``plot(run)`` draws what ``compute`` left into ``run.out`` (``run.figs``); ``analyze``
+    calls it after ``compute`` when it writes plots (None: the measure has no plot).
     includes : measures whose keys it reports too (run before it, even when not asked for).
     observables : the keys a sweep may collect.  statistics : the keys a calibration may fit.
     vectors : calibration-only vector statistics -> unit.
-    per_track : the calibration combines its statistics from per-track pieces (fast); otherwise it
-    runs ``analyze`` on the (resampled) tracks (slow).
+    combine : for a per-track measure, ``combine(ts, w, opts)``: its numbers from the per-track
+    pieces ``ts`` (a :class:`~microswim.analysis.pertrack.TrackSet`) over the multiset of tracks
+    with multiplicities ``w`` (:mod:`.pertrack`); ``compute`` fills the pieces from the tracks and
+    combines them with equal weights, the calibration with its (resampled) weights.
+    per_track : it has a ``combine``: the calibration combines its statistics from per-track pieces
+    (fast); otherwise it runs ``analyze`` on the (resampled) tracks (slow).
     """
 
     name: str
@@ -341,7 +385,12 @@ class Measure:
     observables: tuple[str, ...] = ()
     statistics: tuple[str, ...] = ()
     vectors: dict[str, str] = field(default_factory=dict)
-    per_track: bool = False
+    combine: Callable[[TrackSet, np.ndarray, CombineOptions], dict] | None = None
+    plot: Callable[[Run], None] | None = None
+
+    @property
+    def per_track(self) -> bool:
+        return self.combine is not None
 
     def __post_init__(self):
         for what in ("observables", "statistics"):
@@ -373,6 +422,7 @@ _MEASURES = (
             "diffusive_min_lag_s": "s",
         },
         compute=_msd,
+        plot=_plot_msd,
         observables=(
             "speed_ballistic_um_s",
             "speed_ballistic_err_um_s",
@@ -385,16 +435,17 @@ _MEASURES = (
         ),
         statistics=("tau_R_s", "speed_prw_um_s", "diffusion_prw_um2_s", "speed_ballistic_um_s", "diffusion_um2_s"),
         vectors={"msd": "log10(um^2)"},
-        per_track=True,
+        combine=combine_msd,
     ),
     Measure(
         "speed",
         "instantaneous speed between consecutive frames: mean, median, standard deviation",
         keys={"speed_mean_um_s": "um/s", "speed_median_um_s": "um/s", "speed_std_um_s": "um/s"},
         compute=_speed,
+        plot=_plot_speed,
         observables=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
         statistics=("speed_mean_um_s", "speed_median_um_s", "speed_std_um_s"),
-        per_track=True,
+        combine=combine_speed,
     ),
     Measure(
         "turning",
@@ -408,10 +459,11 @@ _MEASURES = (
             "n_turn_angles": "1",
         },
         compute=_turning,
+        plot=_plot_turning,
         observables=("turn_angle_mean_deg", "turn_angle_median_deg"),
         statistics=("turn_angle_mean_deg", "turn_angle_median_deg"),
         vectors={"turn_angle_histogram": "1"},
-        per_track=True,
+        combine=combine_turning,
     ),
     Measure(
         "helix",
@@ -421,7 +473,7 @@ _MEASURES = (
         needs=(THREE_D,),
         observables=("helix_radius_um", "helix_pitch_um", "helix_frequency_hz"),
         statistics=("helix_radius_um", "helix_pitch_um", "helix_frequency_hz", "n_helix_segments"),
-        per_track=True,
+        combine=combine_helix,
     ),
     Measure(
         "tumbles",
@@ -434,12 +486,13 @@ _MEASURES = (
             "reorientation_rate_hz": "1/s",
         },
         compute=_tumbles,
+        plot=_plot_tumbles,
         needs=(THREE_D,),
         includes=("helix",),
         observables=("angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz"),
         statistics=("angle_mode_deg", "angle_mean_deg", "reorientation_rate_hz", "n_reorientations"),
         vectors={"angle_histogram": "1"},
-        per_track=True,
+        combine=combine_tumbles,
     ),
     Measure(
         "cmc",
@@ -453,6 +506,7 @@ _MEASURES = (
             "drift_err_um_s": "um/s",
         },
         compute=_cmc,
+        plot=_plot_cmc,
         needs=(BOX,),
         observables=(
             "cmc_steady",
@@ -475,6 +529,7 @@ _MEASURES = (
             "reversal_smoothing_s": "s",
         },
         compute=_reversal,
+        plot=_plot_reversal,
         observables=("reversal_bias", "reversal_bias_err", "reversal_rate_up_hz", "reversal_rate_down_hz"),
         statistics=("reversal_bias", "reversal_rate_up_hz", "reversal_rate_down_hz"),
     ),
@@ -483,6 +538,7 @@ _MEASURES = (
         "kinase-activity correlation of bacteria on the same swimmer and on different ones",
         keys={"sync_within": "1", "sync_between": "1", "sync_pairs_within": "1", "sync_pairs_between": "1"},
         compute=_sync,
+        plot=_plot_sync,
         needs=(ACTIVITY,),
         observables=("sync_within", "sync_between"),
     ),
@@ -552,3 +608,68 @@ def tracks_errors(kind: str, keys: dict[str, str], has: set[str], among: tuple[N
         for n in REGISTRY[m].needs
         if n.name not in has and (among is None or n in among)
     ]
+
+
+# ---------------------------------------------------------------- the reference page
+def _row(*cells) -> str:
+    return "| " + " | ".join(cells) + " |"
+
+
+def markdown() -> str:
+    """The measures reference page (docs: ``reference/measures.md``, built by ``docs/gen_reference.py``):
+    every measure's keys with their units, what it needs, which keys a sweep may collect and a
+    calibration may fit, all read from this registry, so the tables cannot drift from the code."""
+    out = [
+        "# Measures reference",
+        "",
+        "Generated from the measure registry (`microswim.analysis.measures`): every number "
+        "`microswim analyze` writes to `summary.json`, with its unit, the keys a sweep may collect "
+        "(`observables`) and those a calibration may fit (`statistics`). Units: `1` dimensionless, "
+        "`text` a sentence.",
+        "",
+        "## Every summary",
+        "",
+        _row("key", "unit"),
+        _row("---", "---"),
+        *(_row(f"`{k}`", u) for k, u in COMMON_KEYS.items()),
+    ]
+    for m in _MEASURES:
+        needs = " and ".join(n.tracks for n in m.needs) or "2D or 3D tracks"
+        how = (
+            "combined from per-track pieces (fast)"
+            if m.per_track
+            else "computed by `analyze` on the (resampled) tracks (slow)"
+        )
+        out += [
+            "",
+            f"## {m.name}",
+            "",
+            f"{m.description[0].upper()}{m.description[1:]}.",
+            "",
+            f"Needs: {needs}."
+            + (f" Reports the keys of {', '.join(m.includes)} too." if m.includes else "")
+            + f" Calibration: {how}.",
+            "",
+            _row("key", "unit", "sweep observable", "calibration statistic"),
+            _row("---", "---", "---", "---"),
+            *(
+                _row(f"`{k}`", u, "yes" if k in m.observables else "", "yes" if k in m.statistics else "")
+                for k, u in m.keys.items()
+            ),
+            *(_row(f"`{v}` (vector)", u, "", "yes") for v, u in m.vectors.items()),
+        ]
+    out += [
+        "",
+        "## Calibration statistics",
+        "",
+        "Every name a calibration file's `statistics` may use.",
+        "",
+        _row("statistic", "unit", "measure", "computed"),
+        _row("---", "---", "---", "---"),
+    ]
+    rows = {s: (UNITS[s], m) for m in _MEASURES for s in m.statistics}
+    rows.update({v: (u, m) for m in _MEASURES for v, u in m.vectors.items()})
+    for s in sorted(rows):
+        u, m = rows[s]
+        out.append(_row(f"`{s}`", u, m.name, "per track" if m.per_track else "by `analyze`"))
+    return "\n".join(out) + "\n"
