@@ -31,9 +31,8 @@ def main() -> None:
     )
     params, state = init(sc)
     advance(params, state, 1)
-    _, _, kernel, static = state.scratch[
-        "swimmer_call"
-    ]  # the kernel's entry point and its fixed arguments, as the driver keeps them
+    call = state.scratch["swimmer_call"]  # the driver's PreparedCall: the kernel's entry point and its arguments
+    kernel, static = call.entry, call.args
     a = [0, state.step, *static]
 
     def per_call(fn, n, reps):

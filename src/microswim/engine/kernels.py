@@ -1061,15 +1061,27 @@ _NO_EVENTS = np.empty(0, EVENT_DTYPE)  # shared (read-only) result of a call tha
 _NO_EVENTS.flags.writeable = False
 
 
+class PreparedCall(NamedTuple):
+    """A kernel call made ready once per run and kept in ``state.scratch``: the parameters and event
+    buffer it was made for (a new one of either makes it again), the compiled entry point and its
+    arguments after ``(n_steps, step)``."""
+
+    params: Params
+    events: Events
+    entry: object
+    args: tuple
+
+
 def _run(params: Params, state: State, n_steps: int, key: str, n: int, make, offset: int) -> np.ndarray:
     ev = _event_buffer(state, key + "_events", n, params.event_slots(n_steps))
     cached = state.scratch.get(key + "_call")
-    if cached is None or cached[0] is not params or cached[1] is not ev:  # once per run (and if the event buffer grows)
+    if cached is None or cached.params is not params or cached.events is not ev:  # once per run (or a grown buffer)
         kernel, args = make(params, state, ev)
         logged = kernel(int(n_steps), int(state.step), *args)  # compiles or loads the kernel for these types
-        state.scratch[key + "_call"] = (params, ev, _entry_point(kernel, (int(n_steps), int(state.step), *args)), args)
+        entry = _entry_point(kernel, (int(n_steps), int(state.step), *args))
+        state.scratch[key + "_call"] = PreparedCall(params, ev, entry, args)
     else:
-        logged = cached[2](int(n_steps), int(state.step), *cached[3])
+        logged = cached.entry(int(n_steps), int(state.step), *cached.args)
     if logged:
         return _collect(*ev, offset)
     return _NO_EVENTS
