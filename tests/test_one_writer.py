@@ -24,7 +24,7 @@ from click.testing import CliRunner
 from conftest import walled_channel
 
 from microswim.cli import main
-from microswim.config import dumps_toml, scenario_from_dict
+from microswim.config import scenario_from_dict
 from microswim.io import ResultError, open_result
 from microswim.locking import lock_path, writer_lock
 from microswim.runner import run_scenario
@@ -34,7 +34,7 @@ from microswim.sweep.spec import SweepError, load_sweep
 sys.path.insert(0, str(Path(__file__).parent / "sweep"))
 sys.path.insert(0, str(Path(__file__).parent / "calibration"))
 from cal_helpers import synthetic_tracks  # noqa: E402
-from sweep_helpers import sweep_dict  # noqa: E402
+from sweep_helpers import sweep_file  # noqa: E402
 
 
 def _start(args: list[str]) -> subprocess.Popen:
@@ -130,19 +130,7 @@ def test_a_killed_writer_leaves_no_stale_lock(tmp_path, first_writer_cleanup):
 
 
 def _sweep_file(tmp_path: Path) -> Path:
-    doc = sweep_dict(replicates=2)
-    doc["base"]["simulation"]["duration"] = 10.0
-    axes = doc.pop("axes")
-    axes["environment.ligand.gradient"] = [0.01, 1.0]
-    base = doc.pop("base")
-    spec = tmp_path / "sweep.toml"
-    spec.write_text(
-        dumps_toml(doc)
-        + "\n[axes]\n"
-        + "".join(f'"{k}" = {json.dumps(v)}\n' for k, v in axes.items())
-        + dumps_toml({"base": base})
-    )
-    return spec
+    return sweep_file(tmp_path, replicates=2, duration=10.0)
 
 
 def test_a_sweep_folder_has_one_writer(tmp_path, first_writer_cleanup):

@@ -12,7 +12,6 @@ workers blocked on their call queue for ever.
 
 from __future__ import annotations
 
-import json
 import os
 import random
 import signal
@@ -25,10 +24,8 @@ from pathlib import Path
 import psutil
 import pytest
 
-from microswim.config import dumps_toml
-
 sys.path.insert(0, str(Path(__file__).parent / "sweep"))
-from sweep_helpers import sweep_dict  # noqa: E402
+from sweep_helpers import sweep_file  # noqa: E402
 
 SRC = str(Path(__file__).resolve().parents[1] / "src")
 
@@ -125,18 +122,7 @@ def test_a_killed_parent_leaves_no_worker(tmp_path, pool):
 
 
 def test_a_killed_sweep_leaves_no_worker(tmp_path):
-    doc = sweep_dict(replicates=3)
-    doc["base"]["simulation"]["duration"] = 30.0  # each point runs long: the kill finds workers busy
-    axes = doc.pop("axes")
-    axes["environment.ligand.gradient"] = [0.01, 1.0]
-    base = doc.pop("base")
-    spec = tmp_path / "sweep.toml"
-    spec.write_text(
-        dumps_toml(doc)
-        + "\n[axes]\n"
-        + "".join(f'"{k}" = {json.dumps(v)}\n' for k, v in axes.items())
-        + dumps_toml({"base": base})
-    )
+    spec = sweep_file(tmp_path, replicates=3, duration=30.0)  # each point runs long: the kill finds workers busy
     args = [
         sys.executable,
         "-m",

@@ -4,9 +4,11 @@ spawned worker processes: pytest puts this directory on sys.path, which spawn pa
 from __future__ import annotations
 
 import copy
+import json
 import os
 from pathlib import Path
 
+from microswim.config import dumps_toml
 from microswim.runner import simulate
 
 #: 3 beads of 3 um with 5 bacteria in a 60 x 60 x 30 um channel (x walls trap), 3 s at dt 0.01
@@ -21,6 +23,24 @@ BASE = {
 }
 
 OBS = ["cmc_steady", "speed_mean_um_s", "drift_um_s"]
+
+
+def sweep_file(folder: Path, replicates: int, duration: float) -> Path:
+    """FOLDER/sweep.toml: :func:`sweep_dict` with ``replicates``, runs of ``duration`` s and a gradient
+    axis of two values (its axes written as quoted dotted keys, its base inline)."""
+    doc = sweep_dict(replicates=replicates)
+    doc["base"]["simulation"]["duration"] = duration
+    axes = doc.pop("axes")
+    axes["environment.ligand.gradient"] = [0.01, 1.0]
+    base = doc.pop("base")
+    spec = folder / "sweep.toml"
+    spec.write_text(
+        dumps_toml(doc)
+        + "\n[axes]\n"
+        + "".join(f'"{k}" = {json.dumps(v)}\n' for k, v in axes.items())
+        + dumps_toml({"base": base})
+    )
+    return spec
 
 
 def sweep_dict(**kw):
