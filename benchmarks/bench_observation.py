@@ -54,7 +54,9 @@ def main():
         ts = obs_plan.pieces_from_ragged(tr["t"].to_numpy(), tr[list(cal.observation.dims)].to_numpy(), lo, hi)
         obs_plan.vector(obs_plan.evaluate(ts))
         t4 = time.perf_counter()
-        rows.append((t1 - t0, t2 - t1, t3 - t2, t4 - t3, seen.counts["kept"]))
+        obs_plan.vector(obs_plan.evaluate(obs_plan.pieces(tr[["particle", "t", *cal.observation.dims]])))
+        t5 = time.perf_counter()
+        rows.append((t1 - t0, t2 - t1, t3 - t2, t4 - t3, seen.counts["kept"], t5 - t4))
     r = np.median(np.array(rows), axis=0)
     B = cal.base.microswimmers[0].count
     print(f"# observation cost, {cpu_name()}, one thread, median of {a.repeat} seeds")
@@ -68,6 +70,7 @@ def main():
         f"| {r[0]:.3f} | {r[1]:.3f} | {r[2]:.4f} | {r[3]:.3f} | {r[2] / r[0]:.3f} | {(r[2] + r[3]) / r[1]:.2f} | "
         f"{(r[0] + r[2] + r[3]) / (r[0] + r[1]):.2f} |"
     )
+    print(f"\nthe observed statistics through a tracks table (SummaryPlan.pieces) instead: {r[5]:.3f} s")
 
 
 if __name__ == "__main__":
