@@ -84,6 +84,8 @@ def test_named_errors_before_anything_runs(folder):
     assert "frame interval is 0.01 s but the observation's is 0.02 s" in msg
     msg = _err(folder, observation={**OBS, "frame_interval": 0.02, "exposure": 0.04})
     assert "exposure" in msg and "longer than the frame interval" in msg
+    assert "exposure = 0.015 s is not a whole multiple" in _err(folder, observation={**OBS, "exposure": 0.015})
+    assert "exposure = 0.02 s is longer than the frame interval" in _err(folder, observation={**OBS, "exposure": 0.02})
     assert "noise_axial" in _err(folder, observation={**OBS, "noise_axial": -1.0})
     assert "ends after the base simulation" in _err(folder, observation={**OBS, "start": 1.0, "duration": 10.0})
     assert "unknown key" in _err(folder, observation={**OBS, "fov": 1})

@@ -488,16 +488,21 @@ def _observation(spec: CalibrationSpec, base: Scenario, source: str) -> Observat
 
 
 def _whole_frames(obs: Observation, base: Scenario, source: str) -> None:
-    """The frame interval and exposure must be whole numbers of record intervals."""
+    """The frame interval (default: the record interval) and the exposure must be whole numbers of
+    record intervals, the frame interval at least one and the exposure at most the frame interval."""
     h = base.simulation.record_interval
-    for name in ("frame_interval", "exposure"):
-        v = getattr(obs, name)
+    frame = obs.frame_interval if obs.frame_interval is not None else h
+    for name, v in (("frame_interval", frame), ("exposure", obs.exposure)):
         k = v / h
-        if v and abs(k - round(k)) > 1e-6 * max(1.0, k) or (name == "frame_interval" and round(k) < 1):
+        if abs(k - round(k)) > 1e-6 * max(1.0, k) or (name == "frame_interval" and round(k) < 1):
             raise CalibrationError(
                 f"{source}: observation.{name} = {v:g} s is not a whole multiple of the base scenario's "
                 f"record interval ({h:g} s, simulation.record_interval)"
             )
+    if obs.exposure > frame * (1 + 1e-9):
+        raise CalibrationError(
+            f"{source}: observation.exposure = {obs.exposure:g} s is longer than the frame interval ({frame:g} s)"
+        )
 
 
 def _longest_seen(obs: Observation | None, base: Scenario) -> float:
@@ -619,9 +624,9 @@ def calibration_from_dict(
     _check_statistics(spec, base, source)
     obs = _observation(spec, base, source)
     dt = base.simulation.record_interval  # the frame interval of the statistics, s
-    if obs is not None and obs.frame_interval is not None:
+    if obs is not None:
         _whole_frames(obs, base, source)
-        if not math.isclose(obs.frame_interval, dt, rel_tol=1e-9):
+        if obs.frame_interval is not None and not math.isclose(obs.frame_interval, dt, rel_tol=1e-9):
             dt = obs.frame_interval
     if spec.targets.table is not None:
         return _table_calibration(spec, base, obs, dt, source)
