@@ -49,9 +49,7 @@ def main():
         seen = observe(t, pos, cal.observation.model_copy(update={"seed": seed}))
         t3 = time.perf_counter()
         tr = seen.tracks
-        lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
-        hi = np.r_[lo[1:], len(tr)]
-        ts = obs_plan.pieces_from_ragged(tr["t"].to_numpy(), tr[list(cal.observation.dims)].to_numpy(), lo, hi)
+        ts = obs_plan.pieces_from_ragged(*seen.ragged())
         obs_plan.vector(obs_plan.evaluate(ts))
         t4 = time.perf_counter()
         obs_plan.vector(obs_plan.evaluate(obs_plan.pieces(tr[["particle", "t", *cal.observation.dims]])))

@@ -68,10 +68,8 @@ def _observed(t, pos, obs) -> tuple[list[float], int]:
     tr = seen.tracks
     if not len(tr):
         return [math.nan] * len(STATS), 0
-    lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
-    hi = np.r_[lo[1:], len(tr)]
     plan = _plan(seen.tracks.attrs["frame_interval_s"])
-    ts = plan.pieces_from_ragged(tr["t"].to_numpy(), tr[list(obs.dims)].to_numpy(), lo, hi)
+    ts = plan.pieces_from_ragged(*seen.ragged())
     return _stats(plan, ts), seen.counts["kept"]
 
 

@@ -11,6 +11,7 @@ import pytest
 from microswim.analysis import ensemble_msd, msd
 from microswim.calibration.statistics import SummaryPlan, msd_sums_ragged
 from microswim.observation import ObservationError, observation_from_dict, observe
+from microswim.observation.microscope import track_bounds
 
 UNIT_CUBE = {"kind": "box", "low": [0.0, 0.0, 0.0], "high": [1.0, 1.0, 1.0]}
 EVERYWHERE = {"kind": "box", "low": [-1e9] * 3, "high": [1e9] * 3}
@@ -63,8 +64,7 @@ def _ensemble_msd(tracks, max_lag):
     and frame, by lag in frames: sum S / sum N, and the sd of the per-track MSDs / sqrt(tracks), as
     analysis.ensemble_msd (held equal to it in test_same_seed_same_tracks_and_ragged_pieces_equal_table_pieces)."""
     dims = [c for c in ("x", "y", "z") if c in tracks.columns]
-    lo = np.flatnonzero(np.r_[True, np.diff(tracks["particle"].to_numpy()) != 0])
-    hi = np.r_[lo[1:], len(tracks)]
+    lo, hi = track_bounds(tracks)
     S, N = msd_sums_ragged(tracks[dims].to_numpy(), lo, hi, max_lag)
     with np.errstate(invalid="ignore", divide="ignore"):
         per = np.where(N > 0, S / N, np.nan)
@@ -238,8 +238,7 @@ def test_mixture_long_lags_weighted_towards_slow_swimmers():
     pos = p0[None] + t[:, None, None] * (v[:, None] * d)[None]
     seen = observe(t, pos, _obs())
     tr = seen.tracks
-    lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
-    hi = np.r_[lo[1:], len(tr)]
+    lo, hi = track_bounds(tr)
     K = 120
     S, N = msd_sums_ragged(tr[["x", "y", "z"]].to_numpy(), lo, hi, K)
     q0, e = _rays_through_cube(rng, 400000)
@@ -306,8 +305,7 @@ def test_same_seed_same_tracks_and_ragged_pieces_equal_table_pieces():
     tr = a.tracks
     stats = ("speed_ballistic_um_s", "diffusion_um2_s", "speed_mean_um_s", "turn_angle_mean_deg")
     plan = SummaryPlan(stats, 100, dt=0.01)
-    lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
-    hi = np.r_[lo[1:], len(tr)]
+    lo, hi = track_bounds(tr)
     ragged = plan.pieces_from_ragged(tr["t"].to_numpy(), tr[["x", "y", "z"]].to_numpy(), lo, hi)
     table = plan.pieces(tr[["particle", "t", "x", "y", "z"]])
     np.testing.assert_allclose(ragged.S, table.S, rtol=1e-9, atol=1e-12)

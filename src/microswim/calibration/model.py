@@ -92,10 +92,7 @@ class Simulator:
         seen = observe(t, pos, obs, allow_empty=True)
         if not len(seen.tracks):
             return None
-        tr = seen.tracks  # sorted by track and frame, each track gap-free
-        lo = np.flatnonzero(np.r_[True, np.diff(tr["particle"].to_numpy()) != 0])
-        hi = np.r_[lo[1:], len(tr)]
-        return self.plan.pieces_from_ragged(tr["t"].to_numpy(), tr[list(obs.dims)].to_numpy(), lo, hi)
+        return self.plan.pieces_from_ragged(*seen.ragged())  # each track gap-free, back to back
 
     def statistics(self, values, seed: int) -> np.ndarray:
         """The raw statistics vector of one simulation (NaN where none)."""

@@ -42,7 +42,7 @@ import pandas as pd
 
 from .spec import Observation, ObservationError
 
-__all__ = ["Observed", "blur", "frame_indices", "observe", "view_overlaps"]
+__all__ = ["Observed", "blur", "frame_indices", "observe", "track_bounds", "view_overlaps"]
 
 #: relative tolerance for times and durations to count as whole multiples
 RTOL = 1e-6
@@ -126,6 +126,12 @@ def view_overlaps(obs: Observation, low, high) -> bool:
     return True
 
 
+def track_bounds(tracks: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) (n,) row bounds of each track of a table sorted by particle: track i is rows lo[i] .. hi[i] - 1."""
+    lo = np.flatnonzero(np.r_[True, np.diff(tracks["particle"].to_numpy()) != 0]) if len(tracks) else np.empty(0, int)
+    return lo, np.r_[lo[1:], len(tracks)].astype(lo.dtype)
+
+
 @dataclass
 class Observed:
     """The tracks a microscope gives and what happened to the others.
@@ -138,6 +144,12 @@ class Observed:
 
     tracks: pd.DataFrame
     counts: dict = field(default_factory=dict)
+
+    def ragged(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The tracks back to back, as :meth:`SummaryPlan.pieces_from_ragged` takes them: t (R,) s,
+        positions (R, d) um, and each track's row bounds lo, hi (n,) (:func:`track_bounds`)."""
+        dims = [c for c in ("x", "y", "z") if c in self.tracks.columns]
+        return (self.tracks["t"].to_numpy(), self.tracks[dims].to_numpy(), *track_bounds(self.tracks))
 
     def describe(self) -> str:
         c = self.counts
