@@ -21,9 +21,9 @@ _compiled = ligand_points  # the kernels' ligand_at, compiled elementwise
 def both(field, x, y, z, t, **env):
     """The field's values from the NumPy and the compiled implementation (must agree to rounding)."""
     sc = scenario(environment={"ligand": field, **env}, free_bacteria=[{"count": 1}])
-    fpar, grid = encode_field(sc), encode_grid(sc)
-    a = ligand_array(fpar, grid, x, y, z, t)
-    b = _compiled(fpar, grid, np.asarray(x, float), np.asarray(y, float), np.asarray(z, float), t)
+    field, grid = encode_field(sc), encode_grid(sc)
+    a = ligand_array(field, grid, x, y, z, t)
+    b = _compiled(field, grid, np.asarray(x, float), np.asarray(y, float), np.asarray(z, float), t)
     np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-300)
     return a
 
@@ -243,3 +243,41 @@ def test_a_grid_of_a_linear_field_runs_as_the_linear_field():
     advance(pa, a, 200)
     advance(pb, b, 200)
     states_equal(a, b, atol=1e-9)
+
+
+KINDS = {
+    "uniform": {"kind": "uniform", "concentration": 0.2},
+    "linear": {"kind": "linear", "low": 0.05, "gradient": 0.5, "direction": "y", "origin": [1.0, 2.0, 3.0]},
+    "exponential_profile": {"kind": "exponential_profile", "low": 0.05, "length": -80.0},
+    "gaussian": {"kind": "gaussian", "peak": 0.3, "center": [1.0, 2.0, 3.0], "sigma": 4.0},
+    "step": {"kind": "step", "after": 0.01, "time": 3},
+    "ramp": {"kind": "ramp", "start": 1, "rate": 1},
+    "grid": {
+        "kind": "grid",
+        "values": [[[0.0, 1.0], [2.0, 3.0]], [[4.0, 5.0], [6.0, 7.0]], [[8, 9], [10, 11]]],
+        "spacing": [1, 1, 1],
+    },
+    "diffusing_source": {"kind": "diffusing_source", "rate": 5.0, "diffusion": 500.0, "center": [1, 2, 3], "radius": 1},
+}
+
+
+def test_every_kind_is_one_named_record_of_one_type():
+    """Each kind encodes to a Ligand of the same numba type (so one compiled kernel serves them all, and
+    numba's parallel loops can take it: scalars only), its parameters by name, in the kernels' units."""
+    import numba
+
+    cells = [{"count": 1}]
+    encoded = {
+        name: encode_field(scenario(environment={"ligand": f}, free_bacteria=cells)) for name, f in KINDS.items()
+    }
+    assert len({numba.typeof(f) for f in encoded.values()}) == 1
+    assert all(isinstance(v, (int, float, bool)) for f in encoded.values() for v in f)
+    lin = encoded["linear"]
+    assert (lin.low, lin.gradient) == (0.05, 0.5e-3)  # mM/mm -> mM/um
+    assert (lin.direction_x, lin.direction_y, lin.direction_z) == (0, 1, 0)
+    assert (lin.origin_x, lin.origin_y, lin.origin_z) == (1, 2, 3)
+    assert encoded["exponential_profile"].inverse_length == -1 / 80.0
+    assert encoded["step"].step_time == 3.0 and encoded["ramp"].end_time == math.inf
+    assert (encoded["grid"].n_x, encoded["grid"].n_y, encoded["grid"].n_z) == (3.0, 2.0, 2.0)
+    assert encoded["diffusing_source"].source_rate == 5.0
+    assert [f.kind for f in encoded.values()] == list(range(8))

@@ -61,6 +61,10 @@ def test_initial_state_of_an_extension_field_uses_the_c_library():
         free_bacteria=[{"count": 400}],
     )
     params, st = engine.init(sc)
-    f = params.fpar
-    L = [f[1] * math.exp(f[2] * (f[3] * (x - f[6]) + f[4] * (y - f[7]) + f[5] * (z - f[8]))) for x, y, z in st.free.pos]
+    f = params.ligand
+    d, o = (f.direction_x, f.direction_y, f.direction_z), (f.origin_x, f.origin_y, f.origin_z)
+    L = [
+        f.low * math.exp(f.inverse_length * (d[0] * (x - o[0]) + d[1] * (y - o[1]) + d[2] * (z - o[2])))
+        for x, y, z in st.free.pos
+    ]
     np.testing.assert_array_equal(st.free.m, _adapted_methylation_with_math(L, params.pathway))

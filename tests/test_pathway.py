@@ -1,5 +1,7 @@
 """The signalling pathway: adaptation, its time constant, the sign of the response, the motor."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from conftest import scenario
@@ -7,6 +9,7 @@ from scipy.integrate import solve_ivp
 
 from microswim.engine import advance, init
 from microswim.model import pathway as pw
+from microswim.model.fields import uniform_ligand
 
 STILL = {"count": 1, "run_speed": 0.0, "rotational_diffusion": 0.0, "position": (0.0, 0.0, 0.0)}
 
@@ -20,7 +23,7 @@ def step_response(L0, L1, dt, T, pathway=None):
         free_bacteria=[STILL],
     )
     params, state = init(sc)
-    params.fpar[1] = L1
+    params = replace(params, ligand=uniform_ligand(L1))
     a = []
     for _ in range(int(round(T / dt))):
         advance(params, state, 1)

@@ -13,7 +13,7 @@ import numba
 import numpy as np
 
 from . import compose, kernels, options
-from .kernels import Env, Events, FreeCall, SwimmerCall
+from .kernels import Events, FreeCall, SwimmerCall
 from .state import EVENT_DTYPE, Params, Propulsion, State
 
 
@@ -47,10 +47,6 @@ def _event_buffer(state: State, key: str, n: int, K: int) -> Events:
     return buf
 
 
-def _env(params: Params) -> Env:
-    return Env(float(params.dt), params.fpar, params.fgrid)
-
-
 def _swimmer_call(params: Params, state: State, ev: Events) -> tuple:
     """The swimmer kernel of this run's active options (compose.py) and its arguments after
     (n_steps, step0), a :class:`SwimmerCall`: fixed for a run (the state's arrays are updated in
@@ -61,7 +57,9 @@ def _swimmer_call(params: Params, state: State, ev: Events) -> tuple:
     opts = options.active("swimmer", params, state)
     kernel = compose.kernel("swimmer", opts, parallel=len(blocks) > 2 and numba.get_num_threads() > 1)
     return kernel, SwimmerCall(
-        env=_env(params),
+        dt=float(params.dt),
+        ligand=params.ligand,
+        ligand_grid=params.ligand_grid,
         path=params.pathway,
         box=params.box,
         walls=params.walls_swim,
@@ -81,7 +79,9 @@ def _free_call(params: Params, state: State, ev: Events) -> tuple:
     opts = options.active("free", params, state)
     kernel = compose.kernel("free", opts, parallel=len(fr.m) > bsize and numba.get_num_threads() > 1)
     return kernel, FreeCall(
-        env=_env(params),
+        dt=float(params.dt),
+        ligand=params.ligand,
+        ligand_grid=params.ligand_grid,
         path=params.pathway,
         box=params.box,
         walls=params.walls_free,

@@ -11,7 +11,7 @@ loop structure, the reductions and the walls.
 
 Arguments: ``(n_steps, step0, *call)``, ``call`` a :class:`SwimmerCall` or :class:`FreeCall` of
 named records (state.py's Pathway, Box, WallRules, FreeGroups, Propulsion, Swimmers, FreeCells,
-this module's Env and Events, and the active options' records), built once per run by
+this module's Events, and the active options' records), built once per run by
 driver.py. These two functions are templates: engine/compose.py writes each run's kernel from
 them and its active options' code (``# @option: PLACE`` lines). The kernels read the records'
 fields by name into locals before the parallel loop; inside it, the block work arrays' rows are
@@ -36,7 +36,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from ..model.fields import UNIFORM, is_general, ligand_at, linear_at
+from ..model.fields import UNIFORM, Ligand, is_general, ligand_at, linear_at, linear_parameters
 from ..model.mobility import screw_motion
 from ..model.pathway import (
     activity_from_energy_v,
@@ -141,14 +141,6 @@ def _count(ev_n):
     return n
 
 
-class Env(NamedTuple):
-    """The run's time step and the fields the cells feel (Params' own arrays)."""
-
-    dt: float  # time step, s
-    fpar: np.ndarray  # ligand field (fields.py: kind code, then its parameters)
-    fgrid: np.ndarray  # (nx, ny, nz) grid field, mM (extension; a dummy otherwise)
-
-
 class Events(NamedTuple):
     """Wall-event buffers of n bodies with room for K events each (the kernels zero ``n``)."""
 
@@ -161,7 +153,9 @@ class Events(NamedTuple):
 class SwimmerCall(NamedTuple):
     """The swimmer kernel's arguments after (n_steps, step0): the argument list, written once."""
 
-    env: Env
+    dt: float  # time step, s
+    ligand: Ligand  # the ligand field (model/fields.py; a record of scalars, so the parallel loops can take it)
+    ligand_grid: np.ndarray  # (nx, ny, nz) mM of a grid field (fields.encode_grid; a dummy otherwise)
     path: Pathway
     box: Box
     walls: WallRules
@@ -175,7 +169,9 @@ class SwimmerCall(NamedTuple):
 class FreeCall(NamedTuple):
     """The free-cell kernel's arguments after (n_steps, step0)."""
 
-    env: Env
+    dt: float  # time step, s
+    ligand: Ligand  # the ligand field (model/fields.py; a record of scalars, so the parallel loops can take it)
+    ligand_grid: np.ndarray  # (nx, ny, nz) mM of a grid field (fields.encode_grid; a dummy otherwise)
     path: Pathway
     box: Box
     walls: WallRules
@@ -209,18 +205,12 @@ _KICK_U1, _KICK_U2, _KICK_U3 = np.uint64(1), np.uint64(2), np.uint64(3)
 
 
 @njit(**_OPTS)
-def _linear_field(fpar):
-    """The linear field's parameters (fields.linear_at; fpar[1:9] in fields.encode_field's layout)
-    as eight scalars, for the vectorised ligand pass."""
-    return fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8]
-
-
-@njit(**_OPTS)
-def _uniform_energy(path, fpar):
-    """The ligand energy of a uniform field of fpar[1] mM (every cell's, when the field is uniform)."""
+def _uniform_energy(path, ligand):
+    """The ligand energy of a uniform field (every cell's, when the field is uniform)."""
+    L = ligand.low
     if path.w_tsr > 0.0:
-        return mixed_energy(fpar[1], path.K_i, path.K_a, path.w_tsr, path.K_i_tsr, path.K_a_tsr)
-    return ligand_energy(fpar[1], path.K_i, path.K_a)
+        return mixed_energy(L, path.K_i, path.K_a, path.w_tsr, path.K_i_tsr, path.K_a_tsr)
+    return ligand_energy(L, path.K_i, path.K_a)
 
 
 BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectorised passes
@@ -228,18 +218,18 @@ NORMALS_BATCH = 64  # at least this many wobble draws per vectorised Box-Muller 
 
 
 @njit(parallel=True, **_OPTS)
-def advance_swimmers(n_steps, step0, env, path, box, walls, sw, prop, blocks, ev, opts):
+def advance_swimmers(n_steps, step0, dt, ligand, ligand_grid, path, box, walls, sw, prop, blocks, ev, opts):
     """Advance S microswimmers by n_steps (see setup.py for the order of a step).
 
     The template of the paper's model (engine/compose.py): ``# @option: PLACE`` lines are where a
     physical option's code goes (model/option.py; docs/architecture.md lists the places and their
     locals); with every option off this function runs as it is.
 
-    Records (:class:`SwimmerCall`): ``env`` dt and fields, ``path`` the pathway, ``box`` and
-    ``walls`` the domain, ``sw`` the state's own record (updated in place), ``prop`` each cell's
-    propulsion, ``blocks`` the work blocks, ``ev`` the event buffers, ``opts`` the active options'
-    records (read by their code only). ``sw.sense`` holds the body-frame sensing points (r, or 0
-    for shared signalling).
+    Records (:class:`SwimmerCall`): ``dt`` (s), ``ligand`` the field and ``ligand_grid`` a grid
+    field's array, ``path`` the pathway, ``box`` and ``walls`` the domain, ``sw`` the state's own
+    record (updated in place), ``prop`` each cell's propulsion, ``blocks`` the work blocks, ``ev``
+    the event buffers, ``opts`` the active options' records (read by their code only).
+    ``sw.sense`` holds the body-frame sensing points (r, or 0 for shared signalling).
 
     Work is split into blocks of whole beads (``blocks``: bead boundaries, about
     :func:`block_target` bacteria each: BLOCK, fewer in a small population), fixed by the
@@ -251,7 +241,6 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, sw, prop, blocks, ev
     # The records' fields as plain locals, read by name here, outside the parallel loop: an array
     # taken from a record inside the step loop touches its reference count there, and the threads
     # then serialise on it (see the module docs); the loops below are those of the flat signature.
-    dt, fpar, fgrid = env.dt, env.fpar, env.fgrid
     N, alpha, m0, K_i, K_a = path.N, path.alpha, path.m0, path.K_i, path.K_a
     K_R, K_B, beta, omega0, g0, g1, K_D = path.K_R, path.K_B, path.beta, path.omega0, path.g0, path.g1, path.K_D
     w_tsr, K_i_tsr, K_a_tsr = path.w_tsr, path.K_i_tsr, path.K_a_tsr
@@ -265,9 +254,9 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, sw, prop, blocks, ev
     osc_fr, osc_tq = prop.osc_f, prop.osc_t
     ev_t, ev_face, ev_code, ev_n = ev.time, ev.face, ev.code, ev.n
     # @option: setup
-    uniform_field, general_field, mixed = fpar[0] == UNIFORM, is_general(fpar), w_tsr > 0.0
-    lig0 = _uniform_energy(path, fpar)
-    f1, f2, f3, f4, f5, f6, f7, f8 = _linear_field(fpar)
+    uniform_field, general_field, mixed = ligand.kind == UNIFORM, is_general(ligand), w_tsr > 0.0
+    lig0 = _uniform_energy(path, ligand)
+    f1, f2, f3, f4, f5, f6, f7, f8 = linear_parameters(ligand)
     for j in prange(blocks.shape[0] - 1):
         s0, s1 = blocks[j], blocks[j + 1]
         b0, b1 = offsets[s0], offsets[s1]
@@ -323,14 +312,14 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, sw, prop, blocks, ev
                     qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
                     for i in range(offsets[s], offsets[s + 1]):
                         lx, ly, lz = quat_rotate(qw, qx, qy, qz, sense[i, 0], sense[i, 1], sense[i, 2])
-                        L = ligand_at(fpar, fgrid, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz, t0)
+                        L = ligand_at(ligand, ligand_grid, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz, t0)
                         lig[i - b0] = mixed_energy(L, K_i, K_a, w_tsr, K_i_tsr, K_a_tsr)
             elif general_field:  # extension fields: any kind, at the time t0
                 for s in range(s0, s1):
                     qw, qx, qy, qz = quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3]
                     for i in range(offsets[s], offsets[s + 1]):
                         lx, ly, lz = quat_rotate(qw, qx, qy, qz, sense[i, 0], sense[i, 1], sense[i, 2])
-                        L = ligand_at(fpar, fgrid, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz, t0)
+                        L = ligand_at(ligand, ligand_grid, pos[s, 0] + lx, pos[s, 1] + ly, pos[s, 2] + lz, t0)
                         lig[i - b0] = ligand_energy_v(L, K_i, K_a)
             elif not uniform_field:  # the linear field: each cell's bead pose as rows, then one vectorised pass
                 for s in range(s0, s1):
@@ -513,14 +502,15 @@ def advance_swimmers(n_steps, step0, env, path, box, walls, sw, prop, blocks, ev
 
 
 @njit(parallel=True, **_OPTS)
-def advance_free(n_steps, step0, env, path, box, walls, groups, fr, ev, bsize, opts):
+def advance_free(n_steps, step0, dt, ligand, ligand_grid, path, box, walls, groups, fr, ev, bsize, opts):
     """Advance F free bacteria by n_steps (see setup.py for the order of a step).
 
     A template, as :func:`advance_swimmers` (Brownian kicks, for example, go at ``move``).
 
-    Records (:class:`FreeCall`): ``env`` dt and fields, ``path`` the pathway, ``box`` and ``walls``
-    the domain, ``groups`` the swimming constants per group, ``fr`` the state's own record, ``ev``
-    the event buffers, ``bsize`` the block size, ``opts`` the active options' records.
+    Records (:class:`FreeCall`): ``dt`` (s), ``ligand`` the field and ``ligand_grid`` a grid field's
+    array, ``path`` the pathway, ``box`` and ``walls`` the domain, ``groups`` the swimming constants
+    per group, ``fr`` the state's own record, ``ev`` the event buffers, ``bsize`` the block size,
+    ``opts`` the active options' records.
 
     Blocks of ``bsize`` cells (:func:`block_target`); per step a vectorised pass for the pathway,
     a scalar pass for the (rare) switches and tumble turns, a vectorised pass for rotational
@@ -530,7 +520,6 @@ def advance_free(n_steps, step0, env, path, box, walls, groups, fr, ev, bsize, o
     z, then the heading's x, y, z), written back at the end of the call.
     """
     # the records' fields as plain locals, outside the parallel loop (see advance_swimmers)
-    dt, fpar, fgrid = env.dt, env.fpar, env.fgrid
     N, alpha, m0, K_i, K_a = path.N, path.alpha, path.m0, path.K_i, path.K_a
     K_R, K_B, beta, omega0, g0, g1, K_D = path.K_R, path.K_B, path.beta, path.omega0, path.g0, path.g1, path.K_D
     w_tsr, K_i_tsr, K_a_tsr = path.w_tsr, path.K_i_tsr, path.K_a_tsr
@@ -544,9 +533,9 @@ def advance_free(n_steps, step0, env, path, box, walls, groups, fr, ev, bsize, o
     m, motor, a, hazard, start = fr.m, fr.motor, fr.a, fr.hazard, fr.start
     ev_t, ev_face, ev_code, ev_n = ev.time, ev.face, ev.code, ev.n
     # @option: setup
-    uniform_field, general_field, mixed = fpar[0] == UNIFORM, is_general(fpar), w_tsr > 0.0
-    lig0 = _uniform_energy(path, fpar)
-    f1, f2, f3, f4, f5, f6, f7, f8 = _linear_field(fpar)
+    uniform_field, general_field, mixed = ligand.kind == UNIFORM, is_general(ligand), w_tsr > 0.0
+    lig0 = _uniform_energy(path, ligand)
+    f1, f2, f3, f4, f5, f6, f7, f8 = linear_parameters(ligand)
     F = pos.shape[0]
     for j in prange((F + bsize - 1) // bsize):
         b0 = j * bsize
@@ -590,11 +579,11 @@ def advance_free(n_steps, step0, env, path, box, walls, groups, fr, ev, bsize, o
             # pass 1: the ligand energy and the pathway (vectorised)
             if mixed and not uniform_field:  # mixed receptor cluster (extension), any field kind
                 for q in range(nb):
-                    L = ligand_at(fpar, fgrid, ph[PH_POS, q], ph[PH_POS + 1, q], ph[PH_POS + 2, q], t0)
+                    L = ligand_at(ligand, ligand_grid, ph[PH_POS, q], ph[PH_POS + 1, q], ph[PH_POS + 2, q], t0)
                     lig[q] = mixed_energy(L, K_i, K_a, w_tsr, K_i_tsr, K_a_tsr)
             elif general_field:  # extension fields: any kind, at the time t0
                 for q in range(nb):
-                    L = ligand_at(fpar, fgrid, ph[PH_POS, q], ph[PH_POS + 1, q], ph[PH_POS + 2, q], t0)
+                    L = ligand_at(ligand, ligand_grid, ph[PH_POS, q], ph[PH_POS + 1, q], ph[PH_POS + 2, q], t0)
                     lig[q] = ligand_energy_v(L, K_i, K_a)
             elif not uniform_field:
                 for q in range(nb):

@@ -66,7 +66,7 @@ def _step_swimmers(p: Params, state: State, step: int, opts: tuple) -> list:
     q = sw.quat[owner]
     lab = np.stack(quat_rotate(q[:, 0], q[:, 1], q[:, 2], q[:, 3], sw.sense[:, 0], sw.sense[:, 1], sw.sense[:, 2]), 1)
     lab = lab + sw.pos[owner]
-    L = field_values(p.fpar, p.fgrid, lab[:, 0], lab[:, 1], lab[:, 2], t0)
+    L = field_values(p.ligand, p.ligand_grid, lab[:, 0], lab[:, 1], lab[:, 2], t0)
     _pathway(sw.m, sw.motor, sw.a, sw.hazard, sw.start, L, p.pathway, dt, step)
     prop = Propulsion.from_columns(sw.prop[owner])  # each cell's
     fmag, tsig = nominal(sw.motor, prop.f_run, prop.f_tumble, prop.t_run, prop.t_tumble)
@@ -144,7 +144,7 @@ def _step_free(p: Params, state: State, step: int, offset: int, opts: tuple) -> 
         low_face = fr.trap_face[done] % 2 == 0
         h = np.abs(fr.e[rows, axis])
         fr.e[rows, axis] = np.where(low_face, h, -h)
-    L = field_values(p.fpar, p.fgrid, fr.pos[:, 0], fr.pos[:, 1], fr.pos[:, 2], t0)
+    L = field_values(p.ligand, p.ligand_grid, fr.pos[:, 0], fr.pos[:, 1], fr.pos[:, 2], t0)
     tumbled = _pathway(fr.m, fr.motor, fr.a, fr.hazard, fr.start, L, p.pathway, dt, step)
     g = p.groups._make(c[fr.group] for c in p.groups)  # each cell's group constants
     e = fr.e

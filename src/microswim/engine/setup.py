@@ -72,13 +72,13 @@ def make_params(scenario: Scenario) -> Params:
         dt=sim.dt,
         key=run_key(sim.seed),
         pathway=pathway_record(scenario),
-        fpar=encode_field(scenario),
+        ligand=encode_field(scenario),
+        ligand_grid=encode_grid(scenario),
         box=Box(has_box, low, high),
         walls_swim=walls_swim,
         walls_free=walls_free,
         groups=groups,
         shortest_hold=res_min,
-        fgrid=encode_grid(scenario),
     )
 
 
@@ -231,7 +231,7 @@ def _init_swimmers(rng, scenario: Scenario, params: Params) -> tuple[Swimmers, L
     # copies of the pathway start equal and stay equal (one m, a, CheY-P per bead)
     sense = np.where(cat(shared, (0,)).astype(bool)[:, None], 0.0, r) if len(r) else r
     lab = pos[owner] + rotate(quat[owner], sense) if len(r) else np.zeros((0, 3))
-    L = initial_ligand(params.fpar, params.fgrid, lab[:, 0], lab[:, 1], lab[:, 2])
+    L = initial_ligand(params.ligand, params.ligand_grid, lab[:, 0], lab[:, 1], lab[:, 2])
     m, motor, a, hazard = _initial_pathway(
         rng, params, L, cat(init_motor, (0,)).astype(np.int64), cat(locked, (0,)).astype(bool)
     )
@@ -277,7 +277,7 @@ def _init_free(rng, scenario: Scenario, params: Params) -> FreeCells:
     F = sum(g.count for g in scenario.free_bacteria)
     cat = lambda xs, shape, dt=float: np.concatenate(xs) if xs else np.zeros(shape, dt)  # noqa: E731
     pos = cat(pos, (0, 3))
-    L = initial_ligand(params.fpar, params.fgrid, pos[:, 0], pos[:, 1], pos[:, 2])
+    L = initial_ligand(params.ligand, params.ligand_grid, pos[:, 0], pos[:, 1], pos[:, 2])
     m, motor, a, hazard = _initial_pathway(
         rng, params, L, cat(init_motor, (0,), np.int64).astype(np.int64), cat(locked, (0,), bool)
     )

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..model.fields import Ligand
 from ..model.option import Var, checkpointed, var, variables  # noqa: F401  (the records' declarations)
 
 #: One wall event of the log: time (s), body index, face (0-5), code (walls.EVENT_*).
@@ -169,13 +170,13 @@ class Params:
     dt: float  # time step, s
     key: np.uint64  # run key of the counter-based random numbers
     pathway: Pathway  # the signalling pathway of every cell
-    fpar: np.ndarray  # ligand field, see fields.py (kind code, then its parameters)
+    ligand: Ligand  # the ligand field (model/fields.py)
     box: Box  # the domain
     walls_swim: WallRules  # the faces' rules for microswimmers
     walls_free: WallRules  # ... and for free cells (the box's free_bacteria_walls, or the same)
     groups: FreeGroups  # swimming constants of each free-cell group
     shortest_hold: float  # s, shortest sticky-wall hold (inf without sticky walls)
-    fgrid: np.ndarray = field(default_factory=lambda: np.zeros((2, 2, 2)))  # (nx, ny, nz) grid field, mM (extension)
+    ligand_grid: np.ndarray = field(default_factory=lambda: np.zeros((2, 2, 2)))  # (nx, ny, nz) mM of a grid field
 
     @property
     def has_box(self) -> bool:

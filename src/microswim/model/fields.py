@@ -1,24 +1,30 @@
-"""Chemical (ligand) fields, encoded as a small float array the kernels can read.
+"""Chemical (ligand) fields, as a named record the kernels read: :class:`Ligand`.
 
-A field is described by ``fpar`` (float64) and, for a grid, the array ``fgrid``:
+A field is a :class:`Ligand`: its ``kind`` code and the parameters of every kind, each named and
+with its unit (those of the other kinds are left at their defaults). It is one flat record of
+scalars, the same numba type for every kind, so that one compiled kernel serves them all (tested),
+and numba's parallel loops can take it (they take a record of scalars, not one of records or of
+arrays). A grid field's values travel beside it, as the array ``grid`` (:func:`encode_grid`; a
+2 x 2 x 2 dummy for the other kinds). Names shared by kinds mean the same thing in each (``low``:
+the concentration at the origin; ``origin``, ``direction``, ``center``, ``background``,
+``start_time``); vectors are three scalars ``name_x, name_y, name_z``.
 
-    fpar[0]    kind code (UNIFORM = 0, LINEAR = 1; extensions: EXPONENTIAL ... DIFFUSING, below)
-    fpar[1]    uniform: concentration, mM;  linear: L_low, mM
-    fpar[2]    linear: gradient, mM/um
-    fpar[3:6]  linear: unit direction d
-    fpar[6:9]  linear: origin x0, um
+Paper kinds (MODEL.md s. 4):
 
-Linear: L(x) = max(0, L_low + g d . (x - x0)), never below zero (MODEL.md s. 4).
+    UNIFORM      L = low                                       (gradient 0)
+    LINEAR       L = max(0, low + gradient d . (x - origin))
 
-Extension fields (docs/extensions.md), which may depend on time t (s, the start of the step):
+Extension kinds (docs/extensions.md), which may depend on time t (s, the start of the step):
 
-    EXPONENTIAL  [2, L0, 1/length, d(3), x0(3)]             L = L0 exp(d.(x - x0) / length)
-    GAUSSIAN     [3, background, peak, c(3), sigma]          L = b + peak exp(-|x - c|^2 / (2 sigma^2))
-    STEP         [4, before, after, t_step]                  L = before (t < t_step), after
-    RAMP         [5, start, rate, t0, t1, exponential?]      L = start + rate (tc - t0) or start exp(rate (tc - t0)),
-                                                             tc = min(max(t, t0), t1)
-    GRID         [6, origin(3), spacing(3), n(3)]            trilinear in fgrid (nx, ny, nz), clamped to its edges
-    DIFFUSING    [7, background, Q, D, c(3), a, t_on]        L = b + Q/(4 pi D r) erfc(r / sqrt(4 D (t - t_on))), r >= a
+    EXPONENTIAL  L = low exp(inverse_length d . (x - origin))
+    GAUSSIAN     L = background + peak exp(-|x - center|^2 / (2 sigma^2))
+    STEP         L = before (t < step_time), after
+    RAMP         L = start + rate (tc - start_time), or start exp(rate (tc - start_time)) when
+                 ``exponential``; tc = min(max(t, start_time), end_time)
+    GRID         trilinear in ``grid`` (n_x, n_y, n_z), point (i, j, k) at origin + (i, j, k) spacing,
+                 clamped to its edges
+    DIFFUSING    L = background + source_rate / (4 pi diffusion r) erfc(r / sqrt(4 diffusion (t - start_time))),
+                 r = max(|x - center|, radius); background before start_time
 
 The paper's two kinds go through :func:`ligand` (branch-free, vectorised in the kernels); the
 kernels test once per call whether the field is an extension one (:func:`is_general`) and then
@@ -29,6 +35,7 @@ separate array implementation of the same formulas (tested equal).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -54,82 +61,173 @@ STEP = 4
 RAMP = 5
 GRID = 6
 DIFFUSING = 7
-FIELD_SIZE = 9
-GENERAL_SIZE = 12
-NO_GRID = np.zeros((2, 2, 2))
 
 
-def encode_field(scenario: Scenario) -> np.ndarray:
-    """The scenario's ligand field as ``fpar`` (see module docs)."""
+class Ligand(NamedTuple):
+    """The ligand field the cells feel: its kind code and each kind's parameters (module docs)."""
+
+    kind: int  # UNIFORM ... DIFFUSING
+    # UNIFORM, LINEAR, EXPONENTIAL: the value at the origin, the slope, the unit direction d
+    low: float = 0.0  # mM, at the origin (a uniform field's concentration)
+    gradient: float = 0.0  # mM/um along d (LINEAR)
+    inverse_length: float = 0.0  # 1/um, 1 / the signed e-folding length along d (EXPONENTIAL)
+    direction_x: float = 0.0
+    direction_y: float = 0.0
+    direction_z: float = 0.0
+    # LINEAR, EXPONENTIAL: where L = low; GRID: the position of grid point (0, 0, 0); um
+    origin_x: float = 0.0
+    origin_y: float = 0.0
+    origin_z: float = 0.0
+    # GAUSSIAN, DIFFUSING
+    background: float = 0.0  # mM, far from the peak, or besides the source
+    center_x: float = 0.0  # um, the peak or the source
+    center_y: float = 0.0
+    center_z: float = 0.0
+    peak: float = 0.0  # mM above the background (GAUSSIAN)
+    sigma: float = 1.0  # um, the peak's standard deviation (GAUSSIAN)
+    # STEP
+    before: float = 0.0  # mM, for t < step_time
+    after: float = 0.0  # mM, from step_time on
+    step_time: float = 0.0  # s
+    # RAMP (start_time also DIFFUSING's switch-on)
+    start: float = 0.0  # mM, before and at start_time
+    rate: float = 0.0  # mM/s (linear ramp) or 1/s (exponential ramp)
+    start_time: float = 0.0  # s
+    end_time: float = math.inf  # s, the ramp holds its value after it
+    exponential: bool = False  # the exponential ramp
+    # GRID
+    spacing_x: float = 1.0  # um
+    spacing_y: float = 1.0
+    spacing_z: float = 1.0
+    n_x: float = 2.0  # grid points along x (the grid array's shape, as floats)
+    n_y: float = 2.0
+    n_z: float = 2.0
+    # DIFFUSING
+    source_rate: float = 0.0  # Q, mM um^3/s (1 mM um^3 = 1 amol)
+    diffusion: float = 1.0  # D, um^2/s
+    radius: float = 0.0  # um, r is clamped to at least this
+
+
+def _floats(**values) -> dict:
+    return {k: (bool(v) if k == "exponential" else float(v)) for k, v in values.items()}
+
+
+def _vector(name: str, v) -> dict:
+    return {f"{name}_x": v[0], f"{name}_y": v[1], f"{name}_z": v[2]}
+
+
+def make_ligand(kind: int, **parameters) -> Ligand:
+    """A :class:`Ligand` of ``kind`` with the given parameters (floats; the rest at their defaults)."""
+    return Ligand(int(kind), **_floats(**parameters))
+
+
+def uniform_ligand(concentration: float) -> Ligand:
+    """A uniform field of ``concentration`` mM."""
+    return make_ligand(UNIFORM, low=concentration)
+
+
+def encode_field(scenario: Scenario) -> Ligand:
+    """The scenario's ligand field as a :class:`Ligand` (gradients in mM/um)."""
     f = scenario.environment.ligand
     box = scenario.environment.box
     corner = box.low if box is not None else (0.0, 0.0, 0.0)
-    if isinstance(f, (UniformField, LinearField)):
-        fpar = np.zeros(FIELD_SIZE)
-        if isinstance(f, UniformField):
-            fpar[0] = UNIFORM
-            fpar[1] = f.concentration
-        else:
-            fpar[0] = LINEAR
-            fpar[1] = f.low
-            fpar[2] = f.gradient * 1e-3  # mM/mm -> mM/um
-            fpar[3:6] = f.direction
-            fpar[6:9] = f.origin if f.origin is not None else corner
-        return fpar
-    fpar = np.zeros(GENERAL_SIZE)
-    if isinstance(f, ExponentialField):
-        fpar[:9] = [EXPONENTIAL, f.low, 1.0 / f.length, *f.direction, *(f.origin if f.origin is not None else corner)]
-    elif isinstance(f, GaussianField):
-        fpar[:7] = [GAUSSIAN, f.background, f.peak, *f.center, f.sigma]
-    elif isinstance(f, StepField):
-        fpar[:4] = [STEP, f.before, f.after, f.time]
-    elif isinstance(f, RampField):
-        fpar[:6] = [
+    if isinstance(f, UniformField):
+        return uniform_ligand(f.concentration)
+    if isinstance(f, (LinearField, ExponentialField)):
+        along = {**_vector("direction", f.direction), **_vector("origin", f.origin if f.origin is not None else corner)}
+        if isinstance(f, LinearField):
+            return make_ligand(LINEAR, low=f.low, gradient=f.gradient * 1e-3, **along)  # mM/mm -> mM/um
+        return make_ligand(EXPONENTIAL, low=f.low, inverse_length=1.0 / f.length, **along)
+    if isinstance(f, GaussianField):
+        return make_ligand(GAUSSIAN, background=f.background, peak=f.peak, sigma=f.sigma, **_vector("center", f.center))
+    if isinstance(f, StepField):
+        return make_ligand(STEP, before=f.before, after=f.after, step_time=f.time)
+    if isinstance(f, RampField):
+        end = math.inf if f.end_time is None else f.end_time
+        return make_ligand(
             RAMP,
-            f.start,
-            f.rate,
-            f.start_time,
-            math.inf if f.end_time is None else f.end_time,
-            float(f.shape == "exponential"),
-        ]
-    elif isinstance(f, GridField):
-        fpar[:10] = [GRID, *f.origin, *f.spacing, *f.array().shape]
-    elif isinstance(f, DiffusingSourceField):
-        fpar[:9] = [DIFFUSING, f.background, f.rate, f.diffusion, *f.center, f.radius, f.start_time]
-    else:  # pragma: no cover - config admits only the kinds above
-        raise TypeError(f"unknown field {type(f).__name__}")
-    return fpar
+            start=f.start,
+            rate=f.rate,
+            start_time=f.start_time,
+            end_time=end,
+            exponential=f.shape == "exponential",
+        )
+    if isinstance(f, GridField):
+        n = f.array().shape
+        return make_ligand(
+            GRID, **_vector("origin", f.origin), **_vector("spacing", f.spacing), n_x=n[0], n_y=n[1], n_z=n[2]
+        )
+    if isinstance(f, DiffusingSourceField):
+        return make_ligand(
+            DIFFUSING,
+            background=f.background,
+            source_rate=f.rate,
+            diffusion=f.diffusion,
+            radius=f.radius,
+            start_time=f.start_time,
+            **_vector("center", f.center),
+        )
+    raise TypeError(f"unknown field {type(f).__name__}")  # pragma: no cover - config admits only the kinds above
 
 
 def encode_grid(scenario: Scenario) -> np.ndarray:
-    """The grid array of a grid field (mM), else a small dummy."""
+    """The (nx, ny, nz) array of a grid field (mM), else a 2 x 2 x 2 dummy of zeros."""
     f = scenario.environment.ligand
-    return f.array() if isinstance(f, GridField) else NO_GRID
+    return np.ascontiguousarray(f.array(), dtype=np.float64) if isinstance(f, GridField) else np.zeros((2, 2, 2))
 
 
 @register_jitable
-def is_general(fpar):
+def is_general(field):
     """Whether the field is an extension kind (read through ligand_at / ligand_array, with the time)."""
-    return fpar[0] >= EXPONENTIAL
+    return field.kind >= EXPONENTIAL
 
 
 @register_jitable
-def ligand(fpar, x, y, z):
-    """Ligand concentration (mM) at lab positions x, y, z (um); arrays or, compiled, scalars.
+def ligand(field, x, y, z):
+    """Ligand concentration (mM) of a UNIFORM or LINEAR field at lab positions x, y, z (um); arrays
+    or, compiled, scalars.
 
     Uniform and linear fields share one branch-free formula (a uniform field is the linear one
     with gradient 0), so that the kernels' loops over it vectorise.
     """
-    return linear_at(fpar[1], fpar[2], fpar[3], fpar[4], fpar[5], fpar[6], fpar[7], fpar[8], x, y, z)
+    return linear_at(*linear_parameters(field), x, y, z)
+
+
+@register_jitable
+def linear_parameters(field):
+    """A UNIFORM or LINEAR field's (low, gradient, d_x, d_y, d_z, origin_x, origin_y, origin_z), as
+    :func:`linear_at` takes them (mM, mM/um, unit vector, um)."""
+    f = field
+    return f.low, f.gradient, f.direction_x, f.direction_y, f.direction_z, f.origin_x, f.origin_y, f.origin_z
 
 
 @register_jitable
 def linear_at(low, gradient, dx, dy, dz, ox, oy, oz, x, y, z):
     """max(0, low + gradient d.(x - o)): :func:`ligand` from its parameters as scalars (mM, mM/um, unit
-    d, um), for the kernels' step loops (a helper taking the array would touch its reference count
-    in every iteration, and the threads would then serialise on it)."""
+    d, um), for the kernels' vectorised passes (eight locals bound before the loop)."""
     s = dx * (x - ox) + dy * (y - oy) + dz * (z - oz)
     return np.maximum(0.0, low + gradient * s)
+
+
+@register_jitable
+def _along(f, x, y, z):
+    """d . (x - origin), um."""
+    return f.direction_x * (x - f.origin_x) + f.direction_y * (y - f.origin_y) + f.direction_z * (z - f.origin_z)
+
+
+@register_jitable
+def _squared_distance(f, x, y, z):
+    """|x - center|^2, um^2."""
+    return (x - f.center_x) ** 2 + (y - f.center_y) ** 2 + (z - f.center_z) ** 2
+
+
+@register_jitable
+def _ramp(f, t):
+    """A RAMP field's concentration at time t (mM)."""
+    tc = min(max(t, f.start_time), f.end_time) - f.start_time
+    if f.exponential:
+        return f.start * math.exp(f.rate * tc)
+    return max(0.0, f.start + f.rate * tc)
 
 
 @register_jitable
@@ -141,69 +239,63 @@ def _axis_weight(x, o, h, n):
 
 
 @register_jitable
-def ligand_at(fpar, grid, x, y, z, t):
-    """Ligand concentration (mM) at one lab point (um) and time t (s), any kind (compiled, scalars)."""
-    kind = fpar[0]
+def ligand_at(field, grid, x, y, z, t):
+    """Ligand concentration (mM) at one lab point (um) and time t (s), any kind (compiled, scalars);
+    ``grid`` is the grid field's array (:func:`encode_grid`)."""
+    f = field
+    kind = f.kind
     if kind <= LINEAR:
-        return max(
-            0.0, fpar[1] + fpar[2] * (fpar[3] * (x - fpar[6]) + fpar[4] * (y - fpar[7]) + fpar[5] * (z - fpar[8]))
-        )
+        return max(0.0, f.low + f.gradient * _along(f, x, y, z))
     if kind == EXPONENTIAL:
-        return fpar[1] * math.exp(
-            fpar[2] * (fpar[3] * (x - fpar[6]) + fpar[4] * (y - fpar[7]) + fpar[5] * (z - fpar[8]))
-        )
+        return f.low * math.exp(f.inverse_length * _along(f, x, y, z))
     if kind == GAUSSIAN:
-        r2 = (x - fpar[3]) ** 2 + (y - fpar[4]) ** 2 + (z - fpar[5]) ** 2
-        return fpar[1] + fpar[2] * math.exp(-r2 / (2.0 * fpar[6] * fpar[6]))
+        return f.background + f.peak * math.exp(-_squared_distance(f, x, y, z) / (2.0 * f.sigma * f.sigma))
     if kind == STEP:
-        return fpar[1] if t < fpar[3] else fpar[2]
+        return f.before if t < f.step_time else f.after
     if kind == RAMP:
-        tc = min(max(t, fpar[3]), fpar[4]) - fpar[3]
-        if fpar[5] > 0.0:
-            return fpar[1] * math.exp(fpar[2] * tc)
-        return max(0.0, fpar[1] + fpar[2] * tc)
+        return _ramp(f, t)
     if kind == GRID:
-        i, fx = _axis_weight(x, fpar[1], fpar[4], fpar[7])
-        j, fy = _axis_weight(y, fpar[2], fpar[5], fpar[8])
-        k, fz = _axis_weight(z, fpar[3], fpar[6], fpar[9])
+        i, fx = _axis_weight(x, f.origin_x, f.spacing_x, f.n_x)
+        j, fy = _axis_weight(y, f.origin_y, f.spacing_y, f.n_y)
+        k, fz = _axis_weight(z, f.origin_z, f.spacing_z, f.n_z)
         c00 = grid[i, j, k] * (1.0 - fx) + grid[i + 1, j, k] * fx
         c10 = grid[i, j + 1, k] * (1.0 - fx) + grid[i + 1, j + 1, k] * fx
         c01 = grid[i, j, k + 1] * (1.0 - fx) + grid[i + 1, j, k + 1] * fx
         c11 = grid[i, j + 1, k + 1] * (1.0 - fx) + grid[i + 1, j + 1, k + 1] * fx
         return (c00 * (1.0 - fy) + c10 * fy) * (1.0 - fz) + (c01 * (1.0 - fy) + c11 * fy) * fz
     # DIFFUSING
-    tau = t - fpar[8]
+    tau = t - f.start_time
     if tau <= 0.0:
-        return fpar[1]
-    r = max(math.sqrt((x - fpar[4]) ** 2 + (y - fpar[5]) ** 2 + (z - fpar[6]) ** 2), fpar[7])
-    return fpar[1] + fpar[2] / (4.0 * math.pi * fpar[3] * r) * math.erfc(r / math.sqrt(4.0 * fpar[3] * tau))
+        return f.background
+    r = max(math.sqrt(_squared_distance(f, x, y, z)), f.radius)
+    return f.background + f.source_rate / (4.0 * math.pi * f.diffusion * r) * math.erfc(
+        r / math.sqrt(4.0 * f.diffusion * tau)
+    )
 
 
-def ligand_array(fpar, grid, x, y, z, t):
+def ligand_array(field, grid, x, y, z, t):
     """Ligand concentration (mM) at arrays of lab points (um) and one time t (s), any kind (NumPy)."""
     from scipy.special import erfc
 
     x, y, z = np.asarray(x, float), np.asarray(y, float), np.asarray(z, float)
-    kind = fpar[0]
+    f = field
+    kind = f.kind
     if kind <= LINEAR:
-        return ligand(fpar, x, y, z)
+        return ligand(f, x, y, z)
     if kind == EXPONENTIAL:
-        return fpar[1] * np.exp(fpar[2] * (fpar[3] * (x - fpar[6]) + fpar[4] * (y - fpar[7]) + fpar[5] * (z - fpar[8])))
+        return f.low * np.exp(f.inverse_length * _along(f, x, y, z))
     if kind == GAUSSIAN:
-        r2 = (x - fpar[3]) ** 2 + (y - fpar[4]) ** 2 + (z - fpar[5]) ** 2
-        return fpar[1] + fpar[2] * np.exp(-r2 / (2.0 * fpar[6] * fpar[6]))
+        return f.background + f.peak * np.exp(-_squared_distance(f, x, y, z) / (2.0 * f.sigma * f.sigma))
     if kind == STEP:
-        return np.full(x.shape, fpar[1] if t < fpar[3] else fpar[2])
+        return np.full(x.shape, f.before if t < f.step_time else f.after)
     if kind == RAMP:
-        tc = min(max(t, fpar[3]), fpar[4]) - fpar[3]
-        L = fpar[1] * math.exp(fpar[2] * tc) if fpar[5] > 0.0 else max(0.0, fpar[1] + fpar[2] * tc)
-        return np.full(x.shape, L)
+        return np.full(x.shape, _ramp(f, t))
     if kind == GRID:
         idx, wts = [], []
         for c, o, h, n in (
-            (x, fpar[1], fpar[4], fpar[7]),
-            (y, fpar[2], fpar[5], fpar[8]),
-            (z, fpar[3], fpar[6], fpar[9]),
+            (x, f.origin_x, f.spacing_x, f.n_x),
+            (y, f.origin_y, f.spacing_y, f.n_y),
+            (z, f.origin_z, f.spacing_z, f.n_z),
         ):
             g = np.clip((c - o) / h, 0.0, n - 1.0)
             i = np.minimum(np.floor(g).astype(np.int64), int(n) - 2)
@@ -216,38 +308,40 @@ def ligand_array(fpar, grid, x, y, z, t):
                 for dk, wz in ((0, 1.0 - fz), (1, fz)):
                     out += grid[i + di, j + dj, k + dk] * wx * wy * wz
         return out
-    tau = t - fpar[8]
+    tau = t - f.start_time
     if tau <= 0.0:
-        return np.full(x.shape, fpar[1])
-    r = np.maximum(np.sqrt((x - fpar[4]) ** 2 + (y - fpar[5]) ** 2 + (z - fpar[6]) ** 2), fpar[7])
-    return fpar[1] + fpar[2] / (4.0 * math.pi * fpar[3] * r) * erfc(r / math.sqrt(4.0 * fpar[3] * tau))
+        return np.full(x.shape, f.background)
+    r = np.maximum(np.sqrt(_squared_distance(f, x, y, z)), f.radius)
+    return f.background + f.source_rate / (4.0 * math.pi * f.diffusion * r) * erfc(
+        r / math.sqrt(4.0 * f.diffusion * tau)
+    )
 
 
-def field_values(fpar, grid, x, y, z, t):
-    """Ligand (mM) at arrays of points and time t: :func:`ligand` for the paper's kinds (unchanged), else "
-    ":func:`ligand_array`."""
-    return ligand_array(fpar, grid, x, y, z, t) if is_general(fpar) else ligand(fpar, x, y, z)
+def field_values(field, grid, x, y, z, t):
+    """Ligand (mM) at arrays of points and time t: :func:`ligand` for the paper's kinds (unchanged),
+    else :func:`ligand_array`."""
+    return ligand_array(field, grid, x, y, z, t) if is_general(field) else ligand(field, x, y, z)
 
 
 @njit(cache=True)
-def ligand_points(fpar, grid, x, y, z, t):
+def ligand_points(field, grid, x, y, z, t):
     """:func:`microswim.model.fields.ligand_at` (any field kind, as the kernels evaluate it) at 1-D
     float64 arrays of points x, y, z (um) and time t (s): mM."""
     out = np.empty(x.size)
     for i in range(x.size):
-        out[i] = ligand_at(fpar, grid, x[i], y[i], z[i], t)
+        out[i] = ligand_at(field, grid, x[i], y[i], z[i], t)
     return out
 
 
-def initial_ligand(fpar, grid, x, y, z, t=0.0):
+def initial_ligand(field, grid, x, y, z, t=0.0):
     """Ligand (mM) at 1-D arrays of points for the initial state: the paper's uniform and linear
     fields by :func:`microswim.model.fields.ligand` (arithmetic only), the extension fields by the
     kernels' own :func:`microswim.model.fields.ligand_at`, compiled (the C library's exp; NumPy's
     ``ligand_array`` would use NumPy's)."""
-    if not is_general(fpar):
-        return ligand(fpar, x, y, z)
+    if not is_general(field):
+        return ligand(field, x, y, z)
     return ligand_points(
-        fpar,
+        field,
         grid,
         np.ascontiguousarray(x, float),
         np.ascontiguousarray(y, float),

@@ -3,8 +3,9 @@ performed to verify the normal behaviors of the model", its refs. 43-44; Figure 
 described in words, so the tests are ours, the classic ones of those references).
 
 Setup: non-moving cells (run speed 0) in a uniform ligand field, driven through the engine
-(``engine.init`` / ``engine.advance``), the concentration changed between calls through
-``params.fpar[1]`` (mM); dt = 10 ms, sampled every 0.5 s; cells start adapted at L0.
+(``engine.init`` / ``engine.advance``), the concentration changed between calls by new
+parameters with a new uniform field (``fields.uniform_ligand``, mM); dt = 10 ms, sampled every
+0.5 s; cells start adapted at L0.
 
 Tests and their closed forms (MODEL.md section 2; K_R = K_B = 0.008 /s, N = 6,
 alpha = 1.7, K_i = 18.2 uM, K_a = 3 mM, beta = 5.18 uM):
@@ -23,10 +24,13 @@ d) dose response: the activity right after a step 0 -> L (one step of dt), again
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..config import Pathway, scenario_from_dict
 from ..engine import advance, init
+from ..model.fields import uniform_ligand
 from ..model.pathway import activity, adaptation_time, adapted_methylation, tumble_bias
 from . import common
 from .report import compare, fmt
@@ -74,8 +78,7 @@ def _drive(params, state, L_of_t, duration_s):
     out = np.zeros((n + 1, 3))
     out[0] = state.free.a.mean(), state.free.motor.mean(), state.free.a[0]
     for k in range(n):
-        params.fpar[1] = L_of_t(k * DT_S * SAMPLE_STEPS)
-        advance(params, state, SAMPLE_STEPS)
+        advance(replace(params, ligand=uniform_ligand(L_of_t(k * DT_S * SAMPLE_STEPS))), state, SAMPLE_STEPS)
         out[k + 1] = state.free.a.mean(), state.free.motor.mean(), state.free.a[0]
     return np.arange(n + 1) * DT_S * SAMPLE_STEPS, out
 
@@ -166,8 +169,7 @@ def _run(ctx: common.Context) -> dict:
     dose = []
     for L in dose_L:
         st = state0.copy()
-        params.fpar[1] = L
-        advance(params, st, 1)
+        advance(replace(params, ligand=uniform_ligand(L)), st, 1)
         dose.append(float(st.free.a[0]))
     dose = np.array(dose)
     m0 = adapted_methylation(0.0, p.N, p.alpha, p.m0, p.K_i, p.K_a, a0)
