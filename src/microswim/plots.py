@@ -1,37 +1,32 @@
-"""Pictures of a result: trajectories in 3D with their xy projection (matplotlib's object API:
-no pyplot state, no backend switched for the caller)."""
+"""Pictures of a result: trajectories in 3D with their xy projection, drawn by
+:func:`microswim.analysis.plots.plot_trajectories` (matplotlib's object API: no pyplot state, no
+backend switched for the caller)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
-from matplotlib.figure import Figure
-from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
+import pandas as pd
+
+from .analysis.plots import plot_trajectories as plot_tracks
+from .viewer.scene import pick_evenly
 
 
 def plot_trajectories(ds, out: str | Path, max_bodies: int = 50) -> Path:
-    """Draw up to ``max_bodies`` trajectories of a result dataset: 3D (left) and xy (right). Units um."""
+    """Draw up to ``max_bodies`` trajectories of a result dataset, spread evenly over its bodies:
+    3D (left) and xy (right). Units um."""
     pos = ds["position"].values  # (T, B, 3)
+    t = ds["time"].values
     nb = pos.shape[1]
-    pick = np.linspace(0, nb - 1, min(nb, max_bodies)).astype(int)
-    fig = Figure(figsize=(11, 5))
-    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-    ax2 = fig.add_subplot(1, 2, 2)
-    for b in pick:
-        x, y, z = pos[:, b, 0], pos[:, b, 1], pos[:, b, 2]
-        (line,) = ax3.plot(x, y, z, lw=0.8)
-        ax2.plot(x, y, lw=0.8, color=line.get_color())
-        ax2.plot(x[:1], y[:1], "o", ms=3, color=line.get_color())
-    ax3.set_xlabel("x (um)")
-    ax3.set_ylabel("y (um)")
-    ax3.set_zlabel("z (um)")
-    ax2.set_xlabel("x (um)")
-    ax2.set_ylabel("y (um)")
-    ax2.set_aspect("equal", adjustable="datalim")
-    t_end = float(ds["time"].values[-1]) if ds.sizes["time"] else 0.0
-    fig.suptitle(f"{ds.attrs.get('title', 'microswim')}: {len(pick)} of {nb} bodies, {t_end:g} s")
-    fig.tight_layout()
-    out = Path(out)
-    fig.savefig(out, dpi=120)
-    return out
+    pick = pick_evenly(nb, max_bodies)
+    tracks = pd.DataFrame(
+        {
+            "particle": np.repeat(pick, len(t)),
+            "t": np.tile(t, len(pick)),
+            **{c: pos[:, pick, i].T.ravel() for i, c in enumerate("xyz")},
+        }
+    )
+    t_end = float(t[-1]) if len(t) else 0.0
+    title = f"{ds.attrs.get('title', 'microswim')}: {len(pick)} of {nb} bodies, {t_end:g} s"
+    return Path(plot_tracks(tracks, Path(out), max_tracks=len(pick), title=title))

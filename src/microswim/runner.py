@@ -19,7 +19,6 @@ same file stops at once, naming the process that writes it.
 from __future__ import annotations
 
 import math
-import os
 import shutil
 import signal
 import tempfile
@@ -36,6 +35,7 @@ from .engine.setup import advance, init
 from .engine.state import EVENT_DTYPE
 from .io import ResultError, ResultWriter, _chunks, open_result
 from .locking import writer_lock
+from .memory import available_memory
 
 
 class ResourceError(ResultError):
@@ -137,33 +137,6 @@ def estimate_resources(scenario: Scenario) -> Resources:
         stored += math.ceil(frames / ct) * ct * (per_body.get(r, 0) * (S + F) + per_bact.get(r, 0) * (B + F))
     output = static + stored + 2 * state + 64e3  # the checkpoint (with its dimensions), metadata
     return Resources(S + F, B + F, frames, fb, state, memory, output, 2 * output)
-
-
-def available_memory() -> float | None:
-    """Bytes this process may still use: MemAvailable, or less under a cgroup limit."""
-    avail = None
-    try:
-        for line in Path("/proc/meminfo").read_text().splitlines():
-            if line.startswith("MemAvailable:"):
-                avail = float(line.split()[1]) * 1024
-    except OSError:
-        try:
-            avail = float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-        except (ValueError, OSError, AttributeError):
-            pass
-    for limit, used in (
-        ("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory.current"),
-        ("/sys/fs/cgroup/memory/memory.limit_in_bytes", "/sys/fs/cgroup/memory/memory.usage_in_bytes"),
-    ):
-        try:
-            lim = Path(limit).read_text().strip()
-            if lim != "max" and float(lim) < 1e18:
-                left = float(lim) - float(Path(used).read_text().strip())
-                avail = left if avail is None else min(avail, left)
-            break
-        except (OSError, ValueError):
-            continue
-    return avail
 
 
 def check_resources(scenario: Scenario, path: Path, *, existing_bytes: float = 0.0) -> Resources:

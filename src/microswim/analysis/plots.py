@@ -28,9 +28,10 @@ def _save(fig, path):
     return path
 
 
-def plot_trajectories(tracks, path, *, max_tracks=10):
-    """3D trajectories (left) and their xy projections (right) of up to
-    ``max_tracks`` tracks of a canonical tracks table (um)."""
+def plot_trajectories(tracks, path, *, max_tracks=10, title=None):
+    """3D trajectories (left) and their xy projections (right) of up to ``max_tracks`` tracks of
+    a canonical tracks table (um), in table order, each start marked; ``title`` above both
+    (:func:`microswim.plots.plot_trajectories` draws a result file's bodies with it)."""
     fig = _figure(figsize=(10, 4.5))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d" if "z" in tracks else None)
     ax2 = fig.add_subplot(1, 2, 2)
@@ -38,13 +39,18 @@ def plot_trajectories(tracks, path, *, max_tracks=10):
         if k >= max_tracks:
             break
         if "z" in tracks:
-            ax3.plot(g["x"], g["y"], g["z"], lw=0.8)
-        ax2.plot(g["x"], g["y"], lw=0.8)
+            ax3.plot(g["x"], g["y"], g["z"], lw=0.8, color=f"C{k % 10}")
+        ax2.plot(g["x"], g["y"], lw=0.8, color=f"C{k % 10}")
+        ax2.plot(g["x"].iloc[:1], g["y"].iloc[:1], "o", ms=3, color=f"C{k % 10}")
     ax3.set_xlabel("x (um)")
     ax3.set_ylabel("y (um)")
     if "z" in tracks:
         ax3.set_zlabel("z (um)")
-    ax2.set(xlabel="x (um)", ylabel="y (um)", title="xy projection", aspect="equal")
+    ax2.set(xlabel="x (um)", ylabel="y (um)", title="xy projection")
+    ax2.set_aspect("equal", adjustable="datalim")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
     return _save(fig, path)
 
 

@@ -48,7 +48,7 @@ from ..model.pathway import (
 )
 from ..model.propulsion import TUMBLE, cross, wobble
 from ..model.rotations import perpendicular_basis, quat_mul, quat_normalize, quat_rotate, turn
-from ..model.walls import EVENT_RELEASE, EVENT_TRAP, EXPONENTIAL, HELD, NONE, REFLECT, STICKY, STUCK, TRAP
+from ..model.walls import EVENT_RELEASE, EVENT_TRAP, HELD, HOLD_EXPONENTIAL, NONE, REFLECT, STICKY, STUCK, TRAP
 from ..numerics import codegen  # noqa: F401  (sets LLVM's interleave count before the kernels compile)
 from ..numerics.rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, SLOTS, normal_pair, uniform
 from ..numerics.vecmath import sincos_2pi, vexp, vlog
@@ -118,7 +118,7 @@ def _walls(
                 trap[b] = HELD if rules[face] == TRAP else STUCK
                 trap_face[b] = face
                 if rules[face] == STICKY:
-                    release[b] = t + (-res[face] * math.log(u_res) if dist[face] == EXPONENTIAL else res[face])
+                    release[b] = t + (-res[face] * math.log(u_res) if dist[face] == HOLD_EXPONENTIAL else res[face])
                 _log_event(b, t, face, EVENT_TRAP, ev_t, ev_face, ev_code, ev_n)
             if axis == 0:
                 px = x

@@ -8,6 +8,13 @@ Two kinds of body share the engine:
 
 Global numbering (result files, random streams): bodies are the S beads then the F free cells;
 bacteria are the B attached cells then the F free cells.
+
+Three records here share their names with scenario sections of :mod:`microswim.config`:
+``Pathway``, ``Box`` and ``Propulsion``. Each is that section encoded for the kernels (numbers
+and arrays in the kernels' units, one row per cell for ``Propulsion``), built from it only by
+:mod:`.setup`; the shared name says they are one concept, and code uses one of the two per
+module (config's before ``init``, these after it). ``WallRules`` is not named ``Walls``: it
+holds per-face codes, not the faces' sections.
 """
 
 import math
@@ -25,7 +32,7 @@ EVENT_DTYPE = np.dtype([("time", "f8"), ("body", "i8"), ("face", "i1"), ("code",
 
 class Pathway(NamedTuple):
     """The chemotaxis pathway's constants (paper Experimental Section, Eq. 5-8; model/pathway.py),
-    one set for every cell.
+    one set for every cell: config.Pathway encoded (module docs).
 
     Floats; the kernels read them by name. Symbols as in MODEL.md and :mod:`microswim.model.pathway`."""
 
@@ -72,11 +79,11 @@ class WallRules(NamedTuple):
 
     rule: np.ndarray  # int64 walls.REFLECT / TRAP / STICKY
     residence: np.ndarray  # float, s: a sticky wall's holding time (fixed), or its mean (exponential)
-    distribution: np.ndarray  # int64 walls.FIXED / EXPONENTIAL: the law of a sticky hold
+    distribution: np.ndarray  # int64 walls.HOLD_FIXED / HOLD_EXPONENTIAL: the law of a sticky hold
 
 
 class Box(NamedTuple):
-    """The domain (model/walls.py encode_box)."""
+    """The domain: config.Box encoded by model/walls.py encode_box (module docs)."""
 
     has_box: bool  # False: unbounded (the limits are infinite, no wall pass)
     low: np.ndarray  # (3,) lower corner, um
@@ -90,7 +97,7 @@ F_RUN, F_TUMBLE, T_RUN, T_TUMBLE, OSC_F, OSC_T = range(6)
 class Propulsion(NamedTuple):
     """Force and motor torque of an attached bacterium (paper Eq. 1-2, Table 1; model/propulsion.py,
     whose sign convention this follows), one float array each with a row per bacterium (or per
-    bead: Swimmers.prop's columns, in this order)."""
+    bead: Swimmers.prop's columns, in this order): config.Propulsion encoded (module docs)."""
 
     f_run: np.ndarray  # propulsive force while running, pN, along the cell axis e
     f_tumble: np.ndarray  # propulsive force while tumbling, pN

@@ -24,7 +24,7 @@ from ..config import FACES, Box, Walls
 
 NONE, HELD, STUCK = 0, 1, 2
 REFLECT, TRAP, STICKY = 0, 1, 2
-FIXED, EXPONENTIAL = 0, 1
+HOLD_FIXED, HOLD_EXPONENTIAL = 0, 1  # the law of a sticky hold (not fields.EXPONENTIAL, a field kind)
 _RULES = {"reflect": REFLECT, "trap": TRAP, "sticky": STICKY}
 
 # events written to the result file
@@ -36,7 +36,7 @@ def encode_walls(walls: Walls) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rules = np.array([_RULES[getattr(walls, f).rule] for f in FACES], dtype=np.int64)
     res = np.array([getattr(walls, f).residence_time or 0.0 for f in FACES])
     dist = np.array(
-        [EXPONENTIAL if getattr(walls, f).residence_distribution == "exponential" else FIXED for f in FACES],
+        [HOLD_EXPONENTIAL if getattr(walls, f).residence_distribution == "exponential" else HOLD_FIXED for f in FACES],
         dtype=np.int64,
     )
     return rules, res, dist
@@ -51,7 +51,7 @@ def encode_box(box: Box | None) -> tuple[bool, np.ndarray, np.ndarray]:
 
 def residence_time(res, dist, u):
     """Holding time on a sticky wall from a uniform u in (0, 1]: fixed, or -res ln(u)."""
-    return np.where(dist == EXPONENTIAL, -res * np.log(u), res)
+    return np.where(dist == HOLD_EXPONENTIAL, -res * np.log(u), res)
 
 
 def apply_walls(pos, heading, radius, trap, trap_face, release, t, low, high, rules, res, dist, u_res):

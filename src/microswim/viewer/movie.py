@@ -28,16 +28,13 @@ from mpl_toolkits.mplot3d.art3d import Line3DCollection
 from PIL import Image
 from tqdm import tqdm
 
-from .scene import CELL_LENGTH, Scene, ViewError, bounds, box_edges, load_scene
+from .scene import CELL_LENGTH, GRADIENT_COLOR, RUN_COLOR, TUMBLE_COLOR, Scene, ViewError, bounds, box_edges, load_scene
 
 PROJECTIONS = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2), "3d": None}
 SUFFIXES = (".mp4", ".gif")
-RUN_COLOR = "#1f77b4"
-TUMBLE_COLOR = "#d62728"
-BEAD_FACE = "#c8c8c8"
+BEAD_FACE = "#c8c8c8"  # flat discs, lighter than the view's shaded spheres
 BEAD_EDGE = "#606060"
 TRACK_COLOR = "#b0b0b0"
-GRADIENT_COLOR = "#2ca02c"
 DEFAULT_DURATION = 10.0  # s of video when neither a duration nor a speed is given
 
 

@@ -14,12 +14,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..config import ExponentialField, LinearField
+from ..config import CellShape, ExponentialField, LinearField
 from ..io import ResultError, result_scenario
+from ..model import rotations
 
-#: length of the segment drawn for a cell (um): an E. coli body is about 2 um long
-CELL_LENGTH = 2.0
+#: length of the segment drawn for a cell (um): the cell body's length of the cluster mobility
+#: (config.CellShape, 2.5 um: E. coli)
+CELL_LENGTH = CellShape().length
 COLOR_MODES = ("motor", "activity")
+#: the colours the view and the movie share: a running and a tumbling cell, the gradient's arrow
+RUN_COLOR = "#1f77b4"  # blue
+TUMBLE_COLOR = "#d62728"  # red
+GRADIENT_COLOR = "#2ca02c"  # green
 
 
 class ViewError(ResultError):
@@ -42,12 +48,9 @@ def quat_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
 
     v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z): the body -> lab rotation of ``microswim.io``.
     """
-    q = np.asarray(q, dtype=np.float64)
-    v = np.asarray(v, dtype=np.float64)
-    w = q[..., :1]
-    u = q[..., 1:]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+    q = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
+    v = np.moveaxis(np.asarray(v, dtype=np.float64), -1, 0)
+    return np.stack(np.broadcast_arrays(*rotations.quat_rotate(*q, *v)), axis=-1)
 
 
 def cell_segments(

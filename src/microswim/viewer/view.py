@@ -27,7 +27,10 @@ import plotly.graph_objects as go
 
 from .scene import (
     CELL_LENGTH,
+    GRADIENT_COLOR,
+    RUN_COLOR,
     TRACK_POINTS,
+    TUMBLE_COLOR,
     Scene,
     arrow_for,
     body_values,
@@ -39,12 +42,9 @@ from .scene import (
     sphere_mesh,
 )
 
-RUN_COLOR = "#1f77b4"  # blue
-TUMBLE_COLOR = "#d62728"  # red
-BEAD_COLOR = "#b0b0b0"
+BEAD_COLOR = "#b0b0b0"  # plotly shades the sphere meshes itself (the movie's flat beads are lighter)
 TRACK_COLOR = "#8c8c8c"
 WALL_COLOR = "#404040"
-GRADIENT_COLOR = "#2ca02c"
 DIV_ID = "microswim-view"
 ANIMATED = (4, 5, 6)
 

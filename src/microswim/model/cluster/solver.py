@@ -34,30 +34,30 @@ from typing import NamedTuple
 import numpy as np
 import scipy.linalg as sl
 
+from ...config import CellShape
+from ...memory import available_memory as process_memory
 from ..mobility import rotational_mobility, translational_mobility
 from . import geometry, grids
 from .errors import CellOverlapError, ClusterGeometryError, ClusterMemoryError, ResolutionError
 from .rpy import rpy_matrix
 
-try:  # psutil comes with dask's distributed; without it the memory check reads the OS directly
-    import psutil
-except ImportError:  # pragma: no cover
-    psutil = None
 try:  # threadpoolctl comes with scikit-learn (pyabc's); without it BLAS keeps its own thread count
     from threadpoolctl import threadpool_limits
 except ImportError:  # pragma: no cover
     threadpool_limits = None
 
+_CELL = CellShape()  # the shape's defaults are declared once, in the config
+
 #: E. coli: cell body about 2-2.5 um long and 0.8-1 um wide (Milo and Phillips, "Cell Biology by the
 #: Numbers", 2015: about 2 x 1 um; Darnton, Turner, Rojevsky and Berg, J. Bacteriol. 189, 1756 (2007):
-#: 2.5 x 0.88 um for the cells they tracked); the defaults take Darnton et al.'s
-CELL_LENGTH = 2.5
-CELL_WIDTH = 0.88
+#: 2.5 x 0.88 um for the cells they tracked); the defaults (config.CellShape's) take Darnton et al.'s
+CELL_LENGTH = _CELL.length
+CELL_WIDTH = _CELL.width
 #: flagellar filaments of E. coli are 7.3 +- 2.3 um long (Turner, Ryu and Berg, J. Bacteriol. 182, 2793
 #: (2000)); a bundle of them is as long; its width is the normal helix's diameter, 0.4 um (Darnton et al.
 #: 2007). The bundle is off by default (bundle_length = 0); ECOLI_BUNDLE_LENGTH is the value to ask for.
 ECOLI_BUNDLE_LENGTH = 7.3
-BUNDLE_WIDTH = 0.4
+BUNDLE_WIDTH = _CELL.bundle_width
 
 
 class Resolution(NamedTuple):
@@ -285,13 +285,10 @@ def _check_overlaps(R, r, e, cell_length, cell_width, bundle_length, bundle_widt
 
 
 def available_memory() -> float:
-    """Bytes of memory available now (psutil's estimate, else the OS's free pages; inf if unknown)."""
-    if psutil is not None:
-        return float(psutil.virtual_memory().available)
-    try:  # pragma: no cover
-        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-    except (ValueError, OSError, AttributeError):  # pragma: no cover
-        return math.inf
+    """Bytes this process may still use (:func:`microswim.memory.available_memory`: MemAvailable, or
+    less under a cgroup limit); inf if unknown."""
+    have = process_memory()
+    return math.inf if have is None else have
 
 
 def matrix_bytes(blobs: int) -> float:
