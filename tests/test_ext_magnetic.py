@@ -51,10 +51,10 @@ def test_moment_follows_a_rotating_field_with_the_analytic_lag():
     wc = M * B * MU_R  # rad/s, the step-out angular frequency
     f = 0.5 * wc / (2 * math.pi)
     params, st = init(_beads({"amplitude": B, "frequency": f, "axis": "z"}, [0.0]))
-    bpar = st.options["magnetic"].bfield
+    rec = st.options["magnetic"]
     advance(params, st, int(round(5.0 / params.dt)))  # relaxes to the locked lag at rate wc cos(phi) = 2.6 /s
     t = st.step * params.dt
-    u, w = bpar[5:8], bpar[8:11]
+    u, w = rec.rotation_u, rec.rotation_w
     Bdir = math.cos(2 * math.pi * f * t) * u + math.sin(2 * math.pi * f * t) * w
     m = _moment_lab(st)[0] / M
     lag = math.atan2(np.dot(np.cross(m, Bdir), [0, 0, 1]), np.dot(m, Bdir))

@@ -82,6 +82,6 @@ def test_state_records_are_built_by_name_and_copied_whole():
     c = st.copy()
     for rec, other in ((st.swimmers, c.swimmers), *((st.options[k], c.options[k]) for k in st.options)):
         for a, b in zip(rec, other):
-            assert a is not b and np.array_equal(a, b)
+            assert (a is not b or not isinstance(a, np.ndarray)) and np.array_equal(a, b)  # arrays copied
     with pytest.raises(TypeError):
         type(st.swimmers)(st.swimmers.pos)  # a missing field is an error, not a silent shift

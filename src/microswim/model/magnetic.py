@@ -6,9 +6,10 @@ torque m x B is in pN um. The field (config.MagneticField) is
     B(t) = B_static + B_rot (cos(2 pi f t) u + sin(2 pi f t) w)
 
 with (u, w) the basis of the plane perpendicular to the rotation axis from
-rotations.perpendicular_basis (so u x w = axis). It is encoded as ``bpar`` (BFIELD_SIZE floats):
-B_static (3), B_rot, f, u (3), w (3). The torque on a bead is added to the lab-frame torque of
-its bacteria before the rotational mobility (engine step 3), with B at the start of the step.
+rotations.perpendicular_basis (so u x w = axis), held by the option's record
+(:class:`MagneticArrays`: ``B_static``, ``B_rotating``, ``frequency``, ``rotation_u``,
+``rotation_w``). The torque on a bead is added to the lab-frame torque of its bacteria before the
+rotational mobility (engine step 3), with B at the start of the step.
 """
 
 from __future__ import annotations
@@ -19,34 +20,21 @@ import numpy as np
 from numba.extending import register_jitable
 
 from ..config import MagneticField
-from .option import KernelCode, Option, var
+from .option import KernelCode, Option, scalar, var
 from .propulsion import cross
 from .rotations import perpendicular_basis, quat_rotate
 
-BFIELD_SIZE = 11
-
-
-def encode_magnetic(field: MagneticField | None) -> np.ndarray:
-    """``bpar`` of the field (zeros without one)."""
-    bpar = np.zeros(BFIELD_SIZE)
-    if field is not None:
-        bpar[0:3] = field.static
-        bpar[3] = field.amplitude
-        bpar[4] = field.frequency
-        ax = np.asarray(field.axis, float)
-        bpar[5:11] = perpendicular_basis(ax[0], ax[1], ax[2])
-    return bpar
-
 
 @register_jitable
-def field_at(bpar, t):
-    """B(t), mT, as three components."""
-    c = bpar[3] * np.cos(2.0 * np.pi * bpar[4] * t)
-    s = bpar[3] * np.sin(2.0 * np.pi * bpar[4] * t)
+def field_at(B_static, B_rotating, frequency, u, w, t):
+    """B(t) = B_static + B_rotating (cos(2 pi f t) u + sin(2 pi f t) w), mT, as three components
+    (B_static, u, w: (3,) arrays; B_rotating mT, frequency Hz, t s)."""
+    c = B_rotating * np.cos(2.0 * np.pi * frequency * t)
+    s = B_rotating * np.sin(2.0 * np.pi * frequency * t)
     return (
-        bpar[0] + c * bpar[5] + s * bpar[8],
-        bpar[1] + c * bpar[6] + s * bpar[9],
-        bpar[2] + c * bpar[7] + s * bpar[10],
+        B_static[0] + c * u[0] + s * w[0],
+        B_static[1] + c * u[1] + s * w[1],
+        B_static[2] + c * u[2] + s * w[2],
     )
 
 
@@ -60,20 +48,42 @@ class MagneticArrays(NamedTuple):
     """The magnetic option's record."""
 
     mag: var("(S, 3)", "pN um / mT", "body-frame magnetic moment of each bead (0 without)")
-    bfield: var("(BFIELD_SIZE,)", "mT, Hz", "the field B(t) encoded by encode_magnetic (zeros without)")
+    B_static: var("(3,)", "mT", "the static part of the field (0 without a field)")
+    B_rotating: scalar("mT", "the rotating part's amplitude")
+    frequency: scalar("Hz", "the rotating part's frequency f")
+    rotation_u: var("(3,)", "1", "the unit vector along which the rotating part points at t = 0")
+    rotation_w: var("(3,)", "1", "the unit vector it points along a quarter turn later (u x w = the axis)")
 
 
 def build(scenario, params, sw, layout) -> MagneticArrays:
     moments = [g.magnetic_moment or (0.0, 0.0, 0.0) for g in layout.swimmer_groups]
-    return MagneticArrays(
-        mag=layout.per_bead(moments, (3,)), bfield=encode_magnetic(scenario.environment.magnetic_field)
+    return MagneticArrays(mag=layout.per_bead(moments, (3,)), **encode_magnetic(scenario.environment.magnetic_field))
+
+
+def encode_magnetic(field: MagneticField | None) -> dict:
+    """The field's part of :class:`MagneticArrays`, by name (zeros without a field)."""
+    if field is None:
+        return dict(B_static=np.zeros(3), B_rotating=0.0, frequency=0.0, rotation_u=np.zeros(3), rotation_w=np.zeros(3))
+    ax = np.asarray(field.axis, float)
+    basis = perpendicular_basis(ax[0], ax[1], ax[2])
+    return dict(
+        B_static=np.asarray(field.static, float),
+        B_rotating=float(field.amplitude),
+        frequency=float(field.frequency),
+        rotation_u=np.array(basis[:3], float),
+        rotation_w=np.array(basis[3:], float),
     )
+
+
+def _field(rec: MagneticArrays, t):
+    """B(t) of the option's record, mT."""
+    return field_at(rec.B_static, rec.B_rotating, rec.frequency, rec.rotation_u, rec.rotation_w, t)
 
 
 def _numpy_load(params, sw, rec, t0, Q, force, torque):
     """Reference: the torque (R m) x B(t) added to the beads' lab-frame torques (S, 3)."""
     mlab = quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], rec.mag[:, 0], rec.mag[:, 1], rec.mag[:, 2])
-    return force, torque + np.stack(cross(*mlab, *field_at(rec.bfield, t0)), 1)
+    return force, torque + np.stack(cross(*mlab, *_field(rec, t0)), 1)
 
 
 OPTION = Option(
@@ -83,10 +93,10 @@ OPTION = Option(
     build=build,
     swimmer=KernelCode(
         active=lambda params, rec: bool(rec.mag.any()),
-        reads=("mag", "bfield"),
+        reads=("mag", "B_static", "B_rotating", "frequency", "rotation_u", "rotation_w"),
         imports={"field_at": __name__},
         places={
-            "step": "Bx, By, Bz = field_at(bfield, t0)",
+            "step": "Bx, By, Bz = field_at(B_static, B_rotating, frequency, rotation_u, rotation_w, t0)",
             "load": """
 mx, my, mz = quat_rotate(qw, qx, qy, qz, mag[s, 0], mag[s, 1], mag[s, 2])
 tx, ty, tz = cross(mx, my, mz, Bx, By, Bz)

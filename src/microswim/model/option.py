@@ -44,6 +44,11 @@ def var(shape: str, unit: str, doc: str, **flags) -> Any:
     return Annotated[np.ndarray, Var(shape, unit, doc, **flags)]
 
 
+def scalar(unit: str, doc: str) -> Any:
+    """The annotation of a constant number of a record: ``frequency: scalar("Hz", "rotation rate")``."""
+    return Annotated[float, Var("()", unit, doc)]
+
+
 @cache
 def variables(record: type) -> dict[str, Var]:
     """The declared :class:`Var` of each field of a state record (a NamedTuple class), in field order."""
