@@ -77,6 +77,21 @@ def test_the_checkpoint_follows_the_declarations():
     assert not keys["Swimmers_e"]  # soft flagella move the frames: every checkpoint holds them
 
 
+def test_an_option_that_moves_frames_decides_from_its_record_alone():
+    """checkpointed_arrays has no Params: a moves_frames option's active() reads only its record."""
+    sc = scenario(
+        microswimmers=[
+            {"count": 2, "propulsion": {"flagella": "soft", "bundle_length": 3.0, "tumble_swivel_diffusion": 5.0}}
+        ]
+    )
+    params, st = init(sc)
+    movers = [opt for opt in OPTIONS if opt.moves_frames]
+    assert movers
+    for opt in movers:
+        rec = st.options[opt.name]
+        assert opt.swimmer.active(None, rec) == opt.swimmer.active(params, rec) is True
+
+
 def test_state_records_are_built_by_name_and_copied_whole():
     _, st = init(scenario(microswimmers=[{"count": 2, "propulsion": {"oscillation_correlation_time": 0.05}}]))
     c = st.copy()

@@ -102,4 +102,7 @@ class Option:
     swimmer: KernelCode | None = None
     free: KernelCode | None = None
     numpy: dict[str, Callable] = field(default_factory=dict)  # place -> the reference's function
-    moves_frames: bool = False  # the option turns the attached cells' frames (e, u, w): they are written back
+    # the option turns the attached cells' frames (e, u, w): they are written back and checkpointed.
+    # Its swimmer code's active() must then read the record alone (params None): a checkpoint is
+    # read and written where no Params is at hand (engine.options.checkpointed_arrays; tested)
+    moves_frames: bool = False
