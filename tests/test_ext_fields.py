@@ -262,8 +262,8 @@ KINDS = {
 
 
 def test_every_kind_is_one_named_record_of_one_type():
-    """Each kind encodes to a Ligand of the same numba type (so one compiled kernel serves them all, and
-    numba's parallel loops can take it: scalars only), its parameters by name, in the kernels' units."""
+    """Each kind encodes to a Ligand of the same numba type (so one compiled kernel serves them all),
+    of scalars, its parameters by name, in the kernels' units."""
     import numba
 
     cells = [{"count": 1}]

@@ -2,12 +2,15 @@
 
 A field is a :class:`Ligand`: its ``kind`` code and the parameters of every kind, each named and
 with its unit (those of the other kinds are left at their defaults). It is one flat record of
-scalars, the same numba type for every kind, so that one compiled kernel serves them all (tested),
-and numba's parallel loops can take it (they take a record of scalars, not one of records or of
-arrays). A grid field's values travel beside it, as the array ``grid`` (:func:`encode_grid`; a
-2 x 2 x 2 dummy for the other kinds). Names shared by kinds mean the same thing in each (``low``:
-the concentration at the origin; ``origin``, ``direction``, ``center``, ``background``,
-``start_time``); vectors are three scalars ``name_x, name_y, name_z``.
+scalars, the same numba type for every kind, so that one compiled kernel serves them all (tested).
+It is flat because numba's parallel loops expand a record argument into its fields one level deep
+(a record inside a record does not compile in a ``prange`` body). A grid field's values travel
+beside it, as the array ``grid`` (:func:`encode_grid`; a 2 x 2 x 2 dummy for the other kinds),
+like the kernels' other arrays: passed in, never read from a record inside the loop (where its
+reference count would be touched at every iteration and the threads serialise on it). Names
+shared by kinds mean the same thing in each (``low``: the concentration at the origin;
+``origin``, ``direction``, ``center``, ``background``, ``start_time``); vectors are three scalars
+``name_x, name_y, name_z``.
 
 Paper kinds (MODEL.md s. 4):
 
