@@ -35,7 +35,7 @@ def test_estimates_match_the_state_and_the_file(tmp_path):
         a.nbytes
         for rec in records
         for a in rec
-        if a.ndim
+        if getattr(a, "ndim", 0)  # arrays (an option's record may hold numbers too)
         and a.shape[0]
         in (st.n_bodies, len(st.swimmers.m), len(st.swimmers.radius), len(st.swimmers.radius) + 1, len(st.free.m))
     )

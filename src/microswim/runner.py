@@ -54,25 +54,26 @@ _UNIT_BYTES: dict[str, float] = {}
 
 def _unit_bytes() -> dict[str, float]:
     """Bytes of state per bead, attached bacterium and free cell, measured on a tiny population
-    (2 beads of 3 bacteria, 5 free cells) so that new state arrays are counted without a list."""
+    (4 beads of 3 bacteria, 7 free cells: row counts 4, 5 = 4 + 1 (the offsets), 12 and 7, none of
+    them a vector's 3) so that new state arrays are counted without a list."""
     if not _UNIT_BYTES:
         probe = scenario_from_dict(
             {
                 "name": "probe",
                 "simulation": {"duration": 0.01, "dt": 0.01},
-                "microswimmers": [{"count": 2, "radius": 1.0, "bacteria": 3}],
-                "free_bacteria": [{"count": 5}],
+                "microswimmers": [{"count": 4, "radius": 1.0, "bacteria": 3}],
+                "free_bacteria": [{"count": 7}],
             }
         )
         _, st = init(probe)
         out = {"body": 0.0, "bacterium": 0.0, "free": 0.0}
-        swimmer_rows = {2: "body", 3: "body", 6: "bacterium"}
-        records = [(st.swimmers, swimmer_rows), (st.free, {5: "free"})]
+        swimmer_rows = {4: "body", 5: "body", 12: "bacterium"}
+        records = [(st.swimmers, swimmer_rows), (st.free, {7: "free"})]
         records += [(rec, swimmer_rows) for rec in st.options.values()]
         for obj, rows in records:
             for a in obj:
                 if getattr(a, "ndim", 0) and a.shape[0] in rows:
-                    out[rows[a.shape[0]]] += a.nbytes / (a.shape[0] - (1 if a.shape[0] == 3 else 0))
+                    out[rows[a.shape[0]]] += a.nbytes / (4 if a.shape[0] == 5 else a.shape[0])
         _UNIT_BYTES.update(out)
     return _UNIT_BYTES
 
