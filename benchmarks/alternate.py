@@ -53,11 +53,14 @@ def main() -> None:
     best = collections.defaultdict(lambda: float("inf"))
     with tempfile.TemporaryDirectory() as tmp:
         trees = {}
-        for name in ("before", "after"):
-            trees[name] = Path(tmp) / name
-            add = ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(trees[name]), getattr(args, name)]
-            subprocess.run(add, check=True, capture_output=True)
         try:
+            for name in ("before", "after"):
+                tree = Path(tmp) / name
+                add = ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree), getattr(args, name)]
+                done = subprocess.run(add, capture_output=True, text=True)
+                if done.returncode:
+                    sys.exit(f"{name} = {getattr(args, name)!r}: not a revision here ({done.stderr.strip()})")
+                trees[name] = tree
             for r in range(args.rounds):
                 for name, tree in trees.items():
                     for key, ns in run_suite(tree).items():
