@@ -16,6 +16,7 @@ from microswim.analysis import (
     prw_msd,
     synthetic,
 )
+from microswim.analysis.msd import blurred, prw_msd_gradient
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -133,3 +134,50 @@ def test_analyze_reports_bootstrap_errors_that_match_the_scatter_of_independent_
     assert 0.55 < ratio < 1.7, (ratio, taus, errs)
     few = analyze(synthetic.persistent_random_walk(3, 301, 0.05, v, tau, rng), what="msd", msd_max_lag_s=6.0)
     assert few["msd_errors"].startswith("curve_fit covariance (3 tracks")
+
+
+def test_prw_gradient_is_the_derivative():
+    t = np.geomspace(0.01, 30.0, 40)
+    v, tau, h = 11.0, 1.7, 1e-6
+    dv, dtau = prw_msd_gradient(t, v, tau)
+    num_v = (prw_msd(t, v + h, tau) - prw_msd(t, v - h, tau)) / (2 * h)
+    num_tau = (prw_msd(t, v, tau + h) - prw_msd(t, v, tau - h)) / (2 * h)
+    np.testing.assert_allclose(dv, num_v, rtol=1e-7)
+    np.testing.assert_allclose(dtau, num_tau, rtol=1e-5, atol=1e-9 * np.abs(num_tau).max())
+
+
+@pytest.mark.parametrize("noise", [None, (0.09, 0.01)])
+def test_prw_fit_from_a_start_finds_the_default_fit(noise):
+    """The bootstrap's warm start (Levenberg-Marquardt, analytic Jacobian) reaches the minimum the
+    bounded default reaches, to its tolerance, on a noisy curve."""
+    rng = np.random.default_rng(4)
+    t = np.arange(1, 1500) * 0.01
+    kw = {} if noise is None else {"offset_um2": noise[0], "exposure_s": noise[1]}
+    base = prw_msd(t, 9.0, 1.4) if noise is None else blurred(lambda s: prw_msd(s, 9.0, 1.4), t, noise[1])
+    y = base * (1 + 0.02 * rng.standard_normal(len(t))) + (0.0 if noise is None else noise[0])
+    sig = 0.02 * base
+    ref = fit_persistent_random_walk(t, y, sigma=sig, **kw)
+    warm = fit_persistent_random_walk(t, y, sigma=sig, start=(8.0, 1.2), **kw)
+    assert (warm.v, warm.tau) == pytest.approx((ref.v, ref.tau), rel=1e-5)
+    assert (warm.v_err, warm.tau_err) == pytest.approx((ref.v_err, ref.tau_err), rel=1e-3)
+
+
+def test_linear_fits_are_the_curve_fit_minimum():
+    """The closed-form ballistic and diffusive fits equal scipy's curve_fit (the estimator they
+    replaced), values and standard errors."""
+    from scipy import optimize
+
+    rng = np.random.default_rng(5)
+    t = np.linspace(0.01, 1.0, 60)
+    sig = 0.05 + 0.1 * t
+    y = 16.0 * t * t + 0.3 + sig * rng.standard_normal(len(t))
+    b = fit_ballistic(t, y, offset=True, sigma=sig)
+    p, cov = optimize.curve_fit(lambda x, v, c: v * v * x * x + c, t, y, p0=[3.0, 0.0], sigma=sig)
+    assert (b.v, b.c) == pytest.approx((abs(p[0]), p[1]), rel=1e-7)
+    assert (b.v_err, b.c_err) == pytest.approx(tuple(np.sqrt(np.diag(cov))), rel=1e-6)
+    k = fit_ballistic(t, y, offset_um2=0.3, sigma=sig)
+    p, cov = optimize.curve_fit(lambda x, v: v * v * x * x, t, y - 0.3, p0=[3.0], sigma=sig)
+    assert (k.v, k.v_err) == pytest.approx((abs(p[0]), np.sqrt(cov[0, 0])), rel=1e-6)
+    d = fit_diffusive(t, y, sigma=sig, dims=2)
+    p, cov = optimize.curve_fit(lambda x, a, c: a * x + c, t, y, sigma=sig)
+    assert (d.D, d.D_err) == pytest.approx((p[0] / 4, np.sqrt(cov[0, 0]) / 4), rel=1e-7)

@@ -49,7 +49,7 @@ import pandas as pd
 from scipy import ndimage, stats
 
 from .speed import track_speeds
-from .tracks import AnalysisInputError, _pid, as_tracks, iter_tracks
+from .tracks import AnalysisInputError, _pid, as_tracks, iter_canonical
 
 __all__ = [
     "SteadyState",
@@ -209,7 +209,7 @@ def reversal_rates(tracks, *, axis="x", smoothing_s=1.0, up=1, min_speed_um_s=0.
     sigma = smoothing_s / dt
     trim = int(np.ceil(sigma))
     rows = []
-    for trk in iter_tracks(tr, min_points=2):
+    for trk in iter_canonical(tr, min_points=2):
         cut = np.flatnonzero(np.diff(trk.frame) > 1) + 1
         T = {1: 0.0, -1: 0.0}
         N = {1: 0, -1: 0}

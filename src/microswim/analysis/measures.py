@@ -37,7 +37,14 @@ import pandas as pd
 
 from . import chemotaxis, plots, reorientation, synchrony, turning
 from .helix import segment_tracks
-from .msd import bootstrap_over_tracks, ensemble_msd, fit_ballistic, fit_diffusive, fit_persistent_random_walk
+from .msd import (
+    bootstrap_over_tracks,
+    ensemble_msd,
+    fit_ballistic,
+    fit_diffusive,
+    fit_persistent_random_walk,
+    per_track_sums,
+)
 from .msd import msd as msd_table
 from .noise import Noise, estimate_noise
 from .pertrack import (
@@ -285,7 +292,8 @@ def _noise(run: Run) -> None:
 
 def _msd(run: Run) -> None:
     tr, res = run.tracks, run.res
-    dur = tr.groupby("particle")["t"].agg(np.ptp).max()
+    g = tr.groupby("particle")["t"]
+    dur = (g.max() - g.min()).max()
     table = msd_table(tr, max_lag_s=run.msd_max_lag_s if run.msd_max_lag_s is not None else dur / 2)
     em = ensemble_msd(table)
     run.tables["msd"] = em
@@ -300,10 +308,11 @@ def _msd(run: Run) -> None:
     if n_tracks >= MIN_BOOTSTRAP_TRACKS:
         # the lags of one track are correlated, so curve_fit's errors are far too small: resample tracks
         rng = np.random.default_rng(0)  # reproducible summaries
+        sums = per_track_sums(table)
         boot = {
-            name: bootstrap_over_tracks(table, fit, n_boot=N_BOOTSTRAP, rng=rng, sigma=sig, **kw)
+            name: bootstrap_over_tracks(sums, fit, n_boot=N_BOOTSTRAP, rng=rng, sigma=sig, **kw)
             for name, fit, kw in (
-                ("prw", fit_persistent_random_walk, {"dims": dims, **kw_prw}),
+                ("prw", fit_persistent_random_walk, {"dims": dims, "start": (prw.v, prw.tau), **kw_prw}),
                 ("bal", fit_ballistic, {"max_lag_s": tau / 3, **kw_bal}),
                 ("dif", fit_diffusive, {"min_lag_s": 3 * tau, "dims": dims}),
             )

@@ -55,9 +55,10 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import pandas as pd
-from scipy import optimize, signal
+from scipy import fft as sp_fft
+from scipy import optimize
 
-from .tracks import AnalysisInputError, as_tracks, iter_tracks
+from .tracks import AnalysisInputError, as_tracks, iter_canonical
 
 __all__ = [
     "BallisticFit",
@@ -73,6 +74,8 @@ __all__ = [
     "msd_fft",
     "msd_naive",
     "prw_msd",
+    "per_track_sums",
+    "prw_msd_gradient",
 ]
 
 
@@ -117,26 +120,26 @@ def msd_naive(pos, max_lag=None):
     return out, n
 
 
-def _corr(a, b):
-    """c[k] = sum_j a[j] b[j + k] for k >= 0 (columns summed if 2D)."""
-    if a.ndim == 1:
-        return signal.correlate(b, a, mode="full", method="fft")[len(a) - 1 :]
-    return sum(_corr(a[:, i], b[:, i]) for i in range(a.shape[1]))
-
-
 def msd_fft(pos, max_lag=None):
     """Time-averaged MSD of one gridded track by FFT correlations, O(M log M).
 
     Same parameters and result as :func:`msd_naive`. Uses
     ``sum_j m_j m_{j+k} |r_{j+k} - r_j|^2 = C(m, m|r|^2) + C(m|r|^2, m) - 2 C(r, r)``
-    with ``C(a, b)[k] = sum_j a_j b_{j+k}`` and r zero-filled in gaps.
+    with ``C(a, b)[k] = sum_j a_j b_{j+k}`` and r zero-filled in gaps: one real FFT of m, m|r|^2
+    and the components, zero-padded to length >= M + K (no wrap-around at lags <= K), and three
+    inverse ones (``C(a, b) + C(b, a)`` is the inverse of ``2 Re(conj(A) B)``).
     """
     filled, m = _mask_fill(pos)
-    kmax = _max_lag(len(m), max_lag)
+    M = len(m)
+    kmax = _max_lag(M, max_lag)
     sq = np.sum(filled * filled, axis=1)
-    n = np.rint(_corr(m, m)[: kmax + 1]).astype(np.int64)
-    s = _corr(m, sq) + _corr(sq, m) - 2.0 * _corr(filled, filled)
-    s = np.maximum(s[: kmax + 1], 0.0)
+    n_fft = sp_fft.next_fast_len(M + kmax, real=True)
+    F = sp_fft.rfft(np.vstack([m, sq, filled.T]), n=n_fft, axis=-1)  # (2 + d, n_fft // 2 + 1)
+    Fm, Fq, Fr = F[0], F[1], F[2:]
+    spectra = np.vstack([(Fm.conj() * Fm).real, 2.0 * (Fm.conj() * Fq).real, np.sum(Fr.real**2 + Fr.imag**2, axis=0)])
+    mm, cross, rr = sp_fft.irfft(spectra, n=n_fft, axis=-1)[:, : kmax + 1]
+    n = np.rint(mm).astype(np.int64)
+    s = np.maximum(cross - 2.0 * rr, 0.0)
     out = np.full(kmax + 1, np.nan)
     ok = n > 0
     out[ok] = s[ok] / n[ok]
@@ -167,7 +170,7 @@ def msd(tracks, *, max_lag_s=None, **units):
         raise AnalysisInputError("no track has two or more points: the MSD is undefined")
     kmax = None if max_lag_s is None else int(np.floor(max_lag_s / dt + 1e-9))
     parts = []
-    for trk in iter_tracks(tr, min_points=2):
+    for trk in iter_canonical(tr, min_points=2):
         value, n = msd_fft(trk.gridded(), kmax)
         lag = np.arange(len(value))
         keep = (lag > 0) & (n > 0)
@@ -336,6 +339,24 @@ def _range(x):
     return {"lag_min_s": float(x.min()), "lag_max_s": float(x.max()), "n_lags": len(x)}
 
 
+def _weighted_linear_fit(X, y, sigma):
+    """Least squares of ``y ~ X p`` with weights 1 / sigma^2 (all 1 without ``sigma``):
+    (p (P,), covariance (P, P)), the covariance scaled by the residual variance as
+    ``scipy.optimize.curve_fit``'s (``absolute_sigma=False``); NaNs with fewer rows than columns,
+    a NaN covariance with as many. X (L, P), y (L,), sigma (L,) or None."""
+    n, k = X.shape
+    if n < k:
+        return np.full(k, np.nan), np.full((k, k), np.nan)
+    w = 1.0 / sigma if sigma is not None else np.ones(n)
+    A, b = X * w[:, None], y * w
+    p, *_ = np.linalg.lstsq(A, b, rcond=None)
+    if n == k:
+        return p, np.full((k, k), np.nan)
+    r = b - A @ p
+    cov = np.linalg.pinv(A.T @ A) * (r @ r) / (n - k)
+    return p, cov
+
+
 def fit_ballistic(lag_s, msd_um2, *, max_lag_s=None, offset=False, sigma=None, offset_um2=None):
     """Fit ``MSD = v^2 t^2`` (+ c if ``offset``) on lags ``0 < t <= max_lag_s``.
 
@@ -349,53 +370,74 @@ def fit_ballistic(lag_s, msd_um2, *, max_lag_s=None, offset=False, sigma=None, o
         (``offset`` is then ignored; the weights stay the noisy MSD's standard errors, which
         the noise's scatter is part of); motion blur leaves v^2 t^2 unchanged.
 
+    The model is linear in a = v^2 (and c): weighted linear least squares gives the minimiser
+    exactly, v = sqrt(a) (0 if a <= 0), and v's standard error sigma_a / (2 v) is the one of the
+    fit in v itself (its Jacobian is 2 v times a's).
+
     Returns :class:`BallisticFit`; NaNs if fewer lags than parameters.
     """
     x, y, s = _select(lag_s, msd_um2, sigma, None, max_lag_s)
-    if offset_um2 is not None:
-        c = float(offset_um2)
-        y = y - c
-        v0 = np.sqrt(max(y[0], 1e-300)) / x[0] if len(x) else 1.0
-        p, cov = _curve_fit(lambda t, v: v * v * t * t, x, y, [v0], s, 1)
-        err = np.sqrt(np.diag(cov))
-        return BallisticFit(v=abs(p[0]), v_err=err[0], c=c, c_err=0.0, **_range(x))
-    v0 = np.sqrt(max(y[0], 1e-300)) / x[0] if len(x) else 1.0
-    if offset:
-        p, cov = _curve_fit(lambda t, v, c: v * v * t * t + c, x, y, [v0, 0.0], s, 2)
+    c_known = offset_um2 is not None
+    if c_known:
+        y = y - float(offset_um2)
+    cols = [x * x] + ([np.ones_like(x)] if offset and not c_known else [])
+    p, cov = _weighted_linear_fit(np.column_stack(cols), y, s)
+    a = p[0]
+    v = np.sqrt(a) if a > 0 else (0.0 if np.isfinite(a) else np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v_err = np.sqrt(cov[0, 0]) / (2.0 * v)
+    if c_known:
+        c, c_err = float(offset_um2), 0.0
+    elif len(cols) == 2:
+        c, c_err = p[1], np.sqrt(cov[1, 1])
     else:
-        p, cov = _curve_fit(lambda t, v: v * v * t * t, x, y, [v0], s, 1)
-        p, cov = np.append(p, 0.0), np.pad(cov, (0, 1))
-    err = np.sqrt(np.diag(cov))
-    return BallisticFit(v=abs(p[0]), v_err=err[0], c=p[1], c_err=err[1], **_range(x))
+        c, c_err = 0.0, 0.0
+    return BallisticFit(v=float(v), v_err=float(v_err), c=float(c), c_err=float(c_err), **_range(x))
 
 
 def fit_diffusive(lag_s, msd_um2, *, min_lag_s=None, max_lag_s=None, dims=3, sigma=None):
     """Fit the line ``MSD = 2 d D t + c`` on lags ``min_lag_s <= t <= max_lag_s``.
 
     Parameters as :func:`fit_ballistic`; ``dims`` = d, the number of position
-    components (3 for 3D tracks). Paper: ``min_lag_s = 3 tau_R``.
+    components (3 for 3D tracks). Paper: ``min_lag_s = 3 tau_R``. Weighted linear least squares,
+    exactly.
 
     Returns :class:`DiffusiveFit` (D in um^2/s, c in um^2).
     """
     x, y, s = _select(lag_s, msd_um2, sigma, min_lag_s, max_lag_s)
-    p, cov = _curve_fit(lambda t, a, c: a * t + c, x, y, [1.0, 0.0], s, 2)
+    p, cov = _weighted_linear_fit(np.column_stack([x, np.ones_like(x)]), y, s)
     err = np.sqrt(np.diag(cov))
     k = 2.0 * dims
     return DiffusiveFit(D=p[0] / k, D_err=err[0] / k, c=p[1], c_err=err[1], **_range(x))
 
 
-def fit_persistent_random_walk(lag_s, msd_um2, *, dims=3, max_lag_s=None, sigma=None, offset_um2=None, exposure_s=0.0):
+def prw_msd_gradient(t, v, tau):
+    """The derivatives of :func:`prw_msd` by v and tau, um^2 s / um and um^2 / s: (2 g / v,
+    ``2 v^2 tau (x - 2 + (2 + x) exp(-x))``) with x = t / tau, each shaped like t."""
+    x = np.asarray(t, dtype=np.float64) / tau
+    e = np.exp(-x)
+    return 4.0 * v * tau * tau * (x - 1.0 + e), 2.0 * v * v * tau * (x - 2.0 + (2.0 + x) * e)
+
+
+def fit_persistent_random_walk(
+    lag_s, msd_um2, *, dims=3, max_lag_s=None, sigma=None, offset_um2=None, exposure_s=0.0, start=None
+):
     """Fit ``MSD = 2 v^2 tau^2 (t/tau - 1 + exp(-t/tau))`` (see :func:`prw_msd`).
 
     Parameters as :func:`fit_ballistic`; ``dims`` = d for ``D = v^2 tau / d``. With a known
     ``offset_um2`` (um^2) the model is ``offset + prw`` and, with ``exposure_s`` > 0 (s), the prw
-    part is blurred (:func:`blurred`).
+    part is blurred (:func:`blurred`). ``start``: (v um/s, tau s) to start from, for a curve close
+    to one already fitted (the bootstrap's resamples start from the whole ensemble's fit): the
+    solver is then Levenberg-Marquardt with the analytic Jacobian (:func:`prw_msd_gradient`,
+    blurred as the model is), and falls back to the bounded default if it ends outside v, tau > 0.
 
     Returns :class:`PRWFit`: v (um/s), tau = tau_R (s), D (um^2/s), standard
     errors from the fit covariance. A curve that is still ballistic at the
     largest lag leaves tau poorly determined (large tau_err).
     """
     x, y, s = _select(lag_s, msd_um2, sigma, None, max_lag_s)
+    c, te = (0.0, 0.0) if offset_um2 is None else (float(offset_um2), float(exposure_s))
+    y = y - c
     if len(x) >= 2:
         v0 = np.sqrt(max(y[0], 1e-300)) / x[0]
         tau0 = np.clip(y[-1] / (2.0 * v0 * v0 * x[-1]), x[0], x[-1])
@@ -404,16 +446,30 @@ def fit_persistent_random_walk(lag_s, msd_um2, *, dims=3, max_lag_s=None, sigma=
     if offset_um2 is None:
         model = prw_msd
     else:
-        c, te = float(offset_um2), float(exposure_s)
-        y = y - c
-        if len(x) >= 2:
-            v0 = np.sqrt(max(y[0], 1e-300)) / x[0]
-            tau0 = np.clip(y[-1] / (2.0 * v0 * v0 * x[-1]), x[0], x[-1])
 
         def model(t, v, tau):
             return blurred(lambda s_: prw_msd(s_, v, tau), t, te)
 
-    p, cov = _curve_fit(model, x, y, [v0, tau0], s, 2, bounds=([0, 0], [np.inf, np.inf]))
+    p = None
+    if start is not None and len(x) > 2 and np.all(np.isfinite(start)) and min(start) > 0:
+
+        def jac(t, v, tau):
+            dv = blurred(lambda s_: prw_msd_gradient(s_, v, tau)[0], t, te)
+            dtau = blurred(lambda s_: prw_msd_gradient(s_, v, tau)[1], t, te)
+            return np.column_stack([dv, dtau])
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", optimize.OptimizeWarning)
+            try:
+                p, cov = optimize.curve_fit(model, x, y, p0=list(start), sigma=s, jac=jac, method="lm", maxfev=2000)
+            except RuntimeError:  # no convergence: the default below
+                p = None
+        if p is not None and not (p[1] > 0 and np.all(np.isfinite(p))):
+            p = None
+        elif p is not None:
+            p = np.array([abs(p[0]), p[1]])  # the model is even in v
+    if p is None:
+        p, cov = _curve_fit(model, x, y, [v0, tau0], s, 2, bounds=([0, 0], [np.inf, np.inf]))
     v, tau = p
     grad = np.array([2 * v * tau, v * v]) / dims
     D_err = float(np.sqrt(grad @ cov @ grad))
@@ -427,7 +483,8 @@ def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, sigma=None, *
 
     Parameters
     ----------
-    msd_table : per-track MSD table from :func:`msd`.
+    msd_table : per-track MSD table from :func:`msd`, or its :func:`per_track_sums` (to resample
+        the same tracks for several fits without forming them again).
     fit : one of the ``fit_*`` functions of this module.
     n_boot : number of resamples.
     rng : numpy.random.Generator (default: a fresh unseeded one).
@@ -442,15 +499,7 @@ def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, sigma=None, *
     ``std()`` gives bootstrap standard errors (Efron and Tibshirani 1993).
     """
     rng = np.random.default_rng() if rng is None else rng
-    wide_s = (
-        (msd_table["msd_um2"] * msd_table["n_pairs"])
-        .groupby([msd_table["particle"], msd_table["lag"]])
-        .sum()
-        .unstack(fill_value=0.0)
-    )
-    wide_n = msd_table.pivot_table(index="particle", columns="lag", values="n_pairs", aggfunc="sum", fill_value=0)
-    lag_s = msd_table.groupby("lag")["lag_s"].first().reindex(wide_s.columns).to_numpy()
-    S, N = wide_s.to_numpy(), wide_n.reindex_like(wide_s).to_numpy(np.float64)
+    lag_s, S, N = msd_table if isinstance(msd_table, tuple) else per_track_sums(msd_table)
     if sigma is not None and len(sigma) != len(lag_s):
         raise AnalysisInputError(f"sigma has {len(sigma)} values for {len(lag_s)} lags")
     n = len(S)
@@ -462,3 +511,18 @@ def bootstrap_over_tracks(msd_table, fit, *, n_boot=200, rng=None, sigma=None, *
         sig = None if sigma is None else np.asarray(sigma, dtype=np.float64)[ok]
         rows.append(fit(lag_s[ok], num[ok] / den[ok], sigma=sig, **fit_kwargs).as_dict())
     return pd.DataFrame(rows)
+
+
+def per_track_sums(msd_table):
+    """The per-track MSD sums of a table from :func:`msd`: lag_s (L,) s, S (n, L) um^2 with
+    S[i, k] = N_i(k) MSD_i(k), and N (n, L) pairs, tracks in the order of their identifiers and
+    lags increasing (what :func:`bootstrap_over_tracks` resamples)."""
+    wide_s = (
+        (msd_table["msd_um2"] * msd_table["n_pairs"])
+        .groupby([msd_table["particle"], msd_table["lag"]])
+        .sum()
+        .unstack(fill_value=0.0)
+    )
+    wide_n = msd_table.pivot_table(index="particle", columns="lag", values="n_pairs", aggfunc="sum", fill_value=0)
+    lag_s = msd_table.groupby("lag")["lag_s"].first().reindex(wide_s.columns).to_numpy()
+    return lag_s, wide_s.to_numpy(), wide_n.reindex_like(wide_s).to_numpy(np.float64)

@@ -56,7 +56,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .tracks import AnalysisInputError, as_tracks, iter_tracks
+from .tracks import AnalysisInputError, as_tracks, iter_canonical
 
 __all__ = [
     "MAX_LAG",
@@ -182,7 +182,7 @@ def displacement_covariances(tracks, *, max_lag: int = MAX_LAG, **units) -> tupl
     tr = as_tracks(tracks, **units)
     dt = float(tr.attrs["frame_interval_s"])
     out, counts = [], []
-    for trk in iter_tracks(tr, min_points=3):
+    for trk in iter_canonical(tr, min_points=3):
         d = np.diff(trk.gridded(), axis=0)
         m = np.all(np.isfinite(d), axis=1)
         d = np.where(m[:, None], d, 0.0)

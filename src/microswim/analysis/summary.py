@@ -165,9 +165,10 @@ def analyze(
     if out:
         out.mkdir(parents=True, exist_ok=True)
     run.out = out if plots_on and out else None
+    t_of = tr.groupby("particle")["t"]
     run.res = res = {
         "n_tracks": int(tr["particle"].nunique()),
-        "duration_total_s": float(tr.groupby("particle")["t"].agg(np.ptp).sum()),
+        "duration_total_s": float((t_of.max() - t_of.min()).sum()),
         "frame_interval_s": float(tr.attrs["frame_interval_s"]),
     }
     if run.out:
@@ -234,7 +235,8 @@ def _noise_option(noise, tracks, exposure_s):
             ) from None
     dims = list(tracks.attrs["dims"])
     nz = noise_from_user(noise, len(dims), exposure_s=float(exposure_s))
-    extent = tracks.groupby("particle")[dims].agg(np.ptp).max().to_numpy(np.float64)
+    g = tracks.groupby("particle")[dims]
+    extent = (g.max() - g.min()).max().to_numpy(np.float64)
     for axis, sig, ext in zip(dims, nz.sigma_um, extent):
         if sig > ext:
             raise AnalysisInputError(

@@ -45,6 +45,7 @@ __all__ = [
     "TrackFileError",
     "as_tracks",
     "infer_frame_interval",
+    "iter_canonical",
     "iter_tracks",
     "tracks_from_dataset",
 ]
@@ -271,16 +272,22 @@ def iter_tracks(tracks, *, min_points=1, **units):
     """Yield :class:`Track` objects of a tracks table (validated with
     :func:`as_tracks`, ``units`` passed on), skipping tracks with fewer than
     ``min_points`` rows."""
-    tr = as_tracks(tracks, **units)
+    yield from iter_canonical(as_tracks(tracks, **units), min_points=min_points)
+
+
+def iter_canonical(tr, *, min_points=1):
+    """:func:`iter_tracks` of a table already in :func:`as_tracks`'s canonical form (sorted by
+    particle and time), without validating it again: the tracks in the table's order."""
     dims = list(tr.attrs["dims"])
-    for particle, g in tr.groupby("particle", sort=False):
-        if len(g) >= min_points:
-            yield Track(
-                particle,
-                g["frame"].to_numpy(),
-                g["t"].to_numpy(),
-                g[dims].to_numpy(dtype=np.float64),
-            )
+    particle = tr["particle"].to_numpy()
+    frame, t = tr["frame"].to_numpy(), tr["t"].to_numpy()
+    pos = tr[dims].to_numpy(dtype=np.float64)
+    cut = np.flatnonzero(particle[1:] != particle[:-1]) + 1 if len(particle) else np.empty(0, np.int64)
+    bounds = np.concatenate([[0], cut, [len(particle)]])
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        if b - a >= min_points:
+            key = particle[a]
+            yield Track(key.item() if isinstance(key, np.generic) else key, frame[a:b], t[a:b], pos[a:b])
 
 
 def tracks_from_dataset(ds, *, kind=None):
