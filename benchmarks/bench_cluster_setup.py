@@ -29,9 +29,9 @@ import time
 import numpy as np
 
 from microswim.model.bodies import random_attachment
-from microswim.model.cluster import clear_cache, cluster_mobilities, grids, solver
-from microswim.model.cluster.geometry import attachment_without_overlap
-from microswim.model.cluster.rpy import rpy_matrix
+from microswim.model.multiblob import clear_cache, cluster_mobilities, grids, solver
+from microswim.model.multiblob.geometry import attachment_without_overlap
+from microswim.model.multiblob.rpy import rpy_matrix
 
 
 def cpu_name() -> str:

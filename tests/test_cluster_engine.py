@@ -1,4 +1,4 @@
-"""The cluster mobility in the engine (issue 24; model/cluster/option.py): each bead moves with its 6x6 mobility.
+"""The cluster mobility in the engine (issue 24; model/cluster_mobility.py): each bead moves with its 6x6 mobility.
 
 numba = NumPy with the option on; a bead whose matrix is the sphere's moves as under 'sphere' (to
 rounding); a passive Brownian cluster diffuses at long times with kT tr(M_tt at its centre of
@@ -14,8 +14,8 @@ from conftest import PASSIVE, run_both_backends, scenario
 from microswim.config import ScenarioError
 from microswim.engine import advance, init
 from microswim.model.brownian import thermal_energy
-from microswim.model.cluster.option import ClusterArrays
-from microswim.model.cluster.solver import center_of_mobility, shift
+from microswim.model.cluster_mobility import ClusterArrays
+from microswim.model.multiblob import center_of_mobility, shift
 
 STILL = PASSIVE
 

@@ -1,4 +1,4 @@
-"""The cluster mobility (``model/cluster``, issue 24): the multiblob drag of a bead with its cells.
+"""The cluster mobility (``model/multiblob``, issue 24): the multiblob drag of a bead with its cells.
 
 Every accuracy test compares with an exact solution of the Stokes equations, at the default
 resolution unless it says otherwise, with the issue's tolerances: 1 % for the lone sphere
@@ -22,7 +22,7 @@ import pytest
 
 from microswim.model import mobility
 from microswim.model.bodies import random_attachment
-from microswim.model.cluster import (
+from microswim.model.multiblob import (
     DEFAULT_RESOLUTION,
     CellOverlapError,
     ClusterError,
@@ -31,15 +31,17 @@ from microswim.model.cluster import (
     Resolution,
     ResolutionError,
     cache_info,
+    checks,
     clear_cache,
     cluster_mobilities,
     cluster_mobility,
     grids,
+    resolution,
     shift,
     solver,
 )
-from microswim.model.cluster.geometry import attachment_without_overlap, find_overlaps, place_cells
-from microswim.model.cluster.rpy import rpy_matrix, rpy_matrix_numpy
+from microswim.model.multiblob.geometry import attachment_without_overlap, find_overlaps, place_cells
+from microswim.model.multiblob.rpy import rpy_matrix, rpy_matrix_numpy
 
 ETA = 1e-3  # 1 cP in pN s/um^2
 ROOT = Path(__file__).resolve().parents[1]
@@ -123,7 +125,7 @@ def test_perrin_against_the_reference_values():
     [(2.5, 0.88, None), (2.0, 1.0, None), (3.0, 1.0, None), (3.5, 0.8, None), (1.5, 1.5, None), (2.5, 0.88, 4)],
 )
 def test_cell_body_against_perrin_within_two_percent(length, width, rings):
-    res = solver.resolve(Resolution(cell_rings=rings), length, width)
+    res = resolution.resolve(Resolution(cell_rings=rings), length, width)
     x, a, err = grids.spheroid_grid(length / 2, width / 2, res.cell_rings, res.cell_points)
     Z = grids.resistance(x, np.full(len(x), a), ETA)
     got = np.array([Z[0, 0], (Z[1, 1] + Z[2, 2]) / 2, Z[3, 3], (Z[4, 4] + Z[5, 5]) / 2])
@@ -131,9 +133,12 @@ def test_cell_body_against_perrin_within_two_percent(length, width, rings):
     assert np.abs(rel).max() <= grids.SPHEROID_TOLERANCE
     assert np.abs(rel).max() == pytest.approx(err, abs=1e-9)  # the grid's stated error is its error
     if rings is None:  # the automatic ring count: the fewest within 1 %
-        assert err <= solver.AUTO_CELL_TOLERANCE
+        assert err <= resolution.AUTO_CELL_TOLERANCE
         if res.cell_rings > 2:
-            assert grids.spheroid_match(round(length / width, 9), res.cell_rings - 1, 3)[3] > solver.AUTO_CELL_TOLERANCE
+            assert (
+                grids.spheroid_match(round(length / width, 9), res.cell_rings - 1, 3)[3]
+                > resolution.AUTO_CELL_TOLERANCE
+            )
 
 
 def test_touching_spheres_through_the_cluster_path():
@@ -277,7 +282,7 @@ def test_cells_lie_on_the_bead_touching_it():
     r, e = random_attachment(np.random.default_rng(1), 20, R, tilt_max=0.4)
     c = place_cells(R, r, e, 2.5, 0.88)
     A, B = 1.25, 0.44
-    from microswim.model.cluster.geometry import cell_frames
+    from microswim.model.multiblob.geometry import cell_frames
 
     Q = cell_frames(e)
     th, ph = np.meshgrid(np.linspace(0, np.pi, 181), np.linspace(0, 2 * np.pi, 120))
@@ -361,7 +366,7 @@ def test_errors_are_named_value_errors_raised_before_any_solve(monkeypatch):
         cluster_mobilities([1.1, 1.5], [0, 3, 5], np.vstack([r, bad[0]]), np.vstack([e, bad[1]]), eta=ETA)
     with pytest.raises(ClusterMemoryError, match=r"\(2 solved at once\)"):
         r2, e2 = geometry(12, 3, 1.1)
-        need = solver.matrix_bytes(cluster_blobs := solver.blob_count(1.1, 3, **SIZES, resolution=DEFAULT_RESOLUTION))
+        need = checks.matrix_bytes(cluster_blobs := solver.blob_count(1.1, 3, **SIZES, resolution=DEFAULT_RESOLUTION))
         assert cluster_blobs > 0
         cluster_mobilities(
             1.1, [0, 3, 6], np.vstack([r, r2]), np.vstack([e, e2]), eta=ETA, threads=2, memory_bytes=1.5 * need

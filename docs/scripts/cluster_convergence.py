@@ -18,8 +18,8 @@ import numpy as np
 from scipy.spatial.distance import pdist
 
 from microswim.model.bodies import random_attachment
-from microswim.model.cluster import Resolution, cluster_mobility, grids, shift, sphere_mobility
-from microswim.model.cluster.geometry import attachment_without_overlap, find_overlaps
+from microswim.model.multiblob import Resolution, cluster_mobility, grids, shift, sphere_mobility
+from microswim.model.multiblob.geometry import attachment_without_overlap, find_overlaps
 
 STIMSON_JEFFERY = 0.645
 GOLDMAN_COX_BRENNER = 0.7247

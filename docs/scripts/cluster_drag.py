@@ -27,8 +27,8 @@ import time
 import numpy as np
 
 from microswim.model.bodies import random_attachment
-from microswim.model.cluster import cluster_mobility
-from microswim.model.cluster.geometry import attachment_without_overlap
+from microswim.model.multiblob import cluster_mobility
+from microswim.model.multiblob.geometry import attachment_without_overlap
 
 ETA = 1e-3  # pN s/um^2 (1 cP, the studies' fluid)
 LENGTH, WIDTH = 2.5, 0.88  # um, the engine's default cells

@@ -6,8 +6,7 @@ this order) and for the order of their records in the kernel's ``opts`` argument
 
 from __future__ import annotations
 
-from ..model import brownian, flagella, hydro, magnetic, oscillation, sedimentation, tumbles
-from ..model.cluster import option as cluster
+from ..model import brownian, cluster_mobility, flagella, hydro, magnetic, oscillation, sedimentation, tumbles
 from ..model.option import Layout, Option, checkpointed, variables
 from .state import State
 
@@ -19,7 +18,7 @@ OPTIONS: tuple[Option, ...] = (
     flagella.OPTION,
     tumbles.OPTION,
     sedimentation.OPTION,
-    cluster.OPTION,
+    cluster_mobility.OPTION,
 )
 
 

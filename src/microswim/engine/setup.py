@@ -30,9 +30,9 @@ from ..config import Walls as WallsConfig
 from ..model import pathway as pw
 from ..model.bodies import axis_basis, explicit_attachment, random_attachment
 from ..model.brownian import body_streams, thermal_energy
-from ..model.cluster.geometry import attachment_without_overlap
 from ..model.fields import encode_field, encode_grid, initial_ligand
 from ..model.mobility import rotational_mobility, translational_mobility
+from ..model.multiblob.geometry import attachment_without_overlap
 from ..model.option import Layout
 from ..model.rotations import random_quaternions, rotate
 from ..model.walls import STICKY, encode_box, encode_walls

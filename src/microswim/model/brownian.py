@@ -61,7 +61,7 @@ class BrownianArrays(NamedTuple):
 
 def build(scenario, params, sw, layout) -> BrownianArrays:
     kT = thermal_energy(scenario.fluid.temperature)
-    # a cluster-mobility bead gets its kicks from its own 6x6 mobility (model/cluster/option.py)
+    # a cluster-mobility bead gets its kicks from its own 6x6 mobility (model/cluster_mobility.py)
     brown = layout.per_bead([float(g.brownian and g.mobility == "sphere") for g in layout.swimmer_groups])
     return BrownianArrays(diff_t=brown * kT * sw.mu_t, diff_r=brown * kT * sw.mu_r)
 

@@ -2,7 +2,7 @@
 
 ``microswimmers.mobility = "cluster"``: at set-up, each bead's body-frame mobility M (6, 6) about
 its centre is computed from its own geometry (the bead, its cells' bodies and, optionally, their
-bundles; :mod:`.solver`), and every step its velocities come from the lab-frame loads (F, T) on it:
+bundles; :mod:`.multiblob`), and every step its velocities come from the lab-frame loads (F, T) on it:
 
     (v_b, omega_b) = M (R^T F, R^T T),   v = R v_b,  omega = R omega_b
 
@@ -24,12 +24,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ...config import ScenarioError
-from ..brownian import kick_array, thermal_energy
-from ..option import KernelCode, Option, var
-from ..rotations import quat_from_rotvec, quat_mul, quat_normalize, quat_rotate
-from .errors import ClusterError
-from .solver import Resolution, cluster_mobilities
+from ..config import ScenarioError
+from .brownian import kick_array, thermal_energy
+from .multiblob import ClusterError, Resolution, cluster_mobilities
+from .option import KernelCode, Option, var
+from .rotations import quat_from_rotvec, quat_mul, quat_normalize, quat_rotate
 
 _EPS = np.zeros((3, 3, 3))
 _EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0

@@ -1,5 +1,5 @@
-"""The named errors of the cluster mobility: each is a ValueError whose message names the field, what is
-wrong with it and what is allowed, raised before any blob matrix is built."""
+"""The named errors of the multiblob mobility (the cluster mobility): each is a ValueError whose message
+names the field, what is wrong with it and what is allowed, raised before any blob matrix is built."""
 
 from __future__ import annotations
 
