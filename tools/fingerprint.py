@@ -4,9 +4,10 @@
     python tools/fingerprint.py --compare A.npz B.npz
 
 Runs, in both backends: every ligand field kind (swimmers and free cells in a box), and the
-option scenario of ``tests/test_ext_engine.py`` with each physical option alone, none and all
-on. Saves every state array (and the wall events) by name. ``--compare`` lists the arrays that
-differ (exit 1) or says that all are equal. To compare two revisions, record one in each (a git
+option scenario of ``tests/test_ext_engine.py`` with each physical option alone (the cluster
+mobility with Brownian motion and sedimentation), none and all on. Saves every state array (and
+the wall events) by name. ``--compare`` lists the arrays that differ (exit 1) or says that all
+are equal. To compare two revisions, record one in each (a git
 worktree of the other, with its ``src`` first on PYTHONPATH). This is how a restructuring was
 shown to leave every result unchanged (docs/performance.md, the ninth session's note).
 """
@@ -50,6 +51,14 @@ OPTION_PATCHES = {
     "soft": {"propulsion": {"flagella": "soft", "bundle_length": 4.0}},
     "ou": {"propulsion": {"oscillation_correlation_time": 0.03}},
     "swivel": {"propulsion": {"tumble_swivel_diffusion": 5.0}},
+    "cluster": {
+        "mobility": "cluster",
+        "bacteria": [1, 4],
+        "brownian": True,
+        "density": "pmma",
+        "drag_factor_translation": 1.0,
+        "drag_factor_rotation": 1.0,
+    },
 }
 
 
