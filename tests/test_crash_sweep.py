@@ -20,7 +20,7 @@ from pathlib import Path
 import pandas as pd
 from test_crash_run import cli, kill, start
 
-from microswim.config import dumps_toml
+from microswim.base.toml import dumps_toml
 from microswim.studies import runner as studies
 from microswim.sweep.runner import run_sweep
 from microswim.sweep.spec import load_sweep

@@ -23,7 +23,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from microswim.config import ScenarioError, dumps_toml, scenario_from_dict, scenario_from_toml
+from microswim.base.toml import dumps_toml
+from microswim.config import ScenarioError, scenario_from_dict, scenario_from_toml
 from microswim.io import ResultError
 from microswim.runner import estimate_resources, run_scenario
 

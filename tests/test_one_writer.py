@@ -1,4 +1,4 @@
-"""One writer per result (microswim.locking): a result file, a sweep folder and a calibration
+"""One writer per result (microswim.base.locking): a result file, a sweep folder and a calibration
 folder being written by a real ``microswim`` process refuse a second writer with one line
 naming the path and the process, exit status 2; the first ends with the same bits as alone.
 
@@ -23,10 +23,10 @@ import xarray as xr
 from click.testing import CliRunner
 from conftest import walled_channel
 
+from microswim.base.locking import lock_path, writer_lock
 from microswim.cli import main
 from microswim.config import scenario_from_dict
 from microswim.io import ResultError, open_result
-from microswim.locking import lock_path, writer_lock
 from microswim.runner import run_scenario
 from microswim.sweep.runner import run_sweep
 from microswim.sweep.spec import SweepError, load_sweep

@@ -2,11 +2,11 @@
 with SIGKILL (only the parent, not its process group) at a random moment after its workers
 exist, and no process it started may be left a few seconds later.
 
-The pools: :func:`microswim.sweep.pool.open_pool` (``sweep``, ``optimize``, ``calibrate``: pyabc's
+The pools: :func:`microswim.base.pool.open_pool` (``sweep``, ``optimize``, ``calibrate``: pyabc's
 sampler and Optuna's trials run on it) and :func:`microswim.studies.common.make_pool`
 (``reproduce``), each from a small parent script; ``microswim sweep`` itself (the case the issue
 met); and the fallback watch on the parent pid (used where Linux's parent-death signal is not
-available), forced on here. Without :mod:`microswim.workers` every one of these leaves its
+available), forced on here. Without :mod:`microswim.base.workers` every one of these leaves its
 workers blocked on their call queue for ever.
 """
 
@@ -33,7 +33,7 @@ SRC = str(Path(__file__).resolve().parents[1] / "src")
 PARENTS = {
     "open_pool": """
         import time
-        from microswim.sweep.pool import open_pool, stream
+        from microswim.base.pool import open_pool, stream
         with open_pool(2) as pool:
             for _ in stream(pool, time.sleep, [60.0] * 3):
                 pass
@@ -47,7 +47,7 @@ PARENTS = {
     """,
     "watch": """
         import concurrent.futures as cf, multiprocessing, os, time
-        from microswim.workers import die_with_parent
+        from microswim.base.workers import die_with_parent
         ex = cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn"),
                                     initializer=die_with_parent, initargs=(os.getpid(), "watch"))
         futures = [ex.submit(time.sleep, 60.0) for _ in range(2)]

@@ -28,12 +28,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from microswim.base.paths import set_path
 from microswim.calibration import calibration_from_dict, run_calibration
 from microswim.calibration.inference import abc_posterior, cpu_name
 from microswim.calibration.model import simulate_positions
 from microswim.calibration.plots import plot_marginals, plot_pairs
 from microswim.config import load_scenario, scenario_from_dict
-from microswim.sweep.paths import set_path
 
 ROOT = Path(__file__).resolve().parents[2]
 P = "microswimmers.0.propulsion."

@@ -12,7 +12,7 @@ non-finite (inf, NaN) stops it with :class:`NonFiniteState`, naming the body and
 interval, the file keeping every frame before it (status "failed"). ``resume_run``
 continues such a file to its end; because every random number is a function of (seed,
 bacterium, step), the result equals an uninterrupted run. Both hold the file's writer lock
-(:mod:`microswim.locking`) from before they look at it to their end: a second writer of the
+(:mod:`microswim.base.locking`) from before they look at it to their end: a second writer of the
 same file stops at once, naming the process that writes it.
 """
 
@@ -28,13 +28,13 @@ from pathlib import Path
 
 import numba
 import numpy as np
-from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywidgets
 
+from .base.locking import writer_lock
+from .base.progress import progress_bar
 from .config import Scenario, as_scenario, scenario_from_dict
 from .engine.setup import advance, init
 from .engine.state import EVENT_DTYPE
 from .io import ResultError, ResultWriter, _chunks, open_result
-from .locking import writer_lock
 from .memory import available_memory
 
 
@@ -248,7 +248,7 @@ def _bar(scenario: Scenario, progress: bool):
     """The progress bar, shown before the set-up (which takes long for a large population)."""
     sim = scenario.simulation
     total = int(round(sim.duration / sim.dt))
-    return tqdm(
+    return progress_bar(
         total=total,
         initial=0,
         unit="s",
@@ -314,7 +314,7 @@ def run_scenario(
     scenario = as_scenario(scenario)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    # one writer at a time (microswim.locking): taken before anything here is read or changed
+    # one writer at a time (microswim.base.locking): taken before anything here is read or changed
     with writer_lock(path, ResultError, what="result file"):
         if path.exists() and not overwrite:
             raise ResultError(

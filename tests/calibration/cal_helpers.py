@@ -8,9 +8,9 @@ import copy
 import numpy as np
 import pandas as pd
 
+from microswim.base.paths import set_path
 from microswim.calibration.model import simulate_positions
 from microswim.config import scenario_from_dict
-from microswim.sweep.paths import set_path
 
 #: 2.2 um beads with one bacterium each, open fluid, 100 frames/s
 BASE = {

@@ -12,11 +12,11 @@ import pandas as pd
 import pytest
 from cal_helpers import base, calibration_dict
 
+from microswim.base.paths import set_path
 from microswim.calibration import CalibrationError, calibration_from_dict, run_calibration
 from microswim.calibration.model import simulate_positions
 from microswim.config import scenario_from_dict
 from microswim.observation import observation_from_dict, observe
-from microswim.sweep.paths import set_path
 
 FORCE = "microswimmers.0.propulsion.run_force"
 TRUTH = 0.35

@@ -8,7 +8,7 @@ import json
 import os
 from pathlib import Path
 
-from microswim.config import dumps_toml
+from microswim.base.toml import dumps_toml
 from microswim.runner import simulate
 
 #: 3 beads of 3 um with 5 bacteria in a 60 x 60 x 30 um channel (x walls trap), 3 s at dt 0.01

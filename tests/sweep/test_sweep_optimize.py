@@ -126,7 +126,7 @@ def test_interrupted_trial_is_retried(tmp_path):
 
 
 def test_optimize_cli_with_tpe(tmp_path):
-    from microswim.config import dumps_toml
+    from microswim.base.toml import dumps_toml
 
     f = tmp_path / "study.toml"
     f.write_text(

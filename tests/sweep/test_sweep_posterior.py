@@ -20,6 +20,7 @@ from scipy import stats
 from sweep_helpers import CountingSimulator, InterruptingSimulator
 
 from microswim.calibration.posterior import PosteriorError, posterior_from_arrays
+from microswim.config import point_scenario
 from microswim.runner import simulate
 from microswim.sweep import SweepError, run_sweep, sweep_from_dict
 from microswim.sweep.cli import sweep as sweep_cli
@@ -34,7 +35,7 @@ from microswim.sweep.predictive import (
     predictive_summary,
     select_point,
 )
-from microswim.sweep.spec import point_scenario, with_overrides
+from microswim.sweep.spec import with_overrides
 
 #: 3 beads of 3 um with 5 bacteria in open fluid, 3 s at dt 0.01 (about 0.1 s a run)
 OPEN = {
@@ -223,7 +224,7 @@ def test_posterior_paths_must_exist_in_the_base():
 
 
 def _files(tmp_path, post=None):
-    from microswim.config import dumps_toml
+    from microswim.base.toml import dumps_toml
 
     d = sweep_dict(replicates=1)
     spec = tmp_path / "s.toml"

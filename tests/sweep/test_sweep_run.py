@@ -189,7 +189,7 @@ def test_plot_writes_pngs(done, tmp_path):
 
 
 def test_plot_axes_carry_the_units_of_their_fields(done):
-    from microswim.sweep.paths import field_unit
+    from microswim.base.paths import field_unit
     from microswim.sweep.plots import _axis_units, read_sweep_dir
 
     sw, out, _ = done
@@ -208,7 +208,7 @@ def test_plot_axes_carry_the_units_of_their_fields(done):
 
 def _write_sweep(path, radius=1.0):
     """A one-point sweep file over the tiny base (dotted axis keys quoted, as users write them)."""
-    from microswim.config import dumps_toml
+    from microswim.base.toml import dumps_toml
 
     path.write_text(
         f"""name = "cli"\nreplicates = 1\nseed = 3\nobservables = {json.dumps(OBS)}

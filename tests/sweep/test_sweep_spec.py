@@ -10,8 +10,8 @@ from sweep_helpers import BASE, sweep_dict
 
 from microswim.analysis import MEASURES
 from microswim.analysis.measures import UNITS
+from microswim.base.paths import PathError, canonical, parse_path, set_path
 from microswim.sweep import OBSERVABLES, SweepError, load_sweep, spawn_seeds, sweep_from_dict
-from microswim.sweep.paths import PathError, canonical, parse_path, set_path
 from microswim.sweep.spec import with_overrides
 
 EXAMPLES = Path(__file__).parents[2] / "examples" / "sweeps"

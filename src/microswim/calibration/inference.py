@@ -12,7 +12,7 @@ Output directory::
                            point's statistics against the targets, each with its z
     DIR/best.toml          a runnable scenario at the best point
     DIR/*.png              marginals, pair plot, predictive check, MSD and angle overlays
-    DIR/.microswim.lock    held by the calibration writing DIR (microswim.locking): a second one
+    DIR/.microswim.lock    held by the calibration writing DIR (microswim.base.locking): a second one
                            there stops at once, naming the process that holds it
 
 Why pyabc: ABC-SMC (Toni et al. 2009; Beaumont et al. 2009) gives a weighted sample of the
@@ -42,12 +42,12 @@ from typing import Any
 import numpy as np
 import optuna
 import pandas as pd
-from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywidgets
 
-from ..locking import folder_writer
-from ..sweep.pool import open_pool, stream
-from ..sweep.runner import write_json
-from ..sweep.spec import spawn_seeds
+from ..base.files import write_json
+from ..base.locking import folder_writer
+from ..base.pool import open_pool, stream
+from ..base.progress import progress_bar
+from ..base.seeds import spawn_seeds
 from . import plots
 from .model import PyabcDistance, PyabcModel, Simulator, distance, z_scores
 from .spec import Calibration, CalibrationError
@@ -249,7 +249,9 @@ def _run_abc(cal: Calibration, out: Path, pool, progress: bool) -> None:
     done_t = abc.history.max_t + 1
     left = inf.generations - done_t
     total = abc.history.total_nr_simulations
-    bar = tqdm(total=inf.budget, initial=min(total, inf.budget), unit="sim", desc=cal.spec.name, disable=not progress)
+    bar = progress_bar(
+        total=inf.budget, initial=min(total, inf.budget), unit="sim", desc=cal.spec.name, disable=not progress
+    )
     try:
         if left <= 0 or total >= inf.budget:
             return
@@ -336,7 +338,7 @@ def _run_optuna(cal: Calibration, out: Path, pool, progress: bool) -> None:
     for i, p in enumerate(cal.names):
         lo, hi = cal.priors[p].search_range()
         dists[p] = optuna.distributions.FloatDistribution(lo, hi, log=cal.priors[p].prior == "loguniform")
-    bar = tqdm(total=inf.budget, initial=done, unit="sim", desc=cal.spec.name, disable=not progress)
+    bar = progress_bar(total=inf.budget, initial=done, unit="sim", desc=cal.spec.name, disable=not progress)
 
     asked = {}
 
@@ -514,7 +516,7 @@ def _summarise(
     return summary
 
 
-@folder_writer("out_dir", CalibrationError, "calibration folder")  # one at a time there (microswim.locking)
+@folder_writer("out_dir", CalibrationError, "calibration folder")  # one at a time there (microswim.base.locking)
 def run_calibration(
     cal: Calibration,
     out_dir: str | Path,

@@ -31,9 +31,9 @@ from dataclasses import dataclass, replace
 import numba
 import numpy as np
 
+from ..config import point_scenario
 from ..engine import advance, init
 from ..observation import Observation, observe
-from ..sweep.spec import point_scenario
 from .statistics import SummaryPlan, TrackSet
 
 __all__ = ["FAR", "Simulator", "simulate_positions", "z_scores", "distance"]

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..sweep.paths import PathError, canonical
+from ..base.paths import PathError, canonical
 from .inference import _quiet_pyabc, weighted_quantile
 
 __all__ = [

@@ -63,18 +63,20 @@ from typing import Any, Literal, Union
 import annotated_types
 import numpy as np
 import pandas as pd
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
 from ..analysis.measures import THREE_D, scenario_errors, tracks_errors
 from ..analysis.segmentation import SEGMENTATION_METHODS
 from ..analysis.trackmate import read_track_file
 from ..analysis.tracks import AnalysisInputError, TrackFileError
 from ..analysis.turning import step_frames as turn_step_frames
-from ..config import Scenario, StartRegion
+from ..base.errors import error_text
+from ..base.model import StrictModel
+from ..base.paths import canonical_keys, field_unit, parse_path
+from ..base.toml import read_toml
+from ..config import Scenario, StartRegion, point_scenario, resolve_base
 from ..observation import Observation, ObservationError, observation_from_dict, observe
 from ..observation.microscope import view_overlaps
-from ..sweep.paths import canonical_keys, field_unit, parse_path
-from ..sweep.spec import SweepError, error_text, point_scenario, read_toml, resolve_base
 from .model import simulate_positions
 from .statistics import FAST, SLOW, VECTORS, SummaryPlan, TrackSet, known_statistics
 
@@ -97,11 +99,7 @@ class CalibrationError(ValueError):
     """A calibration file that cannot be used; the message is meant for the user."""
 
 
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-
-class Prior(_Model):
+class Prior(StrictModel):
     """The prior of one free parameter, in the unit of its field."""
 
     prior: Literal["uniform", "loguniform", "normal"] = Field("uniform", description="prior family")
@@ -165,7 +163,7 @@ class Prior(_Model):
         return f"{self.prior}[{self.low}, {self.high}]"
 
 
-class TracksTarget(_Model):
+class TracksTarget(StrictModel):
     file: str = Field(
         description="CSV or Parquet track table (particle, t or frame, x, y, z), or a TrackMate XML or spots CSV "
         "file, relative to the calibration file"
@@ -183,12 +181,12 @@ class TracksTarget(_Model):
     bootstrap: int = Field(200, ge=20, le=100000, description="resamples of whole tracks for the uncertainties")
 
 
-class TargetValue(_Model):
+class TargetValue(StrictModel):
     value: float = Field(description="target value, in the statistic's unit")
     error: float = Field(gt=0, description="its uncertainty (one standard error), same unit")
 
 
-class Targets(_Model):
+class Targets(StrictModel):
     tracks: TracksTarget | None = None
     table: dict[str, TargetValue] | None = None
 
@@ -201,7 +199,7 @@ class Targets(_Model):
         return self
 
 
-class StatisticsOptions(_Model):
+class StatisticsOptions(StrictModel):
     msd_lags: int = Field(10, ge=2, le=60, description="log-spaced lags of the msd vector")
     angle_bins: int = Field(
         9, ge=2, le=90, description="bins of the angle histograms (reorientation, turning) on [0, 180] deg"
@@ -279,7 +277,7 @@ class StatisticsOptions(_Model):
         raise ValueError(f"noise = {v!r}: {allowed}")
 
 
-class Inference(_Model):
+class Inference(StrictModel):
     method: Literal["abc", "optuna"] = Field(
         "abc", description="abc: ABC-SMC posterior (pyabc); optuna: point estimate (TPE)"
     )
@@ -308,7 +306,7 @@ class Inference(_Model):
     )
 
 
-class CalibrationSpec(_Model):
+class CalibrationSpec(StrictModel):
     """A validated calibration file (see the module docstring)."""
 
     name: str = Field("calibration", description="short name")
@@ -384,7 +382,7 @@ class Calibration:
         """The base scenario with ``params`` (path -> value; the observation's nuisance parameters
         left out) and ``seed`` set."""
         params = {p: v for p, v in params.items() if p not in OBSERVATION_PARAMETERS}
-        return point_scenario(self.base.to_dict(), params, seed, self.source, what="parameter")
+        return point_scenario(self.base.to_dict(), params, seed, self.source, "parameter", CalibrationError)
 
     def units(self) -> dict[str, str | None]:
         return {p: "um" if p in OBSERVATION_PARAMETERS else field_unit(self.base, p) for p in self.names}
@@ -475,8 +473,8 @@ def _check_parameter(base: Scenario, path: str, prior: Prior, source: str) -> No
         )
     for end in (v for v in prior.search_range() if math.isfinite(v)):  # model-level rules (e.g. a bead fits the box)
         try:
-            point_scenario(base.to_dict(), {path: end}, None, source, what="parameter")
-        except SweepError as e:
+            point_scenario(base.to_dict(), {path: end}, None, source, "parameter", CalibrationError)
+        except CalibrationError as e:
             raise CalibrationError(f"the prior's bound {end:g} gives an invalid scenario: {e}") from None
 
 
@@ -618,10 +616,7 @@ def _size_population(spec, base: Scenario, obs, plan, n_tracks: int | None, sour
     if obs is None or n_tracks is None:
         return base, None
     medians = {p: _prior_median(pr) for p, pr in spec.parameters.items() if p not in OBSERVATION_PARAMETERS}
-    try:
-        pilot = point_scenario(base.to_dict(), medians, spec.inference.seed, source, what="parameter")
-    except SweepError as e:
-        raise CalibrationError(str(e)) from None
+    pilot = point_scenario(base.to_dict(), medians, spec.inference.seed, source, "parameter", CalibrationError)
     seen = observe(*simulate_positions(pilot), obs.model_copy(update={"max_tracks": None}), allow_empty=True)
     passed = seen.counts["kept"]
     bodies = seen.counts["bodies"]
@@ -731,10 +726,7 @@ def calibration_from_dict(
         spec = CalibrationSpec.model_validate(data)
     except ValidationError as err:
         raise CalibrationError(error_text(err, source, "calibration file", _ALLOWED)) from None
-    try:
-        base = resolve_base(spec.base, folder, source)
-    except SweepError as e:
-        raise CalibrationError(str(e)) from None
+    base = resolve_base(spec.base, folder, source, CalibrationError)
     for path, prior in spec.parameters.items():
         if not path.startswith("observation."):
             _check_parameter(base, path, prior, source)
@@ -848,8 +840,5 @@ def _tracks_calibration(spec: CalibrationSpec, base: Scenario, obs, dt: float, f
 def load_calibration(path: str | Path, *, budget: int | None = None, method: str | None = None) -> Calibration:
     """Read and validate a calibration file (see the module docstring)."""
     path = Path(path)
-    try:
-        data = read_toml(path, "calibration")
-    except SweepError as e:
-        raise CalibrationError(str(e)) from None
+    data = read_toml(path, "calibration", CalibrationError)
     return calibration_from_dict(data, source=str(path), folder=path.parent, budget=budget, method=method)

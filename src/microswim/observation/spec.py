@@ -24,10 +24,11 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
+from ..base.errors import error_text
+from ..base.model import StrictModel
 from ..config import Vec3
-from ..sweep.spec import error_text
 
 __all__ = ["BoxView", "Observation", "ObservationError", "WidefieldView", "load_observation", "observation_from_dict"]
 
@@ -36,11 +37,7 @@ class ObservationError(ValueError):
     """An observation table or its use that cannot work; the message names the field."""
 
 
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-
-class _View(_Model):
+class _View(StrictModel):
     """A view: its high corner above its low one on every axis."""
 
     @model_validator(mode="after")
@@ -92,7 +89,7 @@ class WidefieldView(_View):
 View = Annotated[Union[BoxView, WidefieldView], Field(discriminator="kind")]
 
 
-class Observation(_Model):
+class Observation(StrictModel):
     """How the microscope sees the simulated bodies (see :func:`microswim.observation.microscope.observe`)."""
 
     view: View

@@ -33,10 +33,10 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..analysis import analyze, tracks_from_dataset
+from ..base.workers import init_worker
 from ..config import scenario_from_dict
 from ..model.walls import EVENT_TRAP
 from ..runner import simulate
-from ..workers import init_worker
 
 #: Channel size, um (paper: x * y * z = 500 * 500 * 250 um^3).
 CHANNEL_HIGH = (500.0, 500.0, 250.0)
@@ -85,7 +85,7 @@ def _with_preset(preset: dict | None, fn, item):
 
 def make_pool(workers: int, preset: dict | None = None) -> Executor | None:
     """A process pool of ``workers`` (spawned, so numba's threads are never forked; each worker
-    takes ``preset`` and ends with this process, :mod:`microswim.workers`), or None for
+    takes ``preset`` and ends with this process, :mod:`microswim.base.workers`), or None for
     ``workers <= 1`` (then simulations run here, numba using every core)."""
     if workers <= 1:
         return None

@@ -23,7 +23,7 @@ Layout of the output folder::
 A draw's figure folder is renamed into place when complete (:func:`.runner.run_figure`), so an
 interrupted run keeps every finished (draw, figure) and the same command continues; more draws
 or replicates extend the plan (the first draws of a seed do not depend on their number). The
-folder is written by one process at a time (:mod:`microswim.locking`).
+folder is written by one process at a time (:mod:`microswim.base.locking`).
 """
 
 from __future__ import annotations
@@ -38,11 +38,11 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
+from ..base.files import write_json, write_text
+from ..base.locking import folder_writer
+from ..base.paths import parse_path, set_path
 from ..calibration.posterior import Posterior, PosteriorError, check_draws
 from ..config import ScenarioError, scenario_from_dict
-from ..locking import folder_writer
-from ..sweep.files import write_json, write_text
-from ..sweep.paths import parse_path, set_path
 from ..sweep.plots import band_note, draw_band
 from ..sweep.posterior import DEFAULT_DRAWS, draw_plan
 from ..sweep.predictive import (
@@ -349,7 +349,7 @@ def reproduce_posterior(
     return _run(Path(out), plan, presets, workers or common.default_workers(), echo)
 
 
-@folder_writer("out", PosteriorError, "posterior reproduction folder")  # one writer (microswim.locking)
+@folder_writer("out", PosteriorError, "posterior reproduction folder")  # one writer (microswim.base.locking)
 def _run(out: Path, plan: dict, presets: dict, workers: int, echo) -> dict:
     write_json(out / "posterior.json", plan)
     for m in ("microswim.engine", "microswim.runner", "microswim.analysis"):

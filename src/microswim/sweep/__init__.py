@@ -11,9 +11,10 @@
 - :mod:`.cli`: ``microswim sweep`` and ``microswim optimize``.
 """
 
+from ..base.seeds import spawn_seeds
 from .observables import OBSERVABLES, compute_observables
 from .runner import SweepResult, results_table, run_point, run_sweep
-from .spec import Axis, Point, Sweep, SweepError, SweepSpec, load_sweep, spawn_seeds, sweep_from_dict
+from .spec import Axis, Point, Sweep, SweepError, SweepSpec, load_sweep, sweep_from_dict
 
 __all__ = [
     "OBSERVABLES",

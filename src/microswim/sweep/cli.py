@@ -22,8 +22,8 @@ from pathlib import Path
 import click
 import pandas as pd
 
+from ..base.files import write_text
 from ..calibration.posterior import PosteriorError, load_posterior
-from .files import write_text
 from .optimize import load_study, run_study
 from .options import DEFAULT_DRAWS, posterior_options
 from .plots import plot_sweep, read_sweep_dir

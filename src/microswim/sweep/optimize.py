@@ -51,25 +51,23 @@ from typing import Any, Callable, Literal, Union
 
 import numpy as np
 import pandas as pd
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
-from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywidgets
+from pydantic import Field, ValidationError, field_validator, model_validator
 
-from ..config import Scenario
-from ..locking import folder_writer
+from ..base.errors import error_text
+from ..base.locking import folder_writer
+from ..base.model import StrictModel
+from ..base.paths import PathError, canonical
+from ..base.pool import open_pool
+from ..base.progress import progress_bar
+from ..config import Scenario, point_scenario, resolve_base
 from .observables import check_observables, units
-from .paths import PathError, canonical
-from .pool import open_pool
 from .runner import run_points, write_json
-from .spec import SweepError, error_text, point_scenario, read_toml, resolve_base
+from .spec import SweepError, read_toml
 
 __all__ = ["StudySpec", "Study", "load_study", "study_from_dict", "run_study", "StudyResult"]
 
 
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-
-class Param(_Model):
+class Param(StrictModel):
     """A search range: ``low``/``high`` (float; ``int = true`` for whole numbers; ``log``;
     ``step``), or ``choices`` (categorical)."""
 
@@ -111,12 +109,12 @@ class Param(_Model):
         return FloatDistribution(self.low, self.high, log=self.log, step=self.step)
 
 
-class Constraint(_Model):
+class Constraint(StrictModel):
     observable: str = Field(description="observable with a lower bound (e.g. speed_mean_um_s)")
     min: float = Field(description="smallest acceptable mean, in the observable's unit")
 
 
-class StudySpec(_Model):
+class StudySpec(StrictModel):
     """A validated study file (see the module docstring)."""
 
     name: str = "study"
@@ -163,7 +161,7 @@ class Study:
     source: str = "(dict)"
 
     def scenario(self, params: dict[str, Any], seed: int) -> Scenario:
-        return point_scenario(self.base.to_dict(), params, seed, self.source, what="parameter")
+        return point_scenario(self.base.to_dict(), params, seed, self.source, "parameter", SweepError)
 
 
 def study_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path | None = None) -> Study:
@@ -173,7 +171,7 @@ def study_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path |
         spec = StudySpec.model_validate(data)
     except ValidationError as err:
         raise SweepError(error_text(err, source, "study", _ALLOWED)) from None
-    study = Study(spec, resolve_base(spec.base, folder, source), source)
+    study = Study(spec, resolve_base(spec.base, folder, source, SweepError), source)
     check_observables(spec.observables, study.base, source)
     for path, p in spec.params.items():
         for v in p.choices if p.choices is not None else [p.low, p.high]:
@@ -225,7 +223,7 @@ class StudyResult:
     total: int
 
 
-@folder_writer("out_dir", SweepError, "study folder")  # one study at a time in a folder (microswim.locking)
+@folder_writer("out_dir", SweepError, "study folder")  # one study at a time in a folder (microswim.base.locking)
 def run_study(
     study: Study | str | Path,
     out_dir: str | Path,
@@ -320,7 +318,7 @@ def run_study(
             ost.tell(trial, value)
         bar.update(1)
 
-    bar = tqdm(total=target, initial=done, unit="trial", desc=spec.name, disable=not progress)
+    bar = progress_bar(total=target, initial=done, unit="trial", desc=spec.name, disable=not progress)
     try:
         if todo:
             with open_pool(workers, scheduler) as pool:

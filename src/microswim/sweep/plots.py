@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..base.paths import field_unit
 from ..config import ScenarioError, scenario_from_dict
 from .observables import units
-from .paths import field_unit
 from .predictive import predictive_summary
 from .spec import SweepError
 

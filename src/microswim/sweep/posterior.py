@@ -24,12 +24,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from ..base.paths import PathError, parse_path, resolve_field
+from ..base.seeds import spawn_seeds
 from ..calibration.posterior import Posterior, check_draws, draw_particles
-from ..config import Scenario
+from ..config import Scenario, point_scenario
 from .errors import SweepError
 from .options import DEFAULT_DRAWS
-from .paths import PathError, parse_path, resolve_field
-from .spec import Point, Sweep, check_runs, point_scenario, read_toml, spawn_seeds, sweep_parts
+from .spec import Point, Sweep, check_runs, read_toml, sweep_parts
 
 __all__ = [
     "DEFAULT_DRAWS",
@@ -103,9 +104,11 @@ def draw_plan(
 def _runs(base_dict: dict, combos: list[dict], sample: dict, seed: int, replicate: int, source: str, what: str):
     """The runs of one parameter vector (``sample["values"]``: a draw or the median) at every
     design point, each validated."""
-    here = point_scenario(base_dict, sample["values"], None, f"{source} ({what})", "posterior parameter").to_dict()
+    here = point_scenario(
+        base_dict, sample["values"], None, f"{source} ({what})", "posterior parameter", SweepError
+    ).to_dict()
     return [
-        Point(i, params, replicate, seed, point_scenario(here, params, seed, source), sample)
+        Point(i, params, replicate, seed, point_scenario(here, params, seed, source, error=SweepError), sample)
         for i, params in enumerate(combos)
     ]
 

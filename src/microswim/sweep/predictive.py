@@ -34,8 +34,8 @@ import math
 import numpy as np
 import pandas as pd
 
+from ..base.files import write_tables, write_text
 from .errors import SweepError
-from .files import write_tables, write_text
 
 __all__ = [
     "BAND",

@@ -13,7 +13,7 @@ finishes, so Ctrl-C, a crash or SIGKILL loses only the runs in flight and never 
 point file (nor half a results table: those are renamed into place too), and running the same
 sweep again computes only what is missing: a point counts as done when its file exists with
 status "ok" and every requested observable, or with status "failed" (unless ``retry_failed``).
-One sweep writes a folder at a time (``DIR/.microswim.lock``, :mod:`microswim.locking`); a
+One sweep writes a folder at a time (``DIR/.microswim.lock``, :mod:`microswim.base.locking`); a
 second one there stops at once with :class:`SweepError` naming the process that holds it.
 A run that raises is recorded as failed with its error and the sweep goes on.
 """
@@ -30,15 +30,15 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 import pandas as pd
-from tqdm import tqdm  # the text bar: tqdm.auto warns in Jupyter without ipywidgets
 
 from .. import __version__
+from ..base.files import remove_stale_tmp, write_json, write_tables
+from ..base.locking import folder_writer
+from ..base.pool import open_pool, stream
+from ..base.progress import progress_bar
 from ..config import scenario_from_dict
-from ..locking import folder_writer
 from ..runner import RunInterrupted, simulate
-from .files import remove_stale_tmp, write_json, write_tables
 from .observables import compute_observables
-from .pool import open_pool, stream
 from .predictive import write_predictive
 from .spec import Point, Sweep, SweepError, load_sweep
 
@@ -239,7 +239,7 @@ def results_table(sweep: Sweep, out_dir: str | Path) -> pd.DataFrame:
     return df
 
 
-@folder_writer("out_dir", SweepError, "sweep folder")  # one sweep at a time in a folder (microswim.locking)
+@folder_writer("out_dir", SweepError, "sweep folder")  # one sweep at a time in a folder (microswim.base.locking)
 def run_sweep(
     sweep: Sweep | str | Path,
     out_dir: str | Path,
@@ -277,7 +277,7 @@ def run_sweep(
     obs = sweep.spec.observables
     todo = [p for p in sweep.points if not _done(read_point(points_dir / f"{p.identity}.json"), obs, retry_failed)]
     post = sweep.posterior
-    bar = tqdm(
+    bar = progress_bar(
         total=len(sweep.points),
         initial=len(sweep.points) - len(todo),
         unit="run" if post is None else "draw",  # a posterior sweep's run is one draw at one point

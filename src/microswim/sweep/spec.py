@@ -38,20 +38,22 @@ from __future__ import annotations
 
 import copy
 import itertools
-import json
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, Union
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
-from ..config import Scenario, ScenarioError, load_scenario, scenario_from_dict
+from ..base import toml as base_toml
+from ..base.errors import error_text
+from ..base.model import StrictModel
+from ..base.paths import PathError, canonical_keys, set_path
+from ..base.seeds import spawn_seeds
+from ..config import Scenario, point_scenario, resolve_base
 from .errors import SweepError
 from .observables import check_observables
-from .paths import PathError, canonical_keys, scenario_location, set_path
 
 #: the most runs (points x replicates) one sweep may hold
 MAX_RUNS = 1_000_000
@@ -64,9 +66,7 @@ __all__ = [
     "Sweep",
     "load_sweep",
     "sweep_from_dict",
-    "spawn_seeds",
     "with_overrides",
-    "error_text",
     "resolve_base",
     "read_toml",
     "point_scenario",
@@ -75,11 +75,7 @@ __all__ = [
 ]
 
 
-class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-
-class Axis(_Model):
+class Axis(StrictModel):
     """The values one scenario field takes (see the module docstring)."""
 
     values: list[Any] | None = Field(
@@ -147,7 +143,7 @@ class Axis(_Model):
         return [int(round(x)) for x in v] if self.integer else [float(x) for x in v]
 
 
-class SweepSpec(_Model):
+class SweepSpec(StrictModel):
     """A validated sweep file (before the base scenario is loaded; see :class:`Sweep`)."""
 
     name: str = Field("sweep", description="short name")
@@ -209,56 +205,7 @@ class Point:
         return self.scenario.identity()
 
 
-def spawn_seeds(root: int, n: int, key: int | None = None) -> list[int]:
-    """``n`` independent 63-bit seeds from ``numpy.random.SeedSequence(root).spawn(n)`` (with
-    ``key``: ``SeedSequence(root, spawn_key=(key,))``, a family apart from the plain one). Seed
-    ``i`` does not depend on ``n``."""
-    ss = np.random.SeedSequence(int(root), spawn_key=() if key is None else (int(key),))
-    return [int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1)) for c in ss.spawn(n)]
-
-
-def error_text(err: ValidationError, source: str, what: str, allowed: dict[tuple, list[str]]) -> str:
-    """A user-facing message for a pydantic error in a sweep or study file."""
-
-    def tag(p):  # the union-branch names pydantic adds to a location ('str', 'list[any]', ...)
-        return isinstance(p, str) and (p in ("bool", "int", "float", "str") or "[" in p)
-
-    lines = []
-    for e in err.errors():
-        raw = e["loc"]
-        keyed = len(raw) >= 2 and raw[0] in ("axes", "params", "parameters")  # loc[1] is a user's dotted path
-        loc = raw[:2] + tuple(p for p in raw[2:] if not tag(p)) if keyed else tuple(p for p in raw if not tag(p))
-        if keyed:
-            where = f"{loc[0]}.{json.dumps(loc[1])}" + "".join(f".{p}" for p in loc[2:])
-            key = (loc[0], "*", *loc[2:-1])
-        else:
-            where = ".".join(str(p) for p in loc) or "(top level)"
-            key = loc[:-1]
-        if e["type"] == "extra_forbidden":
-            keys = allowed.get(key)
-            msg = "unknown key" + (f"; allowed here: {', '.join(keys)}" if keys else "")
-        else:
-            msg = e["msg"].removeprefix("Value error, ")
-            if "input" in e and not isinstance(e["input"], dict) and e["type"] != "missing" and "got " not in msg:
-                msg += f" (got {e['input']!r})"
-        lines.append(f"  {where}: {msg}")
-    return f"invalid {what} {source}:\n" + "\n".join(dict.fromkeys(lines))
-
-
 _ALLOWED = {(): list(SweepSpec.model_fields), ("axes", "*"): list(Axis.model_fields)}
-
-
-def resolve_base(base: str | dict[str, Any], folder: Path | None, source: str) -> Scenario:
-    """The base scenario of a sweep or study: a scenario file (relative to ``folder``) or a table."""
-    try:
-        if isinstance(base, str):
-            p = Path(base)
-            if not p.is_absolute() and folder is not None:
-                p = folder / p
-            return load_scenario(p)
-        return scenario_from_dict(base, source=f"{source} [base]")
-    except ScenarioError as e:
-        raise SweepError(f"base scenario of {source}: {e}") from None
 
 
 @dataclass(frozen=True)
@@ -321,37 +268,6 @@ def _combinations(spec: SweepSpec, source: str) -> list[dict[str, Any]]:
     return [dict(kv for d in combo for kv in d.items()) for combo in itertools.product(*per_group)]
 
 
-def point_scenario(
-    base: dict[str, Any], params: dict[str, Any], seed: int | None, source: str, what: str = "axis"
-) -> Scenario:
-    """Validate the base scenario dict with ``params`` (path -> value) and ``seed`` set.
-
-    Raises :class:`SweepError` naming the ``what`` (axis, parameter) and value that made the
-    scenario invalid.
-    """
-    data = copy.deepcopy(base)
-    for path, value in params.items():
-        try:
-            set_path(data, path, value)
-        except PathError as e:
-            raise SweepError(f"{source}: {what} {path!r}: {e}") from None
-    if seed is not None:
-        data.setdefault("simulation", {})["seed"] = seed
-    try:
-        return scenario_from_dict(data, source="")
-    except ScenarioError as e:
-        msg = str(e).replace("invalid scenario :", "invalid scenario:")
-        blamed = [
-            p
-            for p in params
-            if f"  {scenario_location(p)}" in msg
-            or f"  {scenario_location(p)}." in msg
-            or f"  {scenario_location(p)}[" in msg
-        ]
-        who = ", ".join(f"{what} {p!r} = {params[p]!r}" for p in (blamed or params)) or "the base scenario"
-        raise SweepError(f"{source}: {who}: {msg}") from None
-
-
 def check_runs(n_points: int, per_point: int, what: str, source: str) -> None:
     """Refuse more than :data:`MAX_RUNS` runs (``n_points`` x ``per_point`` ``what``)."""
     if n_points * per_point > MAX_RUNS:
@@ -368,7 +284,7 @@ def sweep_parts(data: dict[str, Any], source: str, folder: Path | None) -> tuple
         spec = SweepSpec.model_validate(data)
     except ValidationError as err:
         raise SweepError(error_text(err, source, "sweep", _ALLOWED)) from None
-    base = resolve_base(spec.base, folder, source)
+    base = resolve_base(spec.base, folder, source, SweepError)
     check_observables(spec.observables, base, source)
     return spec, base, _combinations(spec, source)
 
@@ -387,23 +303,15 @@ def sweep_from_dict(data: dict[str, Any], source: str = "(dict)", folder: Path |
     for i, params in enumerate(combos):
         for r in range(spec.replicates):
             seed = seeds[i * spec.replicates + r]
-            points.append(Point(i, params, r, seed, point_scenario(base_dict, params, seed, source)))
+            points.append(Point(i, params, r, seed, point_scenario(base_dict, params, seed, source, error=SweepError)))
     return Sweep(spec, base, tuple(points), source)
 
 
 def read_toml(path: str | Path, what: str = "sweep", **overrides) -> dict[str, Any]:
     """Parse the TOML file ``path`` (a ``what`` file), applying :func:`with_overrides`;
     raise :class:`SweepError` if it is missing or not TOML."""
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise SweepError(f"{what} file not found: {path}") from None
-    except OSError as e:
-        raise SweepError(f"cannot read {what} file {path}: {e.strerror}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise SweepError(f"invalid TOML in {path}: {e}") from None
-    return with_overrides(data, path.parent, **overrides) if overrides else data
+    data = base_toml.read_toml(path, what, SweepError)
+    return with_overrides(data, Path(path).parent, **overrides) if overrides else data
 
 
 def load_sweep(path: str | Path, **overrides) -> Sweep:

@@ -26,8 +26,8 @@ from matplotlib.patches import FancyArrowPatch, Rectangle
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
 from mpl_toolkits.mplot3d.art3d import Line3DCollection
 from PIL import Image
-from tqdm import tqdm
 
+from ..base.progress import progress_bar
 from .scene import CELL_LENGTH, GRADIENT_COLOR, RUN_COLOR, TUMBLE_COLOR, Scene, ViewError, bounds, box_edges, load_scene
 
 PROJECTIONS = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2), "3d": None}
@@ -353,7 +353,7 @@ def write_movie(
     scene = resample(scene, t, interpolate)
     movie = MovieFigure(scene, projection, size, cell_length)
     w, h = size
-    bar = tqdm(total=len(t), unit="frame", desc=f"movie {out.name}", disable=not progress)
+    bar = progress_bar(total=len(t), unit="frame", desc=f"movie {out.name}", disable=not progress)
     # written beside the target and renamed over it at the end: a failed movie leaves no half file
     part = out.with_name(f".{out.stem}.partial{out.suffix}")
     try:

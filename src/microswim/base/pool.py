@@ -9,7 +9,7 @@ result at once and can stop at any time, losing only the tasks in flight.
   the number of cores), started with the ``spawn`` method (numba's OpenMP threads do not
   survive ``fork``). Idle workers ignore SIGINT, so Ctrl-C reaches the parent, which drops
   the queued runs; the runs in flight stop at their next recording point and are not written.
-  Workers end with the parent, however it ends (SIGKILL too): :mod:`microswim.workers`.
+  Workers end with the parent, however it ends (SIGKILL too): :mod:`microswim.base.workers`.
 - ``scheduler``: a Dask scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
   Every worker needs ``microswim`` installed; nothing else is shared (results travel back to
   the client, which writes the files). Each point runs single-threaded, so start the
@@ -25,13 +25,13 @@ import signal
 from contextlib import contextmanager
 from typing import Any, Callable, Iterable, Iterator
 
-from ..workers import init_worker
+from .workers import init_worker
 
 __all__ = ["Pool", "open_pool", "stream"]
 
 
 def _ignore_sigint() -> None:
-    """Worker initializer, after :func:`microswim.workers.init_worker` tied the worker to its
+    """Worker initializer, after :func:`microswim.base.workers.init_worker` tied the worker to its
     parent: an idle worker ignores Ctrl-C (the parent handles it); a running simulation installs
     its own handler and stops at its next recording point."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
