@@ -22,12 +22,12 @@ sys.path.insert(0, str(ROOT / "docs" / "scripts"))
 
 from calibration_recovery import PRIORS, SETS, STATISTICS, experiment_base  # noqa: E402
 
+from microswim.base.paths import set_path  # noqa: E402
 from microswim.calibration.inference import cpu_name  # noqa: E402
 from microswim.calibration.model import simulate_positions  # noqa: E402
 from microswim.calibration.spec import _bootstrap_sigma  # noqa: E402
 from microswim.calibration.statistics import SummaryPlan  # noqa: E402
 from microswim.config import scenario_from_dict  # noqa: E402
-from microswim.sweep.paths import set_path  # noqa: E402
 
 
 def main():
