@@ -6,6 +6,7 @@ and recording every 0.1 s (a frame of positions and orientations copied out each
 
     python benchmarks/bench_engine.py            # table (a few minutes)
     python benchmarks/bench_engine.py --quick    # smaller cases, under a minute
+    python benchmarks/bench_engine.py --smoke    # tiny cases, seconds: the plumbing only (tests/test_benchmarks.py)
     python benchmarks/bench_engine.py --json     # the same as a list of records
     python benchmarks/bench_engine.py --plot scaling.png   # cost against swimmers and bacteria per swimmer
 
@@ -79,6 +80,7 @@ def worker(spec: dict) -> dict:
     import tracemalloc
 
     import numba
+    import numpy as np
 
     numba.set_num_threads(spec["threads"])
     from microswim.config import scenario_from_dict
@@ -114,7 +116,8 @@ def worker(spec: dict) -> dict:
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     nb = state.n_bacteria
-    state_bytes = sum(getattr(obj, f).nbytes for obj in (state.swimmers, state.free) for f in obj.__dataclass_fields__)
+    records = (state.swimmers, state.free, *state.options.values())  # named tuples of arrays (and scalars)
+    state_bytes = sum(x.nbytes for rec in records for x in rec if isinstance(x, np.ndarray))
     return {
         "case": spec["case"],
         "threads": spec["threads"],
@@ -203,7 +206,13 @@ def run_isolated(spec: dict) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def cases(quick: bool) -> list[dict]:
+#: the smoke run's cases (``--smoke``): a swarm and free cells, tiny, in the channel
+SMOKE = [("swarm_20x5", "swarm", 20, 5, 0.002, 100), ("free_channel_1000", "free", 1000, 0, 0.01, 20)]
+#: the cases whose thread scaling and floor ratio are checked: (full or quick run, smoke run)
+LARGE = {"swarm": ("swarm_1000x36", "swarm_20x5"), "free": ("free_channel_1e6", "free_channel_1000")}
+
+
+def cases(quick: bool, smoke: bool = False) -> list[dict]:
     k = 0.1 if quick else 1.0
     main = [
         ("swarm_100x5", "swarm", 100, 5, 0.002, int(5000 * k)),
@@ -212,6 +221,8 @@ def cases(quick: bool) -> list[dict]:
         ("motion_study_90x1-3", "motion", 90, 2, 0.001, int(10000 * k)),
         ("free_channel_1e6", "free", 1_000_000 if not quick else 200_000, 0, 0.01, 100 if not quick else 30),
     ]
+    if smoke:
+        main = SMOKE
     out = []
     for name, kind, s, n, dt, steps in main:
         for threads in (1, 2):
@@ -221,9 +232,15 @@ def cases(quick: bool) -> list[dict]:
     return out
 
 
-def scaling_cases(quick: bool) -> list[dict]:
+def scaling_cases(quick: bool, smoke: bool = False) -> list[dict]:
     out = []
     budget = 2e6 if quick else 2e7  # bacterium-steps per point
+    if smoke:
+        return [
+            {"case": f"scale_{axis}_{s}x{n}", "kind": "swarm", "swimmers": s, "bacteria": n, "dt": 0.002}
+            | {"steps": 50, "threads": 2, "axis": axis}
+            for axis, s, n in (("swimmers", 10, 5), ("bacteria", 10, 2))
+        ]
     for s in [1, 10, 100, 1000, 10000] if quick else [1, 10, 100, 1000, 10000, 100000]:
         out.append(
             {
@@ -294,26 +311,28 @@ def plot(rows: list[dict], out: Path) -> None:
     fig.savefig(out, dpi=110)
 
 
-def scaling_check(rows: list[dict]) -> str:
-    """2-thread over 1-thread throughput of the large cases, flagged below 1.3x: a kernel whose
-    parallel loop numba quietly ran serially (it happened) shows up here, not in the tests."""
+def scaling_check(rows: list[dict], large: tuple[str, str] = (LARGE["swarm"][0], LARGE["free"][0])) -> str:
+    """2-thread over 1-thread throughput of the ``large`` cases (a swarm, free cells), flagged below
+    1.3x: a kernel whose parallel loop numba quietly ran serially (it happened) shows up here, not in
+    the tests."""
     by = {(r["case"], r["threads"]): r["bacterium_steps_per_s"] for r in rows}
     parts = []
-    for case in ("swarm_1000x36", "free_channel_1e6"):
+    for case in large:
         if (case, 1) in by and (case, 2) in by:
             x = by[(case, 2)] / by[(case, 1)]
             parts.append(f"{case} {x:.2f}x" + ("  <- NOT SCALING" if x < 1.3 else ""))
     return "2 threads / 1 thread: " + ", ".join(parts)
 
 
-def floor_check(rows: list[dict]) -> str:
-    """One thread against the scalar floor of this CPU (floor.py): below 1 is faster than any scalar code."""
+def floor_check(rows: list[dict], large: tuple[str, str] = (LARGE["swarm"][0], LARGE["free"][0])) -> str:
+    """One thread against the scalar floor of this CPU (floor.py): below 1 is faster than any scalar code.
+    ``large``: the swarm and the free cells to compare (the 100 x 5 swarm too, where it ran)."""
     by = {(r["case"], r["threads"]): r["ns_per_bacterium_step"] for r in rows}
     parts = []
     for case, floor in (
-        ("swarm_1000x36", "scalar_floor_swimmer"),
+        (large[0], "scalar_floor_swimmer"),
         ("swarm_100x5", "scalar_floor_swimmer"),
-        ("free_channel_1e6", "scalar_floor_free"),
+        (large[1], "scalar_floor_free"),
     ):
         if (case, 1) in by and (floor, 1) in by:
             parts.append(f"{case} {by[(case, 1)] / by[(floor, 1)]:.2f}")
@@ -323,26 +342,25 @@ def floor_check(rows: list[dict]) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="small cases, under a minute")
+    ap.add_argument("--smoke", action="store_true", help="tiny cases, a few seconds: the plumbing only")
     ap.add_argument("--json", action="store_true", help="print a JSON list of records instead of a table")
     ap.add_argument("--plot", type=Path, help="also measure the scaling and plot it to this PNG")
     args = ap.parse_args()
-    rows = [run_isolated(c) for c in cases(args.quick)]
-    rows.append(
-        run_isolated(
-            {"fn": "naive_worker", "swimmers": 10, "bacteria": 5, "steps": 40 if args.quick else 200, "threads": 1}
-        )
-    )
+    rows = [run_isolated(c) for c in cases(args.quick, args.smoke)]
+    naive_steps = 10 if args.smoke else 40 if args.quick else 200
+    rows.append(run_isolated({"fn": "naive_worker", "swimmers": 10, "bacteria": 5, "steps": naive_steps, "threads": 1}))
     rows += run_isolated({"fn": "floor_worker", "threads": 1})
     if args.plot:
-        scale = [dict(run_isolated(c), axis=c["axis"]) for c in scaling_cases(args.quick)]
+        scale = [dict(run_isolated(c), axis=c["axis"]) for c in scaling_cases(args.quick, args.smoke)]
         rows += scale
         plot(scale, args.plot)
     if args.json:
         print(json.dumps(rows, indent=1))
     else:
+        large = tuple(LARGE[k][1 if args.smoke else 0] for k in ("swarm", "free"))
         print(table(rows))
-        print("\n" + scaling_check(rows))
-        print(floor_check(rows))
+        print("\n" + scaling_check(rows, large))
+        print(floor_check(rows, large))
         free = [r for r in rows if r["case"] == "free_channel_1e6" and r["threads"] == 2]
         if free and not args.quick:
             r = free[0]
