@@ -7,7 +7,7 @@ statistics corrected for the drawn noise; the target's MSD fits refitted at it, 
 simulation's observed tracks standing for the target, since this file's targets are a table); and,
 for reference, the same file seen without noise.
 
-    .venv/bin/python benchmarks/bench_calibration_noise.py [--repeat 5]
+    .venv/bin/python benchmarks/bench_calibration_noise.py [--repeat 5] [--quick]
 
 One thread, as the calibration's workers run; the same seeds in every case. Prints a table (seconds
 per simulation, median over the seeds, and the ratio to the case without a noise model) with the
@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -31,10 +32,25 @@ FILE = ROOT / "examples/calibration/paper_fig3_fig4_observed.toml"
 #: the calibrated preset's propulsion and drag (examples/presets/paper_calibrated.toml)
 VALUES = [0.3987, 0.3754, 1.829, 2.492, 2.275, 3.75]
 NOISE = {"noise_lateral": 0.05, "noise_axial": 0.2}
+#: --quick: simulated s and tracks kept
+QUICK = (10.0, 20)
 
 
-def calibration(noise=None, nuisance=False, seen=NOISE):
+def shortened(d: dict, folder: Path, duration_s: float, tracks: int) -> dict:
+    """The calibration dict ``d`` (its base a scenario file relative to ``folder``) with runs of
+    ``duration_s`` s, at most ``tracks`` tracks kept (the population sized to them) and the MSD fits'
+    longest lag half a run: a quick run's set-up (the plumbing, not the timings)."""
+    base = tomllib.loads((folder / d["base"]).read_text())
+    base["simulation"]["duration"] = duration_s
+    obs = {**d["observation"], "max_tracks": tracks, "max_duration": duration_s}
+    opts = {**d.get("statistics_options", {}), "msd_max_lag_s": duration_s / 2}
+    return {**d, "base": base, "observation": obs, "statistics_options": opts}
+
+
+def calibration(noise=None, nuisance=False, seen=NOISE, quick=False):
     d = read_toml(FILE, "calibration")
+    if quick:
+        d = shortened(d, FILE.parent, *QUICK)
     d["observation"] = {**d["observation"], **seen}
     if noise is not None:
         d["statistics_options"] = {**d.get("statistics_options", {}), "noise": noise}
@@ -50,13 +66,25 @@ def calibration(noise=None, nuisance=False, seen=NOISE):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument(
+        "--quick", action="store_true", help=f"runs of {QUICK[0]:g} s, {QUICK[1]} tracks, one seed: the plumbing only"
+    )
     a = ap.parse_args()
+    if a.quick:
+        a.repeat = 1
+    q = {"quick": a.quick}
     cases = {
-        "noise-free microscope (for reference)": (calibration(seen={"noise_lateral": 0.0, "noise_axial": 0.0}), VALUES),
-        "no noise model (noise seen, not corrected)": (calibration(), VALUES),
-        'noise known (noise = "observation")': (calibration("observation"), VALUES),
-        'noise estimated (noise = "estimate")': (calibration("estimate"), VALUES),
-        "noise as nuisance (2 more parameters)": (calibration("observation", nuisance=True), [*VALUES, 0.04, 0.25]),
+        "noise-free microscope (for reference)": (
+            calibration(seen={"noise_lateral": 0.0, "noise_axial": 0.0}, **q),
+            VALUES,
+        ),
+        "no noise model (noise seen, not corrected)": (calibration(**q), VALUES),
+        'noise known (noise = "observation")': (calibration("observation", **q), VALUES),
+        'noise estimated (noise = "estimate")': (calibration("estimate", **q), VALUES),
+        "noise as nuisance (2 more parameters)": (
+            calibration("observation", nuisance=True, **q),
+            [*VALUES, 0.04, 0.25],
+        ),
     }
     sims = {k: simulator_of(c) for k, (c, _) in cases.items()}
     times = {k: [] for k in cases}

@@ -2,7 +2,7 @@
 (examples/calibration/paper_fig3_fig4_observed.toml), its statistics from every bead's complete track
 against observing it (view, cut tracks, selection) and the statistics of the observed tracks.
 
-    .venv/bin/python benchmarks/bench_observation.py [--repeat 5]
+    .venv/bin/python benchmarks/bench_observation.py [--repeat 5] [--quick]
 
 One thread, as the calibration's workers run. Columns: seconds per simulation (median over repeats,
 fresh seeds). Ratios to compare: observe / simulate (the observation against the simulation it sees)
@@ -20,11 +20,13 @@ import numpy as np
 
 from microswim.calibration.inference import cpu_name, simulator_of
 from microswim.calibration.model import simulate_positions
-from microswim.calibration.spec import load_calibration
+from microswim.calibration.spec import calibration_from_dict, load_calibration
 from microswim.calibration.statistics import SummaryPlan
 from microswim.observation import observe
+from microswim.sweep.spec import read_toml
 
 ROOT = Path(__file__).resolve().parents[1]
+FILE = ROOT / "examples/calibration/paper_fig3_fig4_observed.toml"
 #: the calibrated preset's propulsion and drag (examples/presets/paper_calibrated.toml)
 VALUES = [0.3987, 0.3754, 1.829, 2.492, 2.275, 3.75]
 
@@ -32,8 +34,16 @@ VALUES = [0.3987, 0.3754, 1.829, 2.492, 2.275, 3.75]
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--quick", action="store_true", help="runs of 10 s, 20 tracks, one seed: the plumbing only")
     a = ap.parse_args()
-    cal = load_calibration(ROOT / "examples/calibration/paper_fig3_fig4_observed.toml")
+    if a.quick:
+        from bench_calibration_noise import QUICK, shortened  # this folder is on the path of a script
+
+        a.repeat = 1
+        d = shortened(read_toml(FILE, "calibration"), FILE.parent, *QUICK)
+        cal = calibration_from_dict(d, source=str(FILE), folder=FILE.parent)
+    else:
+        cal = load_calibration(FILE)
     sim = simulator_of(cal)
     obs_plan = cal.plan
     h = cal.base.simulation.record_interval

@@ -4,9 +4,14 @@ swimmers and bacteria with small NumPy operations (one bacterium at a time).
 It is the baseline of ``bench_engine.py``: same physics (pathway, switching, oscillation,
 Stokes motion, a linear gradient, a box), its own random numbers (numpy's default_rng), no
 compilation. Not used by the package.
+
+    python benchmarks/naive.py [--swimmers 10] [--bacteria 5] [--steps 200]   # its speed alone
 """
 
 from __future__ import annotations
+
+import argparse
+import time
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -79,3 +84,21 @@ def naive_swarm(
             sw["x"] = np.clip(sw["x"] + v * dt, low + R, high - R)
             sw["rot"] = Rotation.from_rotvec(w * dt) * sw["rot"]
     return float(np.mean([sw["x"][0] for sw in swimmers]))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--swimmers", type=int, default=10)
+    ap.add_argument("--bacteria", type=int, default=5, help="bacteria per swimmer")
+    ap.add_argument("--steps", type=int, default=200)
+    a = ap.parse_args()
+    t = time.perf_counter()
+    naive_swarm(a.swimmers, a.bacteria, a.steps)
+    el = time.perf_counter() - t
+    n = a.swimmers * a.bacteria * a.steps
+    print(f"naive: {a.swimmers} swimmers x {a.bacteria} bacteria, {a.steps} steps: {el:.2f} s")
+    print(f"{n / el:.3e} bacterium-steps/s, {el / n * 1e9:.0f} ns per bacterium-step")
+
+
+if __name__ == "__main__":
+    main()

@@ -143,13 +143,15 @@ def tables(rows, seeds):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--duration", type=float, default=40.0, help="simulated s (the paper's longest track)")
+    ap.add_argument("--seeds", type=int, default=None, help="3 (--quick: 1)")
+    ap.add_argument(
+        "--duration", type=float, default=None, help="simulated s: 40, the paper's longest track (--quick: 10)"
+    )
     ap.add_argument("--json", type=Path, default=None, help="write the per-seed numbers here")
     ap.add_argument("--quick", action="store_true", help="one seed, 10 s, 100 frames/s, two noise levels")
     a = ap.parse_args()
-    if a.quick:
-        a.seeds, a.duration = 1, 10.0
+    a.seeds = a.seeds or (1 if a.quick else 3)
+    a.duration = a.duration or (10.0 if a.quick else 40.0)
     rows = run(a.seeds, a.duration, a.quick)
     print(f"# MSD fits through noise, {cpu_name()}; {a.seeds} seed(s), {a.duration:g} s, every bead's track")
     print(tables(rows, a.seeds))
