@@ -80,7 +80,7 @@ from .helix_constants import (
     STRAIGHT_RTOL,
     VP_MAXEV,
 )
-from .segmentation import confirm_events, noise_given, segmentation_method
+from .segmentation import confirm_fitted_events, noise_given, segment_fits, segmentation_method
 from .tracks import AnalysisInputError, as_tracks, iter_tracks
 
 __all__ = [
@@ -676,50 +676,56 @@ def segment_pieces(
     lo, hi = np.asarray(lo, np.int64), np.asarray(hi, np.int64)
     meth = segmentation_method(method)
     sigma = noise_given(noise_um, POS.shape[1])
-    confirm = None
+    confirm = False
     if sigma is None or meth.name == "window":
         POS_split = POS_period = POS
         split_piece = eng.split_piece
     else:
         POS_split, POS_period = meth.prepare(T, POS, lo, hi, sigma)
         split_piece = meth.split(eng, sigma)
-        if meth.confirm:
-
-            def confirm(t, pos, segs, rows):
-                return confirm_events(t, pos, segs, rows, min_angle_deg, min_points, eng.fit_segments)
-
+        confirm = meth.confirm
     periods = eng.estimate_periods(T, POS_period, lo, hi) if period_s is None else np.full(len(lo), float(period_s))
-    starts, stops, seg_piece, seg_k = [], [], [], []
+    pieces = [
+        split_piece(T[a0:b0], POS_split[a0:b0], periods[j], min_angle_deg, 0.2, 1)
+        for j, (a0, b0) in enumerate(zip(lo.tolist(), hi.tolist()))
+    ]
+    fits = _piece_fits(T, POS, lo, pieces, min_points, eng.fit_segments)
+    fits_k, seg_piece, seg_k = [], [], []
     ev_piece, ev_data = [], []
-    for j, (a0, b0) in enumerate(zip(lo.tolist(), hi.tolist())):
-        segs, rows = split_piece(T[a0:b0], POS_split[a0:b0], periods[j], min_angle_deg, 0.2, 1)
-        if confirm is not None:
-            segs, rows = confirm(T[a0:b0], POS[a0:b0], segs, rows)
+    for j, a0 in enumerate(lo.tolist()):
+        segs, rows = pieces[j]
+        if confirm and len(rows):  # on the track set's rows, as the fits of _piece_fits
+            segs, rows, fits[j] = confirm_fitted_events(
+                T, POS, segs + a0, rows, fits[j], min_angle_deg, min_points, eng.fit_segments
+            )
+            segs = segs - a0
         k = np.flatnonzero(segs[:, 1] - segs[:, 0] >= min_points)
-        starts.append(a0 + segs[k, 0])
-        stops.append(a0 + segs[k, 1])
+        fits_k.append(fits[j][k])
         seg_piece.append(np.full(len(k), j))
         seg_k.append(k)
         ev_piece.append(np.full(len(rows), j))
         ev_data.append(np.column_stack([rows, np.arange(len(rows))]))
-    starts = np.concatenate(starts) if starts else np.empty(0, np.int64)
-    stops = np.concatenate(stops) if stops else np.empty(0, np.int64)
-    if len(starts):
-        fits = eng.fit_segments(T, POS, starts.astype(np.int64), stops.astype(np.int64))
-    else:
-        fits = np.empty((0, len(FIT_FIELDS)))
     ev = np.concatenate(ev_data) if ev_data else np.empty((0, 4))
-    seg_piece = np.concatenate(seg_piece) if seg_piece else np.empty(0, np.int64)
-    seg_k = np.concatenate(seg_k) if seg_k else np.empty(0, np.int64)
-    ev_piece = np.concatenate(ev_piece) if ev_piece else np.empty(0, np.int64)
     return {
-        "fits": fits,
-        "seg_piece": np.array(seg_piece, np.int64),
-        "seg_index": np.array(seg_k, np.int64),
+        "fits": np.concatenate(fits_k) if fits_k else np.empty((0, len(FIT_FIELDS))),
+        "seg_piece": np.array(np.concatenate(seg_piece) if seg_piece else [], np.int64),
+        "seg_index": np.array(np.concatenate(seg_k) if seg_k else [], np.int64),
         "events": ev[:, :3],
-        "ev_piece": np.array(ev_piece, np.int64),
+        "ev_piece": np.array(np.concatenate(ev_piece) if ev_piece else [], np.int64),
         "ev_before": ev[:, 3].astype(np.int64),
     }
+
+
+def _piece_fits(T, POS, lo, pieces, min_points, fit_segments):
+    """The fits of every segment of at least ``min_points`` frames of every piece, in one
+    ``fit_segments`` call on the track set's rows (piece j's segments (K_j, 2) from lo[j]).
+    Returns one (K_j, 15) array of :data:`.helix_constants.FIT_FIELDS` rows per piece, NaN rows
+    for the shorter segments (:func:`microswim.analysis.segmentation.segment_fits`)."""
+    if not pieces:
+        return []
+    segs = np.concatenate([sg + a0 for (sg, _), a0 in zip(pieces, lo.tolist())])
+    fits = segment_fits(T, POS, segs, min_points, fit_segments)
+    return np.split(fits, np.cumsum([len(sg) for sg, _ in pieces])[:-1])
 
 
 def helices(tracks, *, noise_um=None, method=None, **kwargs):

@@ -60,6 +60,7 @@ import numpy as np
 from scipy import signal, stats
 
 from .helix_chords import _as_pieces, cut_at_peaks, estimate_period, piece_windows
+from .helix_constants import FIT_FIELDS
 from .smoothing import smooth_pieces
 from .tracks import AnalysisInputError
 
@@ -71,8 +72,10 @@ __all__ = [
     "SegmentationMethod",
     "axis_angle_threshold",
     "confirm_events",
+    "confirm_fitted_events",
     "noise_given",
     "projected_segments",
+    "segment_fits",
     "segmentation_method",
     "split_threshold",
 ]
@@ -214,34 +217,72 @@ def confirm_events(t, pos, segments, events, min_angle_deg, min_points, fit_segm
 
     t : (N,) s.  pos : (N, 3) raw positions, um.  segments (K, 2) int64, events (K - 1, 3) of
     one piece (a split_piece's output).  fit_segments : an engine's ``fit_segments``.
-    Returns segments (K', 2), events (K' - 1, 3).
+    Returns segments (K', 2), events (K' - 1, 3) (:func:`confirm_fitted_events` without the fits).
     """
-    segs = [tuple(s) for s in np.asarray(segments).tolist()]
-    rows = [tuple(r) for r in np.asarray(events).tolist()]
-    if not rows:
+    if not len(events):
         return segments, events
     T = np.ascontiguousarray(t, dtype=np.float64)
     POS = np.ascontiguousarray(pos, dtype=np.float64)
+    fits = segment_fits(T, POS, segments, min_points, fit_segments)
+    return confirm_fitted_events(T, POS, segments, events, fits, min_angle_deg, min_points, fit_segments)[:2]
 
-    def axis(seg):
+
+def segment_fits(T, POS, segments, min_points, fit_segments):
+    """The fit rows (K, 15) of :data:`.helix_constants.FIT_FIELDS` of the segments (K, 2)
+    T[a:b], POS[a:b] (float64, C-contiguous) by ``fit_segments`` in one call, NaN rows for those
+    of fewer than ``min_points`` frames."""
+    segments = np.asarray(segments, dtype=np.int64).reshape(-1, 2)
+    out = np.full((len(segments), len(FIT_FIELDS)), np.nan)
+    k = np.flatnonzero(segments[:, 1] - segments[:, 0] >= min_points)
+    if len(k):
+        out[k] = fit_segments(T, POS, np.ascontiguousarray(segments[k, 0]), np.ascontiguousarray(segments[k, 1]))
+    return out
+
+
+def confirm_fitted_events(T, POS, segments, events, fits, min_angle_deg, min_points, fit_segments):
+    """:func:`confirm_events` with the segments' fits given and kept: ``fits`` (K, 15) rows of
+    :data:`.helix_constants.FIT_FIELDS` of the segments (NaN rows for those shorter than
+    ``min_points``; :func:`segment_fits`), the axis the first three fields. Each merged segment is
+    fitted once (``fit_segments`` of that segment alone), and only the angles of its two new
+    neighbour pairs are computed again: the same angles, merges and fits as refitting and
+    recomputing everything each time.
+
+    T : (N,) s, POS : (N, 3) um, float64 C-contiguous (the piece's raw positions).
+    Returns segments (K', 2) int64, events (K' - 1, 3), fits (K', 15) of the segments left (the
+    rows given for those not merged, the refits for the merged ones).
+    """
+    segs = [tuple(sg) for sg in np.asarray(segments).tolist()]
+    rows = [tuple(r) for r in np.asarray(events).tolist()]
+    fits = list(np.asarray(fits, dtype=np.float64).reshape(len(segs), len(FIT_FIELDS)))
+    if not rows:
+        return (*_as_pieces(segs, rows), np.array(fits).reshape(-1, len(FIT_FIELDS)))
+
+    def refit(seg):
         a, b = seg
         if b - a < min_points:
-            return np.full(3, np.nan)
-        return fit_segments(T, POS, np.array([a], np.int64), np.array([b], np.int64))[0, :3]
+            return np.full(len(FIT_FIELDS), np.nan)
+        return fit_segments(T, POS, np.array([a], np.int64), np.array([b], np.int64))[0]
 
-    axes = [axis(sg) for sg in segs]
+    def cos_between(k):  # the neighbour pair (k, k + 1)
+        return fits[k][:3] @ fits[k + 1][:3]
+
+    cos = [cos_between(k) for k in range(len(rows))]
     while rows:
-        cos = np.array([axes[k] @ axes[k + 1] for k in range(len(rows))])
         with np.errstate(invalid="ignore"):
-            ang = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+            ang = np.degrees(np.arccos(np.clip(np.array(cos), -1.0, 1.0)))
         k = int(np.argmin(np.where(np.isfinite(ang), ang, np.inf)))
         if not (np.isfinite(ang[k]) and ang[k] < CONFIRM_FRACTION * min_angle_deg):
             break
         merged = (segs[k][0], segs[k + 1][1])
         segs[k : k + 2] = [merged]
-        axes[k : k + 2] = [axis(merged)]
+        fits[k : k + 2] = [refit(merged)]
         del rows[k]
-    return _as_pieces(segs, rows)
+        del cos[k]  # the pair (k, k + 1) merged; the pairs (k - 1, k) and (k, k + 1) are new
+        if k > 0:
+            cos[k - 1] = cos_between(k - 1)
+        if k < len(rows):
+            cos[k] = cos_between(k)
+    return (*_as_pieces(segs, rows), np.array(fits).reshape(-1, len(FIT_FIELDS)))
 
 
 @dataclass(frozen=True)
