@@ -31,7 +31,7 @@ def test_numba_matches_numpy_with_the_cluster_mobility_brownian_and_sedimentatio
     a, b = run_both_backends(sc)
     np.testing.assert_allclose(a.swimmers.pos, b.swimmers.pos, atol=1e-9, rtol=0)
     np.testing.assert_allclose(a.swimmers.quat, b.swimmers.quat, atol=1e-9, rtol=0)
-    M = a.options["cluster_mobility"].clu_M
+    M = a.options["cluster_mobility"].M
     assert np.allclose(M[:6], M[:6].transpose(0, 2, 1)) and not M[6:].any()  # only the cluster group's beads
 
 
@@ -74,7 +74,7 @@ def test_a_passive_brownian_cluster_diffuses_with_the_centre_of_mobilitys_coeffi
         ],
     )
     params, st = init(sc)
-    M = st.options["cluster_mobility"].clu_M[0]
+    M = st.options["cluster_mobility"].M[0]
     c = center_of_mobility(M)
     kT = thermal_energy(293.15)
     D = kT * np.trace(shift(M, c)[:3, :3]) / 3

@@ -114,7 +114,7 @@ def test_the_ou_force_wobble_moves_the_bead():
 def test_white_noise_default_has_no_ou_state_and_writes_no_field():
     sc = scenario(microswimmers=[{"count": 3}])
     params, st = init(sc)
-    assert not st.options["oscillation"].osc_rho.any() and not st.options["oscillation"].osc.any()
+    assert not st.options["oscillation"].rho.any() and not st.options["oscillation"].osc.any()
     assert "oscillation_correlation_time" not in sc.to_toml()
 
 

@@ -13,7 +13,8 @@ Arguments: ``(n_steps, step0, *call)``, ``call`` a :class:`SwimmerCall` or :clas
 named records (state.py's Pathway, Box, WallRules, FreeGroups, Propulsion, Swimmers, FreeCells,
 this module's Events, and the active options' records), built once per run by
 driver.py. These two functions are templates: engine/compose.py writes each run's kernel from
-them and its active options' code (``# @option: PLACE`` lines). The kernels read the records'
+them and its active options' code (``# @option: PLACE`` lines, declared with the names each place
+offers in :data:`SWIMMER_PLACES` and :data:`FREE_PLACES`). The kernels read the records'
 fields by name into locals before the parallel loop; inside it, the block work arrays' rows are
 named constants (GEO_*, FT_*, PH_*, ...).
 
@@ -199,9 +200,6 @@ PH_POS, PH_HEAD, PH_ROWS = 0, 3, 6  # ph: a free cell's position (um) and headin
 CP_V_RUN, CP_V_TUMBLE, CP_DIFFUSES, CP_COS, CP_SIN = range(5)  # cp: a free cell's swimming constants
 CP_ROWS = 5
 AZ_SIN, AZ_COS, AZ_ROWS = 0, 1, 2  # az: sin and cos of the rotational-diffusion azimuth
-# draw slots 1-3 of a body stream in a step (slot 0 is c itself): the uniforms of the free cells'
-# three translational kick normals, as brownian.kick_normals draws its z0, z1, z2
-_KICK_U1, _KICK_U2, _KICK_U3 = np.uint64(1), np.uint64(2), np.uint64(3)
 
 
 @njit(**_OPTS)
@@ -217,13 +215,134 @@ BLOCK = 256  # bacteria per batch: the unit of parallel work and of the vectoris
 NORMALS_BATCH = 64  # at least this many wobble draws per vectorised Box-Muller pass (several steps of a small block)
 
 
+# ------------------------------------------------------------------------------------------ places
+# Where an option's code goes in the two templates below, and which of the kernel's names it may use
+# there. An option's code at a place is a Python function whose arguments are the names it reads
+# (model/option.py); engine/compose.py inlines its body at the place's ``# @option: NAME`` line and
+# refuses a name the place does not offer, an assignment to one it does not let the code write, and
+# a clash. tests/test_options.py holds these declarations against the templates' source (every name
+# bound before its place) and against the table of docs/architecture.md, which is generated from them.
+
+
+class Place(NamedTuple):
+    """One place of a template kernel (its ``# @option: NAME`` line) and the names an option may use there.
+
+    The code sees the names of the kernel's levels up to ``level`` (:class:`KernelPlaces`), and
+    ``reads``; ``writes`` are the names it may assign (a scalar local such as ``Flx``) or write into
+    (an array such as ``geo``), and read. Its own record's arrays it may always write into."""
+
+    name: str
+    level: str  # the loop it sits in: one of its KernelPlaces' levels
+    where: str  # when it runs, for the docs
+    reads: tuple[str, ...] = ()
+    writes: tuple[str, ...] = ()
+
+
+class KernelPlaces(NamedTuple):
+    """The places of one template kernel, in the order of its source, and its levels: the loops the
+    places sit in, outermost first, each with the names bound there that an option may read."""
+
+    kernel: str  # "swimmer" or "free"
+    levels: tuple[tuple[str, tuple[str, ...]], ...]  # (level, names), outermost first
+    places: tuple[Place, ...]
+
+    def place(self, name: str) -> Place | None:
+        """The place called ``name`` (None if the kernel has none)."""
+        return next((p for p in self.places if p.name == name), None)
+
+    def readable(self, place: Place) -> frozenset:
+        """Every kernel name an option's code may read at ``place``: its levels' names, reads and writes."""
+        names = set(place.reads) | set(place.writes)
+        for level, level_names in self.levels:
+            names |= set(level_names)
+            if level == place.level:
+                break
+        return frozenset(names)
+
+
+_LOAD = ("Flx", "Fly", "Flz", "Tlx", "Tly", "Tlz")  # the bead's lab-frame force (pN) and torque (pN um)
+_FACTORS = ("wfx", "wfy", "wfz", "gfx", "gfy", "gfz", "dfx", "dfy", "dfz")  # its mobility factors and slopes
+_VELOCITY = ("vx", "vy", "vz", "ox", "oy", "oz")  # its lab-frame velocity (um/s) and angular velocity (rad/s)
+
+SWIMMER_PLACES = KernelPlaces(
+    kernel="swimmer",
+    levels=(
+        (
+            "call",
+            (
+                *("n_steps", "step0", "dt", "ligand", "ligand_grid", "path", "box", "walls", "sw", "prop"),
+                *("has_box", "low", "high", "pos", "quat", "radius", "mu_t", "mu_r", "trap", "offsets"),
+                *("r", "e", "u", "w", "sense", "m", "motor", "a", "start"),
+            ),
+        ),
+        (
+            "block",
+            (
+                *("s0", "s1", "b0", "b1", "nb", "mm", "aa", "hh", "mo", "st", "geo", "ft", "zz", "KB"),
+                *("GEO_E", "GEO_U", "GEO_W", "GEO_R", "GEO_SENSE", "FT_F", "FT_T", "ZZ_F", "ZZ_T", "ZZ_ROWS"),
+            ),
+        ),
+        ("step", ("k", "step", "t0", "c")),
+        ("bead", ("s", "qw", "qx", "qy", "qz")),
+    ),
+    places=(
+        Place("setup", "call", "before the parallel loop"),
+        Place("block", "block", "each block of cells, before its steps"),
+        Place("wobble", "step", "after the step's wobble normals, `zz[:, zo:zo + nb]`", ("zo",), ("zz",)),
+        Place("frames", "step", "after the cells' forces and torques `ft` (body frame)", (), ("geo",)),
+        Place("step", "step", "each step, before the beads"),
+        Place("load", "bead", "each mobile bead: its lab-frame load", (), _LOAD),
+        Place("mobility", "bead", "its mobility factors: `wf*`, `gf*` (1) and `df*` (0)", _LOAD, _FACTORS),
+        Place("velocity", "bead", "its lab-frame velocities", _LOAD + _FACTORS, (*_VELOCITY, "geo")),
+        Place(
+            "kick",
+            "bead",
+            "after the screw motion: its new position `p*` and `quat[s]`",
+            _LOAD + _FACTORS + _VELOCITY,
+            ("px", "py", "pz", "quat"),
+        ),
+        Place("writeback", "block", "each block, after its steps", (), ("e", "u", "w")),
+    ),
+)
+
+FREE_PLACES = KernelPlaces(
+    kernel="free",
+    levels=(
+        (
+            "call",
+            (
+                *("n_steps", "step0", "dt", "ligand", "ligand_grid", "path", "box", "walls", "groups", "fr"),
+                *("bsize", "has_box", "low", "high", "pos", "hd", "group", "trap", "m", "motor", "a", "start"),
+            ),
+        ),
+        ("block", ("b0", "b1", "nb", "mm", "aa", "mo", "st", "tr", "tf", "ph", "PH_POS", "PH_HEAD")),
+        ("step", ("k", "step", "t0", "c")),
+    ),
+    places=(
+        Place("setup", "call", "before the parallel loop"),
+        Place("block", "block", "each block of cells, before its steps"),
+        Place("move", "step", "each step, after the swimming move (positions and headings in `ph`)", (), ("ph",)),
+    ),
+)
+
+
+def frames_writeback(nb, b0, e, u, w, geo, GEO_E, GEO_U, GEO_W):
+    """The kernel's own code at the swimmer kernel's ``writeback`` place while an active option moves
+    the cells' frames (``Option.moves_frames``): the block's frames written back (engine/compose.py)."""
+    for q in range(nb):
+        for d in range(3):
+            e[b0 + q, d] = geo[GEO_E + d, q]
+            u[b0 + q, d] = geo[GEO_U + d, q]
+            w[b0 + q, d] = geo[GEO_W + d, q]
+
+
 @njit(parallel=True, **_OPTS)
 def advance_swimmers(n_steps, step0, dt, ligand, ligand_grid, path, box, walls, sw, prop, blocks, ev, opts):
     """Advance S microswimmers by n_steps (see setup.py for the order of a step).
 
     The template of the paper's model (engine/compose.py): ``# @option: PLACE`` lines are where a
-    physical option's code goes (model/option.py; docs/architecture.md lists the places and their
-    locals); with every option off this function runs as it is.
+    physical option's code goes (model/option.py; :data:`SWIMMER_PLACES` declares the places and the
+    names each offers); with every option off this function runs as it is.
 
     Records (:class:`SwimmerCall`): ``dt`` (s), ``ligand`` the field and ``ligand_grid`` a grid
     field's array, ``path`` the pathway, ``box`` and ``walls`` the domain, ``sw`` the state's own

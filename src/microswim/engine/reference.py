@@ -7,6 +7,8 @@ the kernels, so the two agree to rounding, noise included. Slow; for tests and f
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from ..model.fields import field_values
@@ -24,7 +26,40 @@ from ..model.rotations import perpendicular_basis, quat_mul, quat_normalize, qua
 from ..model.walls import EVENT_RELEASE, HELD, NONE, STUCK, apply_walls
 from ..numerics.rng import SLOT_EXTRA, SLOT_FORCE, SLOT_SWITCH, SLOT_TORQUE, counter, normal_pair, uniform
 from .options import active, numpy_hooks
-from .state import EVENT_DTYPE, Params, Pathway, Propulsion, State
+from .state import EVENT_DTYPE, FreeCells, FreeGroups, Params, Pathway, Propulsion, State, Swimmers
+
+
+class SwimmerStep(NamedTuple):
+    """What the reference's swimmer step offers an option's NumPy hook at a place (the kernel's places,
+    the kernel's quantities): ``hook(step, record)`` returns the step with the fields it changes
+    replaced (``step._replace(force=...)``), or the step itself. Fields the step has not reached are None."""
+
+    params: Params
+    sw: Swimmers  # the state's own record (a hook may turn its frames e, u, w in place)
+    step: int  # the step's index
+    t0: float  # its start time, s
+    slot: int | None = None  # wobble: the column of the normals, 0 the force's, 2 the torque's
+    z1: np.ndarray | None = None  # wobble: (B,) this step's wobble normals of that column
+    z2: np.ndarray | None = None
+    Q: np.ndarray | None = None  # load on: (S, 4) the beads' orientations at the start of the step
+    force: np.ndarray | None = None  # load on: (S, 3) lab-frame force on each bead, pN
+    torque: np.ndarray | None = None  # load on: (S, 3) lab-frame torque about its centre, pN um
+    fac: np.ndarray | None = None  # mobility on: (S, 9) hydro.wall_factors' columns; None: the bare bead's
+    v: np.ndarray | None = None  # velocity on: (S, 3) lab-frame velocity, um/s
+    om: np.ndarray | None = None  # velocity on: (S, 3) lab-frame angular velocity, rad/s
+    mobile: np.ndarray | None = None  # velocity on: (S,) bool, not held by a wall
+    d: np.ndarray | None = None  # kick: (S, 3) the screw motion's displacement, um
+    qn: np.ndarray | None = None  # kick: (S, 4) the orientations after it
+
+
+class FreeStep(NamedTuple):
+    """What the reference's free-cell step offers an option's hook at ``move`` (after the swimming move)."""
+
+    params: Params
+    fr: FreeCells  # the state's own record (a hook moves fr.pos in place)
+    groups: FreeGroups  # each cell's group constants (one row per cell)
+    step: int
+    stuck: np.ndarray  # the cells stuck to a wall (indices): they slide along it only
 
 
 def _draw(start, step, slot):
@@ -60,6 +95,7 @@ def _step_swimmers(p: Params, state: State, step: int, opts: tuple) -> list:
     hooks = lambda place: numpy_hooks(opts, state, place)  # noqa: E731
     dt = p.dt
     t0 = step * dt
+    at = SwimmerStep(p, sw, step, t0)
     _, events = _release(sw.trap, sw.release, sw.trap_face, t0, dt, 0)
     owner = sw.owner
     S = len(sw.radius)
@@ -74,8 +110,10 @@ def _step_swimmers(p: Params, state: State, step: int, opts: tuple) -> list:
 
     def directions(slot, rel):
         z1, z2 = normal_pair(_draw(sw.start, step, slot), _draw(sw.start, step, slot + 1))
+        wob = at._replace(slot=slot - SLOT_FORCE, z1=z1, z2=z2)
         for hook, rec in hooks("wobble"):  # e.g. Ornstein-Uhlenbeck wobbles
-            z1, z2 = hook(p, sw, rec, slot - SLOT_FORCE, z1, z2)
+            wob = hook(wob, rec)
+        z1, z2 = wob.z1, wob.z2
         d = wobble(e[:, 0], e[:, 1], e[:, 2], u[:, 0], u[:, 1], u[:, 2], w[:, 0], w[:, 1], w[:, 2], z1, z2, rel)
         return np.where((rel > 0)[:, None], np.stack(d, 1), e)
 
@@ -85,29 +123,31 @@ def _step_swimmers(p: Params, state: State, step: int, opts: tuple) -> list:
     F = np.stack([np.bincount(owner, df[:, k], minlength=S) for k in range(3)], 1)
     T = np.stack([np.bincount(owner, torque[:, k], minlength=S) for k in range(3)], 1)
     for hook, rec in hooks("frames"):  # e.g. the tumble swivel
-        hook(p, sw, rec, step)
+        at = hook(at, rec)
     mobile = sw.trap == NONE
     Q = sw.quat
     force = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], F[:, 0], F[:, 1], F[:, 2]), 1)
     torque = np.stack(quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], T[:, 0], T[:, 1], T[:, 2]), 1)
+    at = at._replace(Q=Q, force=force, torque=torque)
     for hook, rec in hooks("load"):  # lab-frame forces and torques on the beads, e.g. magnetic
-        force, torque = hook(p, sw, rec, t0, Q, force, torque)
-    v = force * sw.mu_t[:, None]
-    om = torque * sw.mu_r[:, None]
-    fac = None  # the mobility's factors (hydro.wall_factors' nine columns), None: the bare bead's
-    for hook, rec in hooks("mobility"):
-        fac = hook(p, sw, rec)
+        at = hook(at, rec)
+    v = at.force * sw.mu_t[:, None]
+    om = at.torque * sw.mu_r[:, None]
+    for hook, rec in hooks("mobility"):  # the mobility's factors, e.g. the walls'
+        at = hook(at, rec)
+    fac = at.fac
     if fac is not None:
         v = v * fac[:, 0:3]
         om = om * fac[:, 6:9]
+    at = at._replace(v=v, om=om, mobile=mobile)
     for hook, rec in hooks("velocity"):  # e.g. the cluster mobility, soft flagella
-        v, om = hook(p, sw, rec, Q, force, torque, v, om, mobile)
+        at = hook(at, rec)
+    v, om = at.v, at.om
     motion = screw_motion(v[:, 0], v[:, 1], v[:, 2], om[:, 0], om[:, 1], om[:, 2], dt)
-    d = np.stack(motion[:3], 1)
-    dq = motion[3:]
-    qn = np.stack(quat_normalize(*quat_mul(*dq, Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3])), 1)
+    at = at._replace(d=np.stack(motion[:3], 1), qn=np.stack(quat_normalize(*quat_mul(*motion[3:], *Q.T)), 1))
     for hook, rec in hooks("kick"):  # e.g. Brownian kicks after the screw motion
-        d, qn = hook(p, sw, rec, step, Q, d, qn, fac)
+        at = hook(at, rec)
+    d, qn = at.d, at.qn
     sw.pos[mobile] += d[mobile]
     sw.quat[mobile] = qn[mobile]
     if p.has_box:
@@ -169,8 +209,9 @@ def _step_free(p: Params, state: State, step: int, offset: int, opts: tuple) -> 
     d[stuck, fr.trap_face[stuck] // 2] = 0.0
     d[fr.trap == HELD] = 0.0
     fr.pos[:] += d
-    for hook, _ in numpy_hooks(opts, state, "move"):  # e.g. Brownian kicks
-        hook(p, fr, g, step, stuck)
+    at = FreeStep(p, fr, g, step, stuck)
+    for hook, rec in numpy_hooks(opts, state, "move"):  # e.g. Brownian kicks
+        at = hook(at, rec)
     if p.has_box:
         u_res = _draw(fr.start, step, SLOT_EXTRA + 1)
         moved = apply_walls(

@@ -17,15 +17,17 @@ streams, so switching Brownian motion on leaves every other random number of a r
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
 from numba.extending import register_jitable
 
 from ..numerics.rng import counter, normal_pair, stream_start, uniform
+from ..numerics.vecmath import sincos_2pi, vlog
 from .option import KernelCode, Option, var
 from .rotations import quat_from_rotvec, quat_mul, quat_normalize
-from .walls import HELD
+from .walls import HELD, STUCK
 
 BOLTZMANN = 1.380649e-5  # pN um / K
 _BODY_TAG = np.uint64(0x426F6479)  # 'Body': keeps body streams apart from bacterium streams
@@ -71,11 +73,11 @@ def kick_array(bstart, step):
     return np.stack(kick_normals(bstart, np.full(1, counter(step, 0))), 1)
 
 
-def _numpy_kick(params, sw, rec, step, Q, d, qn, fac):
+def _numpy_kick(step, rec):
     """Reference: the beads' kicks after the screw motion; with the walls' hydrodynamics (``fac``,
     hydro.wall_factors' nine columns) the kicks of the local mobility and the Ito drift kT div(M) dt."""
-    dt = params.dt
-    z = kick_array(sw.bstart, step)
+    dt, fac, d = step.params.dt, step.fac, step.d
+    z = kick_array(step.sw.bstart, step.step)
     if fac is not None:
         d = (
             d
@@ -86,16 +88,72 @@ def _numpy_kick(params, sw, rec, step, Q, d, qn, fac):
     else:
         d = d + np.sqrt(2.0 * rec.diff_t * dt)[:, None] * z[:, :3]
         rv = np.sqrt(2.0 * rec.diff_r * dt)[:, None] * z[:, 3:]
-    qn = np.stack(quat_normalize(*quat_mul(*quat_from_rotvec(rv[:, 0], rv[:, 1], rv[:, 2]), *qn.T)), 1)
-    return d, qn
+    qn = np.stack(quat_normalize(*quat_mul(*quat_from_rotvec(rv[:, 0], rv[:, 1], rv[:, 2]), *step.qn.T)), 1)
+    return step._replace(d=d, qn=qn)
 
 
-def _numpy_move(params, fr, g, step, stuck):
+def _numpy_move(step, rec):
     """Reference: the free cells' kicks, masked like their swimming step (held cells stay, stuck ones slide)."""
-    kick = np.sqrt(2.0 * g.D_brown * params.dt)[:, None] * kick_array(fr.bstart, step)[:, :3]
+    fr, stuck = step.fr, step.stuck
+    kick = np.sqrt(2.0 * step.groups.D_brown * step.params.dt)[:, None] * kick_array(fr.bstart, step.step)[:, :3]
     kick[stuck, fr.trap_face[stuck] // 2] = 0.0
     kick[fr.trap == HELD] = 0.0
     fr.pos[:] += kick
+    return step
+
+
+def _kernel_setup(sw):
+    """Kernel, before the parallel loop: each bead's body stream."""
+    bstart = sw.bstart
+    return bstart
+
+
+def _kernel_kick(s, c, dt, px, py, pz, quat, wfx, wfy, wfz, gfx, gfy, gfz, dfx, dfy, dfz, diff_t, diff_r, bstart):
+    """Kernel, each mobile bead after its screw motion: the thermal kicks of its position and orientation."""
+    z0, z1, z2, z3, z4, z5 = kick_normals(bstart[s], c)
+    kt, kr = math.sqrt(2.0 * diff_t[s] * dt), math.sqrt(2.0 * diff_r[s] * dt)
+    # Ito drift kT div(M) dt of the position-dependent mobility (0 without walls' hydrodynamics)
+    px = px + kt * math.sqrt(wfx) * z0 + diff_t[s] * dfx * dt
+    py = py + kt * math.sqrt(wfy) * z1 + diff_t[s] * dfy * dt
+    pz = pz + kt * math.sqrt(wfz) * z2 + diff_t[s] * dfz * dt
+    bw, bx, by, bz = quat_from_rotvec(kr * math.sqrt(gfx) * z3, kr * math.sqrt(gfy) * z4, kr * math.sqrt(gfz) * z5)
+    quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(
+        *quat_mul(bw, bx, by, bz, quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3])
+    )
+    return px, py, pz
+
+
+def _free_setup(groups, fr):
+    """Free-cell kernel, before the parallel loop: the groups' coefficients and each cell's body stream."""
+    D_brown, bstart = groups.D_brown, fr.bstart
+    return D_brown, bstart
+
+
+def _free_block(b0, b1, nb, dt, group, D_brown, bstart):
+    """Free-cell kernel, each block: its cells' streams and kick sizes."""
+    bst = bstart[b0:b1].copy()
+    kick = np.empty(nb)  # Brownian step s.d. sqrt(2 D dt), um
+    for q in range(nb):
+        kick[q] = math.sqrt(2.0 * D_brown[group[b0 + q]] * dt)
+    return bst, kick
+
+
+def _free_move(nb, c, tr, tf, ph, PH_POS, bst, kick):
+    """Free-cell kernel, each step after the swimming move: the kicks (vectorised), held cells stay,
+    stuck ones slide."""
+    for q in range(nb):
+        sq = bst[q]
+        rad = math.sqrt(-2.0 * vlog(uniform(sq, c)))
+        sn, cs = sincos_2pi(uniform(sq, c + _U1))
+        rad2 = math.sqrt(-2.0 * vlog(uniform(sq, c + _U2)))
+        _, cs2 = sincos_2pi(uniform(sq, c + _U3))
+        tq = tr[q]
+        kq = kick[q] * np.float64(tq != HELD)
+        ax = tf[q] // 2
+        stuck = tq == STUCK
+        ph[PH_POS, q] += kq * rad * cs * np.float64(not (stuck and ax == 0))
+        ph[PH_POS + 1, q] += kq * rad * sn * np.float64(not (stuck and ax == 1))
+        ph[PH_POS + 2, q] += kq * rad2 * cs2 * np.float64(not (stuck and ax == 2))
 
 
 OPTION = Option(
@@ -105,51 +163,12 @@ OPTION = Option(
     build=build,
     swimmer=KernelCode(
         active=lambda params, rec: bool(rec.diff_t.any() or rec.diff_r.any()),
-        reads=("diff_t", "diff_r"),
-        imports={"kick_normals": __name__, "quat_from_rotvec": "microswim.model.rotations"},
-        places={
-            "setup": "bstart = sw.bstart  # each bead's body stream",
-            "kick": """
-z0, z1, z2, z3, z4, z5 = kick_normals(bstart[s], c)
-kt, kr = math.sqrt(2.0 * diff_t[s] * dt), math.sqrt(2.0 * diff_r[s] * dt)
-# Ito drift kT div(M) dt of the position-dependent mobility (0 without walls' hydrodynamics)
-px = px + kt * math.sqrt(wfx) * z0 + diff_t[s] * dfx * dt
-py = py + kt * math.sqrt(wfy) * z1 + diff_t[s] * dfy * dt
-pz = pz + kt * math.sqrt(wfz) * z2 + diff_t[s] * dfz * dt
-bw, bx, by, bz = quat_from_rotvec(kr * math.sqrt(gfx) * z3, kr * math.sqrt(gfy) * z4, kr * math.sqrt(gfz) * z5)
-quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3] = quat_normalize(
-    *quat_mul(bw, bx, by, bz, quat[s, 0], quat[s, 1], quat[s, 2], quat[s, 3])
-)
-""",
-        },
+        places={"setup": _kernel_setup, "kick": _kernel_kick},
     ),
     free=KernelCode(
         active=lambda params, rec: bool((params.groups.D_brown > 0).any()),
-        places={
-            "setup": "D_brown, bstart = groups.D_brown, fr.bstart",
-            "block": """
-bst = bstart[b0:b1].copy()
-kick = np.empty(nb)  # Brownian step s.d. sqrt(2 D dt), um
-for q in range(nb):
-    kick[q] = math.sqrt(2.0 * D_brown[group[b0 + q]] * dt)
-""",
-            "move": """
-# Brownian kicks (vectorised), held cells stay, stuck ones slide
-for q in range(nb):
-    sq = bst[q]
-    rad = math.sqrt(-2.0 * vlog(uniform(sq, c)))
-    sn, cs = sincos_2pi(uniform(sq, c + _KICK_U1))
-    rad2 = math.sqrt(-2.0 * vlog(uniform(sq, c + _KICK_U2)))
-    _, cs2 = sincos_2pi(uniform(sq, c + _KICK_U3))
-    tq = tr[q]
-    kq = kick[q] * np.float64(tq != HELD)
-    ax = tf[q] // 2
-    stuck = tq == STUCK
-    ph[PH_POS, q] += kq * rad * cs * np.float64(not (stuck and ax == 0))
-    ph[PH_POS + 1, q] += kq * rad * sn * np.float64(not (stuck and ax == 1))
-    ph[PH_POS + 2, q] += kq * rad2 * cs2 * np.float64(not (stuck and ax == 2))
-""",
-        },
+        places={"setup": _free_setup, "block": _free_block, "move": _free_move},
     ),
     numpy={"kick": _numpy_kick, "move": _numpy_move},
+    prefix="brown",
 )

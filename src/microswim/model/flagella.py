@@ -122,16 +122,44 @@ def build(scenario, params, sw, layout) -> SoftFlagella:
     )
 
 
-def _numpy_velocity(params, sw, rec, Q, force, torque, v, om, mobile):
+def _numpy_velocity(step, rec):
     """Reference: each soft bundle's frame turned toward the flow at its attachment point (mobile beads)."""
+    sw, Q, v, om = step.sw, step.Q, step.v, step.om
     owner = sw.owner
     vb = quat_rotate(Q[:, 0], -Q[:, 1], -Q[:, 2], -Q[:, 3], v[:, 0], v[:, 1], v[:, 2])
     ob = quat_rotate(Q[:, 0], -Q[:, 1], -Q[:, 2], -Q[:, 3], om[:, 0], om[:, 1], om[:, 2])
     g = attachment_flow(*(c[owner] for c in vb), *(c[owner] for c in ob), sw.r[:, 0], sw.r[:, 1], sw.r[:, 2])
     frame = np.stack(relax_bundle(*sw.e.T, *sw.u.T, *g, rec.soft), 1)
-    upd = (rec.soft > 0) & mobile[owner]
+    upd = (rec.soft > 0) & step.mobile[owner]
     sw.e[upd], sw.u[upd], sw.w[upd] = frame[upd, 0:3], frame[upd, 3:6], frame[upd, 6:9]
-    return v, om
+    return step
+
+
+def _kernel_block(b0, b1, soft):
+    """Kernel, each block: a private copy of its cells' drag rates."""
+    sk = soft[b0:b1].copy()
+    return sk
+
+
+def _kernel_velocity(s, b0, offsets, qw, qx, qy, qz, vx, vy, vz, ox, oy, oz, geo, GEO_E, GEO_U, GEO_W, GEO_R, sk):
+    """Kernel, each mobile bead: its soft bundles turned toward the flow at their attachment points
+    (the frames' rows of geo)."""
+    bvx, bvy, bvz = quat_rotate(qw, -qx, -qy, -qz, vx, vy, vz)
+    bwx, bwy, bwz = quat_rotate(qw, -qx, -qy, -qz, ox, oy, oz)
+    for q in range(offsets[s] - b0, offsets[s + 1] - b0):
+        if sk[q] > 0.0:
+            gx, gy, gz = attachment_flow(
+                bvx, bvy, bvz, bwx, bwy, bwz, geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q]
+            )
+            (
+                geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
+                geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
+                geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
+            ) = relax_bundle(
+                geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
+                geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
+                gx, gy, gz, sk[q],
+            )  # fmt: skip
 
 
 OPTION = Option(
@@ -141,31 +169,9 @@ OPTION = Option(
     build=build,
     swimmer=KernelCode(
         active=lambda params, rec: bool(rec.soft.any()),
-        reads=("soft",),
-        imports={"attachment_flow": __name__, "relax_bundle": __name__},
-        places={
-            "block": "sk = soft[b0:b1].copy()",
-            "velocity": """
-# bundles turn toward the flow at their attachment points
-bvx, bvy, bvz = quat_rotate(qw, -qx, -qy, -qz, vx, vy, vz)
-bwx, bwy, bwz = quat_rotate(qw, -qx, -qy, -qz, ox, oy, oz)
-for q in range(offsets[s] - b0, offsets[s + 1] - b0):
-    if sk[q] > 0.0:
-        gx, gy, gz = attachment_flow(
-            bvx, bvy, bvz, bwx, bwy, bwz, geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q]
-        )
-        (
-            geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
-            geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
-            geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
-        ) = relax_bundle(
-            geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
-            geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
-            gx, gy, gz, sk[q],
-        )
-""",
-        },
+        places={"block": _kernel_block, "velocity": _kernel_velocity},
     ),
     numpy={"velocity": _numpy_velocity},
     moves_frames=True,
+    prefix="soft",
 )

@@ -103,11 +103,21 @@ def build(scenario, params, sw, layout) -> WallHydro:
 _NO_WALL = np.array([1.0, 1, 1, 0, 0, 0, 1, 1, 1])  # wall_factors far from every wall
 
 
-def _numpy_mobility(params, sw, rec):
+def _numpy_mobility(step, rec):
     """Reference: the (S, 9) factors of wall_factors at the start of the step (no correction where
     whyd is 0)."""
+    sw, params = step.sw, step.params
     fac = np.stack(wall_factors(sw.pos[:, 0], sw.pos[:, 1], sw.pos[:, 2], sw.radius, params.low, params.high), 1)
-    return np.where(rec.whyd[:, None] != 0, fac, _NO_WALL)
+    return step._replace(fac=np.where(rec.whyd[:, None] != 0, fac, _NO_WALL))
+
+
+def _kernel_mobility(s, pos, radius, low, high, whyd, wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz):
+    """Kernel, each mobile bead: its mobility factors near the walls."""
+    if whyd[s] != 0.0:
+        wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz = wall_factors(
+            pos[s, 0], pos[s, 1], pos[s, 2], radius[s], low, high
+        )
+    return wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz
 
 
 OPTION = Option(
@@ -117,14 +127,8 @@ OPTION = Option(
     build=build,
     swimmer=KernelCode(
         active=lambda params, rec: bool(params.has_box and rec.whyd.any()),
-        reads=("whyd",),
-        imports={"wall_factors": __name__},
-        places={
-            "mobility": """
-if whyd[s] != 0.0:
-    wfx, wfy, wfz, dfx, dfy, dfz, gfx, gfy, gfz = wall_factors(pos[s, 0], pos[s, 1], pos[s, 2], radius[s], low, high)
-""",
-        },
+        places={"mobility": _kernel_mobility},
     ),
     numpy={"mobility": _numpy_mobility},
+    prefix="whyd",
 )

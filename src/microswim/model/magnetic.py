@@ -80,10 +80,25 @@ def _field(rec: MagneticArrays, t):
     return field_at(rec.B_static, rec.B_rotating, rec.frequency, rec.rotation_u, rec.rotation_w, t)
 
 
-def _numpy_load(params, sw, rec, t0, Q, force, torque):
+def _numpy_load(step, rec):
     """Reference: the torque (R m) x B(t) added to the beads' lab-frame torques (S, 3)."""
+    Q = step.Q
     mlab = quat_rotate(Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3], rec.mag[:, 0], rec.mag[:, 1], rec.mag[:, 2])
-    return force, torque + np.stack(cross(*mlab, *_field(rec, t0)), 1)
+    return step._replace(torque=step.torque + np.stack(cross(*mlab, *_field(rec, step.t0)), 1))
+
+
+def _kernel_step(t0, B_static, B_rotating, frequency, rotation_u, rotation_w):
+    """Kernel, each step: the field B(t0), handed on to the beads."""
+    Bx, By, Bz = field_at(B_static, B_rotating, frequency, rotation_u, rotation_w, t0)
+    return Bx, By, Bz
+
+
+def _kernel_load(s, qw, qx, qy, qz, mag, Bx, By, Bz, Tlx, Tly, Tlz):
+    """Kernel, each mobile bead: the torque (R m) x B added to its lab-frame torque."""
+    mx, my, mz = quat_rotate(qw, qx, qy, qz, mag[s, 0], mag[s, 1], mag[s, 2])
+    tx, ty, tz = cross(mx, my, mz, Bx, By, Bz)
+    Tlx, Tly, Tlz = Tlx + tx, Tly + ty, Tlz + tz
+    return Tlx, Tly, Tlz
 
 
 OPTION = Option(
@@ -93,16 +108,8 @@ OPTION = Option(
     build=build,
     swimmer=KernelCode(
         active=lambda params, rec: bool(rec.mag.any()),
-        reads=("mag", "B_static", "B_rotating", "frequency", "rotation_u", "rotation_w"),
-        imports={"field_at": __name__},
-        places={
-            "step": "Bx, By, Bz = field_at(B_static, B_rotating, frequency, rotation_u, rotation_w, t0)",
-            "load": """
-mx, my, mz = quat_rotate(qw, qx, qy, qz, mag[s, 0], mag[s, 1], mag[s, 2])
-tx, ty, tz = cross(mx, my, mz, Bx, By, Bz)
-Tlx, Tly, Tlz = Tlx + tx, Tly + ty, Tlz + tz
-""",
-        },
+        places={"step": _kernel_step, "load": _kernel_load},
     ),
     numpy={"load": _numpy_load},
+    prefix="mag",
 )

@@ -5,16 +5,20 @@ model module as one :class:`Option`, registered by one line in ``engine/options.
 
 * ``record``: a NamedTuple class of its arrays (each field a ``state.var(...)`` with its shape, unit
   and whether it is checkpointed), built once per run by ``build``;
-* ``swimmer`` / ``free``: its source in the numba kernels, as :class:`KernelCode` placed at the
-  template's named places (``# @option: PLACE`` lines of ``engine/kernels.py``), with the test
-  ``active(params, record)`` of whether a run uses it; ``engine/compose.py`` composes the kernel
-  of the active options, so an option off leaves the compiled step without its code (the
-  paper's model when every option is off);
-* ``numpy``: its code in the NumPy reference, one function per place (``engine/reference.py``
-  calls them at the same places), so the two backends stay side by side in one module.
+* ``swimmer`` / ``free``: its code in the numba kernels, as :class:`KernelCode`: one plain Python
+  function per place of the template (``engine/kernels.py`` declares the places and the names each
+  offers), whose arguments are the names it reads there: the kernel's, its record's fields, and
+  the names its functions at earlier places returned; it returns the kernel names it writes and
+  the names it hands on. ``engine/compose.py`` inlines the bodies of the active options' functions
+  at their places, with the option's own names prefixed, so an option off leaves the compiled step
+  without its code (the paper's model when every option is off); with ``active(params, record)``
+  the run decides whether its kernel carries the code;
+* ``numpy``: its code in the NumPy reference, one function per place, each ``hook(step, record) ->
+  step`` on the reference's step record (``engine/reference.py`` calls them at the same places), so
+  the two backends stay side by side in one module.
 
-The places, their local names and the reference's signatures are listed in
-``docs/architecture.md`` ("Options once").
+The places and the names they offer are listed in ``docs/architecture.md`` ("Options once"),
+generated from ``engine/kernels.py``'s declarations.
 """
 
 from __future__ import annotations
@@ -79,16 +83,17 @@ class Layout(NamedTuple):
 
 @dataclass(frozen=True)
 class KernelCode:
-    """An option's source in one kernel. ``places`` maps a place of the template to the lines that go
-    there (written at the place's indentation, with the kernel's local names); ``reads`` lists the
-    record's fields the code reads, bound to locals of the same name before the parallel loop
-    (an array read from a record inside the step loop would touch its reference count there);
-    ``imports`` maps a global name the code uses to the module that defines it."""
+    """An option's code in one kernel. ``places`` maps a place of the template to a function: its
+    arguments are the names it reads there (the kernel's names the place offers, its record's fields,
+    and names its functions at earlier places of the kernel returned), its body the code, and its
+    ``return`` the names it writes (kernel names the place lets it write) or hands on to later
+    places (names of its own). Globals it uses come from its module (imported there, so that ruff
+    checks them). ``engine/compose.py`` inlines the body; the record's fields it reads are bound
+    before the parallel loop (an array read from a record inside the step loop would touch its
+    reference count there)."""
 
-    places: dict[str, str]
+    places: dict[str, Callable]
     active: Callable  # (params, record) -> bool: whether this run's kernel carries the code
-    reads: tuple[str, ...] = ()
-    imports: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -101,8 +106,17 @@ class Option:
     build: Callable  # (scenario, params, swimmers, layout) -> record (swimmers: the core state.Swimmers)
     swimmer: KernelCode | None = None
     free: KernelCode | None = None
-    numpy: dict[str, Callable] = field(default_factory=dict)  # place -> the reference's function
+    # place -> the reference's function hook(step, record) -> step (engine/reference.py's step records)
+    numpy: dict[str, Callable] = field(default_factory=dict)
     # the option turns the attached cells' frames (e, u, w): they are written back and checkpointed.
     # Its swimmer code's active() must then read the record alone (params None): a checkpoint is
     # read and written where no Params is at hand (engine.options.checkpointed_arrays; tested)
     moves_frames: bool = False
+    # the prefix of its names in a composed kernel (its record's fields and its code's own names:
+    # ``clu_M``), so that they clash with no other's; default: its name
+    prefix: str = ""
+
+    @property
+    def names_prefix(self) -> str:
+        """The prefix of the option's names in a composed kernel (``prefix``, else ``name``)."""
+        return self.prefix or self.name

@@ -29,8 +29,8 @@ _OSC_INIT_COUNTER = np.uint64(0xFFFF_FFFF_FFFF_FF00)
 class Oscillation(NamedTuple):
     """The OU wobble option's record."""
 
-    osc_rho: var("(B,)", "1", "exp(-dt / tau_c) per step (0: white noise, the paper's)")
-    osc_sig: var("(B,)", "1", "sqrt(1 - rho^2) (1: white noise)")
+    rho: var("(B,)", "1", "exp(-dt / tau_c) per step (0: white noise, the paper's)")
+    sig: var("(B,)", "1", "sqrt(1 - rho^2) (1: white noise)")
     osc: var("(B, 4)", "1", "the wobble normals of the last step: force z1, z2, torque z1, z2", dynamic=True)
 
 
@@ -51,15 +51,38 @@ def build(scenario, params, sw, layout) -> Oscillation:
     dt = scenario.simulation.dt
     taus = [g.propulsion.oscillation_correlation_time for g in layout.swimmer_groups]
     rho = layout.per_cell([0.0 if tau is None else math.exp(-dt / tau) for tau in taus])
-    return Oscillation(osc_rho=rho, osc_sig=np.sqrt(1.0 - rho * rho), osc=initial_oscillation(sw.start, rho))
+    return Oscillation(rho=rho, sig=np.sqrt(1.0 - rho * rho), osc=initial_oscillation(sw.start, rho))
 
 
-def _numpy_wobble(params, sw, rec, k, z1, z2):
-    """Reference: the wobble normals of column k (0 force, 2 torque) made OU, and kept."""
-    z1 = rec.osc_rho * rec.osc[:, k] + rec.osc_sig * z1
-    z2 = rec.osc_rho * rec.osc[:, k + 1] + rec.osc_sig * z2
+def _numpy_wobble(step, rec):
+    """Reference: the wobble normals of column ``step.slot`` (0 force, 2 torque) made OU, and kept."""
+    k = step.slot
+    z1 = rec.rho * rec.osc[:, k] + rec.sig * step.z1
+    z2 = rec.rho * rec.osc[:, k + 1] + rec.sig * step.z2
     rec.osc[:, k], rec.osc[:, k + 1] = z1, z2
-    return z1, z2
+    return step._replace(z1=z1, z2=z2)
+
+
+def _kernel_block(b0, b1, osc, rho, sig):
+    """Kernel, each block: private copies of its cells' last normals and constants."""
+    osz, rho_b, sig_b = osc[b0:b1].copy(), rho[b0:b1].copy(), sig[b0:b1].copy()
+    return osz, rho_b, sig_b
+
+
+def _kernel_wobble(nb, zz, zo, ZZ_ROWS, osz, rho_b, sig_b):
+    """Kernel, each step: z = rho z_last + sqrt(1 - rho^2) xi (the record's four columns are zz's four
+    rows, in the same order)."""
+    for q in range(nb):
+        rq, sq_ = rho_b[q], sig_b[q]
+        for c4 in range(ZZ_ROWS):
+            zq = rq * osz[q, c4] + sq_ * zz[c4, zo + q]
+            zz[c4, zo + q] = zq
+            osz[q, c4] = zq
+
+
+def _kernel_writeback(b0, b1, osc, osz):
+    """Kernel, each block after its steps: the last normals back to the record."""
+    osc[b0:b1] = osz
 
 
 OPTION = Option(
@@ -68,21 +91,9 @@ OPTION = Option(
     record=Oscillation,
     build=build,
     swimmer=KernelCode(
-        active=lambda params, rec: bool(rec.osc_rho.any()),
-        reads=("osc_rho", "osc_sig", "osc"),
-        places={
-            "block": "osz, rho_b, sig_b = osc[b0:b1].copy(), osc_rho[b0:b1].copy(), osc_sig[b0:b1].copy()",
-            "wobble": """
-# z = rho z_last + sqrt(1 - rho^2) xi (the record's four columns are zz's four rows, in the same order)
-for q in range(nb):
-    rq, sq_ = rho_b[q], sig_b[q]
-    for c4 in range(ZZ_ROWS):
-        zq = rq * osz[q, c4] + sq_ * zz[c4, zo + q]
-        zz[c4, zo + q] = zq
-        osz[q, c4] = zq
-""",
-            "writeback": "osc[b0:b1] = osz",
-        },
+        active=lambda params, rec: bool(rec.rho.any()),
+        places={"block": _kernel_block, "wobble": _kernel_wobble, "writeback": _kernel_writeback},
     ),
     numpy={"wobble": _numpy_wobble},
+    prefix="osc",
 )

@@ -57,9 +57,15 @@ def build(scenario, params, sw, layout) -> Sedimentation:
     return Sedimentation(weight=layout.per_bead(rows, (3,)))
 
 
-def _numpy_load(params, sw, rec, t0, Q, force, torque):
+def _kernel_load(s, weight, Flx, Fly, Flz):
+    """Kernel, each mobile bead: the weight added to its lab-frame force."""
+    Flx, Fly, Flz = Flx + weight[s, 0], Fly + weight[s, 1], Flz + weight[s, 2]
+    return Flx, Fly, Flz
+
+
+def _numpy_load(step, rec):
     """Reference: the weight added to the beads' lab-frame forces (S, 3)."""
-    return force + rec.weight, torque
+    return step._replace(force=step.force + rec.weight)
 
 
 OPTION = Option(
@@ -67,10 +73,7 @@ OPTION = Option(
     summary="sedimentation: a bead's weight less buoyancy, (rho_b - rho_f) V g, at its centre",
     record=Sedimentation,
     build=build,
-    swimmer=KernelCode(
-        active=lambda params, rec: bool(rec.weight.any()),
-        reads=("weight",),
-        places={"load": "Flx, Fly, Flz = Flx + weight[s, 0], Fly + weight[s, 1], Flz + weight[s, 2]"},
-    ),
+    swimmer=KernelCode(active=lambda params, rec: bool(rec.weight.any()), places={"load": _kernel_load}),
     numpy={"load": _numpy_load},
+    prefix="sed",
 )

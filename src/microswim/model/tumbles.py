@@ -66,13 +66,42 @@ def build(scenario, params, sw, layout) -> Swivel:
     )
 
 
-def _numpy_frames(params, sw, rec, step):
+def _numpy_frames(step, rec):
     """Reference: the frames (e, u, w) of the tumbling cells turned about their surface normals."""
-    draw = lambda slot: uniform(sw.start, np.full(1, counter(step, slot)))  # noqa: E731
+    sw = step.sw
+    draw = lambda slot: uniform(sw.start, np.full(1, counter(step.step, slot)))  # noqa: E731
     xi, _ = normal_pair(draw(SLOT_SWIVEL), draw(SLOT_SWIVEL + 1))
     frame = np.stack(swivel_frame(*sw.r.T, *sw.e.T, *sw.u.T, *sw.w.T, rec.swivel * xi), 1)
     upd = (rec.swivel > 0) & (sw.motor == TUMBLE)
     sw.e[upd], sw.u[upd], sw.w[upd] = frame[upd, 0:3], frame[upd, 3:6], frame[upd, 6:9]
+    return step
+
+
+def _kernel_block(b0, b1, swivel):
+    """Kernel, each block: a private copy of its cells' swivel sizes."""
+    sv = swivel[b0:b1].copy()
+    return sv
+
+
+def _kernel_frames(nb, mo, st, c, geo, GEO_E, GEO_U, GEO_W, GEO_R, sv):
+    """Kernel, each step after the cells' forces and torques (for the next step): the tumbling cells'
+    frames (the rows of geo) turned about their surface normals."""
+    for q in range(nb):
+        if mo[q] == TUMBLE and sv[q] > 0.0:
+            xi, _ = normal_pair(
+                uniform(st[q], c + np.uint64(SLOT_SWIVEL)), uniform(st[q], c + np.uint64(SLOT_SWIVEL + 1))
+            )
+            (
+                geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
+                geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
+                geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
+            ) = swivel_frame(
+                geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q],
+                geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
+                geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
+                geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
+                sv[q] * xi,
+            )  # fmt: skip
 
 
 OPTION = Option(
@@ -82,29 +111,9 @@ OPTION = Option(
     build=build,
     swimmer=KernelCode(
         active=lambda params, rec: bool(rec.swivel.any()),
-        reads=("swivel",),
-        imports={"swivel_frame": __name__, "SLOT_SWIVEL": __name__},
-        places={
-            "block": "sv = swivel[b0:b1].copy()",
-            "frames": """
-# after this step's force and torque, for the next
-for q in range(nb):
-    if mo[q] == TUMBLE and sv[q] > 0.0:
-        xi, _ = normal_pair(uniform(st[q], c + np.uint64(SLOT_SWIVEL)), uniform(st[q], c + np.uint64(SLOT_SWIVEL + 1)))
-        (
-            geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
-            geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
-            geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
-        ) = swivel_frame(
-            geo[GEO_R, q], geo[GEO_R + 1, q], geo[GEO_R + 2, q],
-            geo[GEO_E, q], geo[GEO_E + 1, q], geo[GEO_E + 2, q],
-            geo[GEO_U, q], geo[GEO_U + 1, q], geo[GEO_U + 2, q],
-            geo[GEO_W, q], geo[GEO_W + 1, q], geo[GEO_W + 2, q],
-            sv[q] * xi,
-        )
-""",
-        },
+        places={"block": _kernel_block, "frames": _kernel_frames},
     ),
     numpy={"frames": _numpy_frames},
     moves_frames=True,
+    prefix="swivel",
 )
