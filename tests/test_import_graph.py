@@ -1,10 +1,11 @@
-"""The package's import graph has no circle, and imports sit at the top of modules.
+"""The package's import graph has no circle, runs down the floors, and imports sit at the top of modules.
 
 Every ``import`` and ``from ... import`` in every module of ``src/microswim`` (at the top or
 inside a function) is an edge from that module to the module it names (``from pkg import name``
 counts as an import of ``pkg.name`` when that is a module, else of ``pkg``). Importing ``a.b``
 also runs ``a/__init__``, but that implicit edge is not counted: package ``__init__`` files only
-re-export. A circle in this graph fails the test with the modules on it.
+re-export. A circle in this graph fails the test with the modules on it, and so does an edge from
+a package of :data:`FLOORS` to one on a higher floor, with the edge.
 """
 
 from __future__ import annotations
@@ -14,6 +15,15 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 PKG = SRC / "microswim"
+
+#: the floors of the package, low to high: a module may import from its own floor and the floors
+#: below, never from one above (only these packages for now; a package not listed is not checked)
+FLOORS = (
+    ("microswim.posterior",),
+    ("microswim.sweep",),
+    ("microswim.calibration",),
+    ("microswim.studies",),
+)
 
 #: imports inside functions, each for a measured start-up cost (see the comment at each): the
 #: module imported on first use only
@@ -29,7 +39,6 @@ LAZY_OK = {
     ("microswim.studies.cli", "microswim.studies.runner"),
     # reproduce --posterior: 1 s more at import than the runner (measured), not for plain reproductions
     ("microswim.studies.cli", "microswim.studies.posterior"),
-    ("microswim.studies.cli", "microswim.calibration.posterior"),
 }
 
 
@@ -118,6 +127,27 @@ def find_cycle(g):
     return None
 
 
+def floor_of(module: str, floors=FLOORS) -> tuple[int, str] | None:
+    """``(index of the floor, package)`` of ``module`` in ``floors`` (None for a package not listed)."""
+    for i, packages in enumerate(floors):
+        for p in packages:
+            if module == p or module.startswith(p + "."):
+                return i, p
+    return None
+
+
+def upward_edges(g, floors=FLOORS) -> list[str]:
+    """Every edge ``a -> b`` of ``g`` from a floor to a higher one, as text."""
+    out = []
+    for a in sorted(g):
+        fa = floor_of(a, floors)
+        for b in sorted(g[a]):
+            fb = floor_of(b, floors)
+            if fa is not None and fb is not None and fb[0] > fa[0]:
+                out.append(f"{a} -> {b} ({fa[1]} imports {fb[1]}, a floor above it)")
+    return out
+
+
 def test_no_import_circle():
     g, _ = graph()
     assert len(g) > 40
@@ -133,3 +163,17 @@ def test_the_cycle_finder_finds_one():
 def test_imports_at_the_top():
     _, lazy = graph()
     assert sorted(lazy - LAZY_OK) == []
+
+
+def test_imports_run_down_the_floors():
+    g, _ = graph()
+    assert any(m.startswith("microswim.posterior.") for m in g)
+    edges = upward_edges(g)
+    assert edges == [], "imports up the floors:\n" + "\n".join(edges)
+
+
+def test_the_floor_check_finds_an_upward_edge():
+    floors = (("low",), ("mid", "side"), ("high",))
+    g = {"low.a": {"mid.b"}, "mid.b": {"low.a", "side.c"}, "side.c": set(), "high": {"low.a"}, "other": {"high"}}
+    assert upward_edges(g, floors) == ["low.a -> mid.b (low imports mid, a floor above it)"]
+    assert floor_of("lowly", floors) is None and floor_of("side.c.d", floors) == (1, "side")

@@ -12,13 +12,11 @@ import pandas as pd
 import pytest
 from click.testing import CliRunner
 
-from microswim.calibration.posterior import PosteriorError, load_posterior, posterior_from_arrays
-from microswim.studies import cli as studies_cli
+from microswim.posterior import DEFAULT_DRAWS, DEFAULT_REPLICATES, PosteriorError, load_posterior, posterior_from_arrays
 from microswim.studies import fig7c
 from microswim.studies.cli import reproduce
 from microswim.studies.posterior import draw_preset, figure_table, reproduce_posterior
 from microswim.studies.presets import load_preset
-from microswim.sweep import options as sweep_options
 
 CALIBRATED = Path(__file__).resolve().parents[2] / "docs" / "calibration" / "calibrated" / "paper_speed_mode"
 
@@ -121,8 +119,5 @@ def test_figure_table_takes_the_varying_headline_numbers():
 
 
 def test_the_defaults_are_stated_in_the_help():
-    from microswim.studies.posterior import DEFAULT_REPLICATES
-
-    assert studies_cli.DEFAULT_REPLICATES == DEFAULT_REPLICATES
     out = " ".join(CliRunner().invoke(reproduce, ["--help"]).output.split())
-    assert f"(default {sweep_options.DEFAULT_DRAWS})" in out and f"(default {DEFAULT_REPLICATES})" in out
+    assert f"(default {DEFAULT_DRAWS})" in out and f"(default {DEFAULT_REPLICATES})" in out

@@ -19,22 +19,24 @@ from click.testing import CliRunner
 from scipy import stats
 from sweep_helpers import CountingSimulator, InterruptingSimulator
 
-from microswim.calibration.posterior import PosteriorError, posterior_from_arrays
 from microswim.config import point_scenario
-from microswim.runner import simulate
-from microswim.sweep import SweepError, run_sweep, sweep_from_dict
-from microswim.sweep.cli import sweep as sweep_cli
-from microswim.sweep.observables import compute_observables
-from microswim.sweep.posterior import DEFAULT_DRAWS, posterior_sweep
-from microswim.sweep.predictive import (
+from microswim.posterior import (
+    DEFAULT_DRAWS,
+    PosteriorError,
     band,
     design_points,
     draws_matrix,
     noise_split,
     paired_difference,
+    posterior_from_arrays,
     predictive_summary,
     select_point,
 )
+from microswim.runner import simulate
+from microswim.sweep import SweepError, run_sweep, sweep_from_dict
+from microswim.sweep.cli import sweep as sweep_cli
+from microswim.sweep.observables import compute_observables
+from microswim.sweep.posterior import posterior_sweep
 from microswim.sweep.spec import with_overrides
 
 #: 3 beads of 3 um with 5 bacteria in open fluid, 3 s at dt 0.01 (about 0.1 s a run)
@@ -297,11 +299,11 @@ def test_select_point_names():
     assert select_point(pts, "radius=1,gradient=1.0") == 1
     assert select_point(pts, "microswimmers.0.radius=1.0, environment.ligand.gradient=0.1") == 0
     assert select_point(pts, "point=1") == 1
-    with pytest.raises(SweepError, match="matches 2 design points"):
+    with pytest.raises(PosteriorError, match="matches 2 design points"):
         select_point(pts, "radius=1")
-    with pytest.raises(SweepError, match="matches no axis"):
+    with pytest.raises(PosteriorError, match="matches no axis"):
         select_point(pts, "count=3")
-    with pytest.raises(SweepError, match="no point 7"):
+    with pytest.raises(PosteriorError, match="no point 7"):
         select_point(pts, "point=7")
     table = pd.DataFrame({"point": [0, 0, 1], "microswimmers.0.radius": [1.0, 1.0, 2.0]})
     assert design_points(table, ["microswimmers.0.radius"]).to_dict("index") == {

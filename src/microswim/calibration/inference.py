@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import logging
 import math
 import os
 import platform
@@ -48,12 +47,13 @@ from ..base.locking import folder_writer
 from ..base.pool import open_pool, stream
 from ..base.progress import progress_bar
 from ..base.seeds import spawn_seeds
+from ..posterior.particles import quiet_pyabc, weighted_quantile
 from . import plots
 from .model import PyabcDistance, PyabcModel, Simulator, distance, z_scores
 from .spec import Calibration, CalibrationError
 from .statistics import TrackSet, statistic_unit
 
-__all__ = ["CalibrationResult", "abc_posterior", "run_calibration", "simulator_of", "weighted_quantile", "cpu_name"]
+__all__ = ["CalibrationResult", "abc_posterior", "run_calibration", "simulator_of", "cpu_name"]
 
 
 def cpu_name() -> str:
@@ -84,16 +84,6 @@ def simulator_of(cal: Calibration) -> Simulator:
         noise_follows=follows,
         data=data,
     )
-
-
-def weighted_quantile(x, w, q):
-    """Quantiles ``q`` of the weighted sample (x, w): the inverse of the weighted empirical CDF
-    at the mid-points of each sample's weight (linear between them)."""
-    x, w = np.asarray(x, dtype=np.float64), np.asarray(w, dtype=np.float64)
-    order = np.argsort(x)
-    x, w = x[order], w[order]
-    c = (np.cumsum(w) - 0.5 * w) / w.sum()
-    return np.interp(q, c, x)
 
 
 #: options added later, left out of the identity at their defaults (a calibration run before them resumes)
@@ -209,26 +199,10 @@ def _sampler(pool):
     return pyabc.sampler.ConcurrentFutureSampler(pool.executor, client_max_jobs=pool.capacity // 2)
 
 
-def _quiet_pyabc() -> None:
-    for name in (
-        "ABC",
-        "ABC.History",
-        "ABC.Population",
-        "ABC.Distance",
-        "ABC.Epsilon",
-        "ABC.Sampler",
-        "ABC.Adaptation",
-        "ABC.Predictor",
-        "ABC.Transition",
-        "Redis-Worker",
-    ):
-        logging.getLogger(name).setLevel(logging.WARNING)
-
-
 def _run_abc(cal: Calibration, out: Path, pool, progress: bool) -> None:
     import pyabc
 
-    _quiet_pyabc()
+    quiet_pyabc()
     inf = cal.spec.inference
     np.random.seed(inf.seed % 2**32)
     sim = simulator_of(cal)
@@ -286,7 +260,7 @@ def abc_posterior(cal: Calibration, out: Path) -> tuple[pd.DataFrame, list[dict]
     every generation's particles and weights (for the plots)."""
     import pyabc
 
-    _quiet_pyabc()
+    quiet_pyabc()
     h = pyabc.History("sqlite:///" + str((out / "abc.db").resolve()))
     if h.n_populations == 0:
         raise CalibrationError(f"{out / 'abc.db'} holds no finished generation yet")

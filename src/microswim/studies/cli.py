@@ -12,12 +12,10 @@ from pathlib import Path
 
 import click
 
-from ..sweep.options import DEFAULT_DRAWS, posterior_options
+from ..posterior.draws import DEFAULT_DRAWS, DEFAULT_REPLICATES
+from ..posterior.options import posterior_options
+from ..posterior.particles import PosteriorError, load_posterior
 from .runner import FIGURES
-
-#: the default of --replicates with --posterior (microswim.studies.posterior.DEFAULT_REPLICATES; not
-#: imported here: that module costs 1 s at import, measured)
-DEFAULT_REPLICATES = 4
 
 
 def _command(figures, quick, seed, workers, preset, posterior, draws, replicates, allow_repeats, bead_scale) -> str:
@@ -84,7 +82,6 @@ def _command(figures, quick, seed, workers, preset, posterior, draws, replicates
 def reproduce(figures, quick, out, seed, workers, preset, posterior, draws, replicates, allow_repeats, bead_scale):
     """Reproduce the paper's FIGUREs (fig2 ... figS4, or all): DIR/FIGURE/figure.png,
     DIR/FIGURE/summary.json and DIR/REPORT.md with each result beside the paper's."""
-    from ..calibration.posterior import PosteriorError, load_posterior  # lazy, with the runner (below)
     from .posterior import reproduce_posterior  # lazy, with the runner
     from .runner import ScenarioError  # lazy, with the runner
     from .runner import reproduce as run  # lazy: 0.36 s at import (measured); `microswim --help` lists this command

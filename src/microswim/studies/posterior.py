@@ -1,6 +1,6 @@
 """The paper's figures over a calibration's posterior: ``microswim reproduce FIGURE... --posterior DIR``.
 
-Each of ``D`` draws from the weighted posterior (:func:`microswim.calibration.posterior.draw_particles`,
+Each of ``D`` draws from the weighted posterior (:func:`microswim.posterior.draws.draw_particles`,
 seeded with ``--seed``) is a preset (:mod:`.presets`): the calibration's base scenario with the
 draw's values set, whose first microswimmer group gives every bead group of every figure its
 :data:`~.presets.PRESET_FIELDS`. Draw ``d`` reproduces the figures exactly as
@@ -41,25 +41,16 @@ import pandas as pd
 from ..base.files import write_json, write_text
 from ..base.locking import folder_writer
 from ..base.paths import parse_path, set_path
-from ..calibration.posterior import Posterior, PosteriorError, check_draws
 from ..config import ScenarioError, scenario_from_dict
-from ..sweep.plots import band_note, draw_band
-from ..sweep.posterior import DEFAULT_DRAWS, draw_plan
-from ..sweep.predictive import (
-    MAX_PAIR_POINTS,
-    READING,
-    p_matrix_rows,
-    pairs_table,
-    predictive_summary,
-    summary_rows,
-)
+from ..posterior.bands import MAX_PAIR_POINTS, band_note, draw_band, pairs_table, predictive_summary
+from ..posterior.draws import DEFAULT_DRAWS, DEFAULT_REPLICATES, check_draws, draw_plan
+from ..posterior.particles import Posterior, PosteriorError
+from ..posterior.report import READING, p_matrix_rows, summary_rows
 from . import common
 from .presets import PRESET_FIELDS, preset_of
 from .runner import FIGURES, module, run_figure
 
 __all__ = [
-    "DEFAULT_DRAWS",
-    "DEFAULT_REPLICATES",
     "MEDIAN_SEED_OFFSET",
     "check_study_paths",
     "draw_preset",
@@ -70,8 +61,6 @@ __all__ = [
     "posterior_report",
 ]
 
-#: runs at the posterior median per figure when ``--replicates`` is not given
-DEFAULT_REPLICATES = 4
 #: the root seed of median replicate r is ``seed + MEDIAN_SEED_OFFSET + r`` (draws use seed + d)
 MEDIAN_SEED_OFFSET = 100_000
 #: a scenario to carry the draws when the posterior comes without its calibration's base
@@ -116,8 +105,8 @@ def study_plan(
     bead_scale: float,
     warning: str | None = None,
 ) -> dict:
-    """The JSON-able plan of a posterior reproduction (module docstring; the sweep's
-    :func:`~microswim.sweep.posterior.draw_plan` with the seeds S + d and S + MEDIAN_SEED_OFFSET + r);
+    """The JSON-able plan of a posterior reproduction (module docstring;
+    :func:`~microswim.posterior.draws.draw_plan` with the seeds S + d and S + MEDIAN_SEED_OFFSET + r);
     ``identity`` covers what the numbers depend on besides the number of draws and replicates."""
     key = {"posterior": posterior.fingerprint(), "seed": seed, "quick": quick, "bead_scale": bead_scale}
     plan = draw_plan(
@@ -389,7 +378,7 @@ def _design_label(key: str | None, v) -> str:
 def posterior_report(plan: dict, records: dict) -> str:
     """REPORT.md of a posterior reproduction: the plan, then per figure and headline number the
     band over draws with its noise and parameter parts, and P(row > column) between its design
-    points (:mod:`microswim.sweep.predictive` for every column)."""
+    points (:mod:`microswim.posterior.bands` for every column)."""
     units = plan.get("units") or {}
     lines = [
         "# The paper's figures over a calibration's posterior",

@@ -23,12 +23,14 @@ import click
 import pandas as pd
 
 from ..base.files import write_text
-from ..calibration.posterior import PosteriorError, load_posterior
+from ..posterior.bands import design_points, paired_difference
+from ..posterior.draws import DEFAULT_DRAWS
+from ..posterior.options import posterior_options
+from ..posterior.particles import PosteriorError, load_posterior
+from ..posterior.report import READING, pair_rows, point_label, select_pair
 from .optimize import load_study, run_study
-from .options import DEFAULT_DRAWS, posterior_options
 from .plots import plot_sweep, read_sweep_dir
 from .posterior import load_posterior_sweep
-from .predictive import READING, design_points, pair_rows, paired_difference, point_label, select_pair
 from .runner import run_sweep
 from .spec import SweepError, load_sweep
 
@@ -149,7 +151,7 @@ def _load(sweep_file, set_, replicates, posterior, draws, allow_repeats):
 
 
 def _compared(sw, a: str, b: str) -> tuple[int, int]:
-    """The design points A and B name in posterior sweep ``sw`` (:func:`.predictive.select_pair`)."""
+    """The design points A and B name in posterior sweep ``sw`` (:func:`microswim.posterior.report.select_pair`)."""
     first = [p for p in sw.points if p.sample.get("draw") == 0]
     return select_pair(pd.DataFrame([p.params for p in first], index=[p.index for p in first], columns=sw.axes), a, b)
 
@@ -229,7 +231,7 @@ def run_cmd(
     if compare:
         try:
             _echo_compare(out_dir, *compare)
-        except SweepError as e:
+        except (SweepError, PosteriorError) as e:
             _fail(str(e))
 
 
@@ -242,7 +244,7 @@ def compare_cmd(out_dir, a, b):
     band and P(A > B); A and B are point=N or KEY=VALUE[,KEY=VALUE] (KEY an axis path or its last part)."""
     try:
         _echo_compare(out_dir, a, b)
-    except SweepError as e:
+    except (SweepError, PosteriorError) as e:
         _fail(str(e))
 
 

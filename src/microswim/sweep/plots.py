@@ -20,11 +20,11 @@ import pandas as pd
 
 from ..base.paths import field_unit
 from ..config import ScenarioError, scenario_from_dict
+from ..posterior.bands import band_note, draw_band, predictive_summary
 from .observables import units
-from .predictive import predictive_summary
 from .spec import SweepError
 
-__all__ = ["plot_sweep", "plot_bands", "draw_band", "MAX_LINES", "ERROR_BARS", "NOISE_Z", "band_note"]
+__all__ = ["plot_sweep", "plot_bands", "MAX_LINES", "ERROR_BARS"]
 
 MAX_LINES = 6
 #: what the error bars show
@@ -87,46 +87,16 @@ def read_sweep_dir(out_dir: str | Path) -> tuple[dict, pd.DataFrame]:
     return plan, df
 
 
-#: the half-width of the noise bars at the posterior median, in noise s.d. (a normal's 90%)
-NOISE_Z = 1.645
-
-
-def draw_band(ax, x, rows: pd.DataFrame, numeric: bool, label: str | None = None) -> None:
-    """On ``ax``, one line of a posterior sweep or study against ``x`` (one value per row of
-    ``rows``, :func:`~microswim.sweep.predictive.predictive_summary` records in x's order): the
-    90% band over draws (shaded), the median over draws (line) and the mean of the runs at the
-    posterior median with +- NOISE_Z noise s.d. (bars: the simulation noise alone)."""
-    xs = np.asarray(x, dtype=float) if numeric else np.arange(len(rows))
-    lo, mid, hi = (rows[c].to_numpy(dtype=float) for c in ("q05", "median", "q95"))
-    (line,) = ax.plot(xs, mid, "o-", ms=4, label=label)
-    colour = line.get_color()
-    if numeric and len(xs) > 1:
-        ax.fill_between(xs, lo, hi, color=colour, alpha=0.2, lw=0)
-    else:
-        ax.errorbar(xs, mid, yerr=[mid - lo, hi - mid], fmt="none", ecolor=colour, alpha=0.4, lw=6)
-    noise = NOISE_Z * rows["sd_noise"].fillna(0.0).to_numpy(dtype=float)
-    ax.errorbar(xs, rows["median_mean"], yerr=noise, fmt="s", ms=3, color=colour, mfc="white", capsize=3, lw=1)
-    if not numeric:
-        ax.set_xticks(xs, [str(v) for v in x], rotation=30, ha="right")
-
-
 def _band_note(plan: dict) -> str:
     post = plan["posterior"]
     return band_note(post["draws"], post["median_replicates"])
 
 
-def band_note(draws: int, replicates: int) -> str:
-    """What :func:`draw_band` shows, for a title (two lines)."""
-    return (
-        f"line and shading: median and 90% band over {draws} posterior draws\n"
-        f"squares: mean of {replicates} run(s) at the posterior median, +- {NOISE_Z} noise s.d."
-    )
-
-
 def plot_bands(out_dir: str | Path, plot_dir: str | Path | None = None) -> list[Path]:
     """The plots of a posterior sweep (:mod:`.posterior`): ``<observable>__vs__<axis>.png`` with
-    :func:`draw_band` for every observable and axis, one line per combination of the other axes
-    (the first :data:`MAX_LINES`, said in the title when there are more)."""
+    :func:`~microswim.posterior.bands.draw_band` for every observable and axis, one line per
+    combination of the other axes (the first :data:`MAX_LINES`, said in the title when there are
+    more)."""
     plt = _pyplot()
     plan, df = read_sweep_dir(out_dir)
     dest = Path(plot_dir) if plot_dir is not None else Path(out_dir) / "plots"

@@ -1,7 +1,7 @@
 """A sweep over a calibration's posterior: ``microswim sweep SWEEP.toml --posterior DIR [--draws D]``.
 
 Every design point of the sweep (its grid of axes) is run at the same ``D`` draws from the
-weighted posterior (:func:`microswim.calibration.posterior.draw_particles`, seeded with the
+weighted posterior (:func:`microswim.posterior.draws.draw_particles`, seeded with the
 sweep's ``seed``), and draw ``d`` runs with the same simulation seed at every point, so the
 difference between two points is paired: the same parameters and the same random numbers on
 both sides. A draw replaces the calibrated fields of the base scenario by the particle's
@@ -9,14 +9,16 @@ values, as ``microswim reproduce --preset`` replaces a study's bead fields by a 
 
 Beside the draws, every point runs ``replicates`` times (the sweep file's, or ``--replicates``)
 at the posterior median (each parameter's weighted median), again on seeds shared by all points:
-their spread is the simulation noise at a fixed parameter, which :mod:`.predictive` sets apart
-from the spread over draws.
+their spread is the simulation noise at a fixed parameter, which :mod:`microswim.posterior.bands`
+sets apart from the spread over draws.
 
 Seeds: draw ``d`` runs with seed ``d`` of ``SeedSequence(seed, spawn_key=(DRAW_KEY,))``, median
-replicate ``r`` with seed ``r`` of ``SeedSequence(seed, spawn_key=(MEDIAN_KEY,))``; neither
-depends on ``D`` or on the axes, and the first draws of a seed are the same whatever ``D``, so a
-rerun with more draws computes only the new ones. Everything else is the plain sweep's: one
-point file per run, resumable, on a process pool or Dask (:mod:`.runner`).
+replicate ``r`` with seed ``r`` of ``SeedSequence(seed, spawn_key=(MEDIAN_KEY,))``
+(:func:`microswim.posterior.draws.draw_plan`); neither depends on ``D`` or on the axes, and the
+first draws of a seed are the same whatever ``D``, so a rerun with more draws computes only the new
+ones. Everything else is the plain sweep's: one point file per run, resumable, on a process pool or
+Dask (:mod:`.runner`), which ends by writing the posterior-predictive files
+(:func:`write_predictive`: ``predictive.parquet/.csv``, ``pairs.parquet/.csv``, ``POSTERIOR.md``).
 """
 
 from __future__ import annotations
@@ -24,26 +26,25 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import pandas as pd
+
+from ..base.files import write_tables, write_text
 from ..base.paths import PathError, parse_path, resolve_field
-from ..base.seeds import spawn_seeds
-from ..calibration.posterior import Posterior, check_draws, draw_particles
 from ..config import Scenario, point_scenario
+from ..posterior.bands import MAX_PAIR_POINTS, design_points, pairs_table, predictive_summary
+from ..posterior.draws import DEFAULT_DRAWS, check_draws, draw_plan
+from ..posterior.particles import Posterior
+from ..posterior.report import READING, pair_rows, point_label, summary_rows
 from .errors import SweepError
-from .options import DEFAULT_DRAWS
 from .spec import Point, Sweep, check_runs, read_toml, sweep_parts
 
 __all__ = [
-    "DEFAULT_DRAWS",
-    "DRAW_KEY",
-    "MEDIAN_KEY",
     "check_posterior_paths",
-    "draw_plan",
     "posterior_sweep",
     "load_posterior_sweep",
+    "predictive_markdown",
+    "write_predictive",
 ]
-
-#: spawn keys of the draws' and the median replicates' seeds (apart from a plain sweep's)
-DRAW_KEY, MEDIAN_KEY = 251, 252
 
 
 def check_posterior_paths(names, base: Scenario, axes, source: str, posterior_source: str) -> None:
@@ -66,39 +67,6 @@ def check_posterior_paths(names, base: Scenario, axes, source: str, posterior_so
                     f"{source}: axis {axis!r} and the posterior's parameter {name!r} set the same field; "
                     "a draw would overwrite the axis (drop the axis, or use a posterior without that parameter)"
                 )
-
-
-def draw_plan(
-    posterior: Posterior,
-    draws: int,
-    seed: int,
-    replicates: int,
-    warning: str | None = None,
-    *,
-    draw_seeds: list[int] | None = None,
-    median_seeds: list[int] | None = None,
-) -> dict:
-    """The JSON-able record of a run over ``posterior``'s draws: the particle, values and seed of
-    each draw, the posterior median and the seeds of its ``replicates``. The seeds default to a
-    sweep's (module docstring); ``reproduce`` gives its own."""
-    particles = [int(k) for k in draw_particles(posterior.weights, draws, seed)]
-    return {
-        "source": posterior.source,
-        "fingerprint": posterior.fingerprint(),
-        "names": list(posterior.names),
-        "units": dict(posterior.units or {}),
-        "n_particles": posterior.n,
-        "n_distinct": posterior.n_distinct,
-        "draws": int(draws),
-        "seed": int(seed),
-        "particles": particles,
-        "draw_seeds": spawn_seeds(seed, draws, DRAW_KEY) if draw_seeds is None else list(draw_seeds),
-        "values": [posterior.particle(k) for k in particles],
-        "median": dict(zip(posterior.names, map(float, posterior.median()))),
-        "median_replicates": int(replicates),
-        "median_seeds": spawn_seeds(seed, replicates, MEDIAN_KEY) if median_seeds is None else list(median_seeds),
-        "warning": warning,
-    }
 
 
 def _runs(base_dict: dict, combos: list[dict], sample: dict, seed: int, replicate: int, source: str, what: str):
@@ -126,7 +94,7 @@ def posterior_sweep(
 
     Every run's scenario is validated here, before anything runs. Raises :class:`SweepError`
     for a bad sweep or a calibrated path the base lacks, and
-    :class:`~microswim.calibration.posterior.PosteriorError` for more draws than distinct
+    :class:`~microswim.posterior.particles.PosteriorError` for more draws than distinct
     particles without ``allow_repeats`` (with it, the returned sweep's ``posterior["warning"]``
     says so).
     """
@@ -154,3 +122,59 @@ def load_posterior_sweep(
     return posterior_sweep(
         data, posterior, draws, source=str(path), folder=Path(path).parent, allow_repeats=allow_repeats
     )
+
+
+# ---------------------------------------------------------------------------------- files
+def predictive_markdown(plan: dict, table: pd.DataFrame, summary: pd.DataFrame, pairs: pd.DataFrame | None) -> str:
+    """POSTERIOR.md of a posterior sweep: the draws, then per observable the per-point table and
+    the paired differences (:mod:`microswim.posterior.bands` for every column)."""
+    post = plan["posterior"]
+    points = design_points(table, list(plan["axes"]))
+    n_ok = int((table["status"] == "ok").sum())
+    units = post.get("units") or {}
+    lines = [
+        f"# {plan['name']}: posterior-predictive design results",
+        "",
+        f"Posterior: `{post['source']}` ({post['n_particles']} particles, {post['n_distinct']} distinct of positive "
+        f"weight). {post['draws']} draws by weight (seed {post['seed']}), each run with its own seed, the same at "
+        f"every design point, so differences between points are paired; {post['median_replicates']} run(s) per "
+        "point at the posterior median on their own seeds give the simulation noise at a fixed parameter. "
+        f"Runs finished: {n_ok} of {len(table)} ({int((table['status'] == 'failed').sum())} failed).",
+        "",
+        "Posterior median (each parameter's weighted median): "
+        + ", ".join(f"{p} = {v:.4g}{' ' + units[p] if units.get(p) else ''}" for p, v in post["median"].items())
+        + ".",
+    ]
+    if post.get("warning"):
+        lines += ["", f"Warning: {post['warning']}."]
+    lines += ["", READING]
+
+    def label_of(i):
+        return point_label(points.loc[i].to_dict())
+
+    for obs in plan["observables"]:
+        lines += ["", f"## {obs}", "", *summary_rows(summary[summary["observable"] == obs], label_of)]
+        if pairs is not None and len(pairs):
+            lines += ["", f"Paired differences of {obs}:", "", *pair_rows(pairs[pairs["observable"] == obs], label_of)]
+    if pairs is None:
+        lines += [
+            "",
+            f"More than {MAX_PAIR_POINTS} design points: no table of all pairs; compare two with "
+            "`microswim sweep compare DIR A B`.",
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def write_predictive(out, plan: dict, table: pd.DataFrame) -> None:
+    """Write a posterior sweep's ``predictive.parquet/.csv``
+    (:func:`~microswim.posterior.bands.predictive_summary`), ``pairs.parquet/.csv``
+    (:func:`~microswim.posterior.bands.pairs_table`, at most
+    :data:`~microswim.posterior.bands.MAX_PAIR_POINTS` points) and
+    ``POSTERIOR.md`` into ``out``, each whole or not at all."""
+    axes, obs = list(plan["axes"]), list(plan["observables"])
+    summary = predictive_summary(table, axes, obs)
+    write_tables(summary, out, "predictive")
+    pairs = pairs_table(table, obs) if table["point"].nunique() <= MAX_PAIR_POINTS else None
+    if pairs is not None:
+        write_tables(pairs, out, "pairs")
+    write_text(out / "POSTERIOR.md", predictive_markdown(plan, table, summary, pairs))

@@ -39,7 +39,7 @@ from ..base.progress import progress_bar
 from ..config import scenario_from_dict
 from ..runner import RunInterrupted, simulate
 from .observables import compute_observables
-from .predictive import write_predictive
+from .posterior import write_predictive
 from .spec import Point, Sweep, SweepError, load_sweep
 
 __all__ = [

@@ -12,13 +12,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from microswim.calibration.inference import weighted_quantile
-from microswim.calibration.posterior import (
+from microswim.posterior import (
     PosteriorError,
     check_draws,
     draw_particles,
     load_posterior,
     posterior_from_arrays,
+    weighted_quantile,
 )
 
 CALIBRATED = Path(__file__).resolve().parents[2] / "docs" / "calibration" / "calibrated" / "paper_speed_mode"

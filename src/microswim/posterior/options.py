@@ -1,5 +1,6 @@
 """The command-line options of a run over a calibration's posterior, shared by ``microswim sweep``
-and ``microswim reproduce`` (and the default number of draws, stated in both helps)."""
+and ``microswim reproduce`` (the default number of draws, :data:`~.draws.DEFAULT_DRAWS`, stated in
+both helps)."""
 
 from __future__ import annotations
 
@@ -7,10 +8,9 @@ from pathlib import Path
 
 import click
 
-__all__ = ["DEFAULT_DRAWS", "posterior_options"]
+from .draws import DEFAULT_DRAWS
 
-#: draws from the posterior per design point when ``--draws`` is not given
-DEFAULT_DRAWS = 32
+__all__ = ["posterior_options"]
 
 
 def posterior_options(posterior_help: str, draws_help: str):

@@ -1,23 +1,20 @@
-"""A calibration's posterior, read back for predictions: ``--posterior DIR`` of ``microswim sweep``
-and ``microswim reproduce``.
+"""A calibration's posterior, read back: the weighted particles of a finished ABC-SMC calibration.
 
-:func:`load_posterior` reads the weighted particles of a finished ABC-SMC calibration (the folder
-``microswim calibrate -o DIR`` wrote, or its ``posterior.parquet`` alone) into a
-:class:`Posterior`: one row per particle, one column per calibrated scenario field (its dotted
-path, in the field's unit), a weight per particle. A folder whose ``posterior.parquet`` is missing
-but whose ``abc.db`` holds the finished run (the committed calibrated study keeps only the
-database) is read from the database's last generation, as :func:`~.inference.abc_posterior` does.
-
-:func:`draw_particles` draws particle indices by weight with a seeded :class:`numpy.random.Generator`
-(inverse CDF on its uniforms: a particle of zero weight is never drawn, and the first ``D`` draws
-of a seed are the same whatever the number asked, so more draws extend a study). Every reason a
-posterior cannot be used is a :class:`PosteriorError` naming the file and what would do.
+:func:`load_posterior` reads the folder ``microswim calibrate -o DIR`` wrote, or its
+``posterior.parquet`` alone, into a :class:`Posterior`: one row per particle, one column per
+calibrated scenario field (its dotted path, in the field's unit), a weight per particle. A folder
+whose ``posterior.parquet`` is missing but whose ``abc.db`` holds the finished run (the committed
+calibrated study keeps only the database) is read from the database's last generation, as
+:func:`microswim.calibration.inference.abc_posterior` does. :func:`weighted_quantile` gives the
+quantiles of a weighted sample (the calibration's summary and :meth:`Posterior.median`). Every
+reason a posterior cannot be used is a :class:`PosteriorError` naming the file and what would do.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,15 +22,14 @@ import numpy as np
 import pandas as pd
 
 from ..base.paths import PathError, canonical
-from .inference import _quiet_pyabc, weighted_quantile
 
 __all__ = [
     "Posterior",
     "PosteriorError",
     "load_posterior",
     "posterior_from_arrays",
-    "draw_particles",
-    "check_draws",
+    "weighted_quantile",
+    "quiet_pyabc",
     "META_COLUMNS",
 ]
 
@@ -42,8 +38,35 @@ META_COLUMNS = ("weight", "distance", "generation")
 
 
 class PosteriorError(ValueError):
-    """A posterior that cannot be used (no finished calibration, bad weights, too many draws);
-    the message is meant for the user."""
+    """A posterior that cannot be used (no finished calibration, bad weights, too many draws), or a
+    design point of a posterior run named wrongly; the message is meant for the user."""
+
+
+def weighted_quantile(x, w, q):
+    """Quantiles ``q`` of the weighted sample (x, w): the inverse of the weighted empirical CDF
+    at the mid-points of each sample's weight (linear between them)."""
+    x, w = np.asarray(x, dtype=np.float64), np.asarray(w, dtype=np.float64)
+    order = np.argsort(x)
+    x, w = x[order], w[order]
+    c = (np.cumsum(w) - 0.5 * w) / w.sum()
+    return np.interp(q, c, x)
+
+
+def quiet_pyabc() -> None:
+    """pyabc's loggers at WARNING (each generation otherwise logs its progress at INFO)."""
+    for name in (
+        "ABC",
+        "ABC.History",
+        "ABC.Population",
+        "ABC.Distance",
+        "ABC.Epsilon",
+        "ABC.Sampler",
+        "ABC.Adaptation",
+        "ABC.Predictor",
+        "ABC.Transition",
+        "Redis-Worker",
+    ):
+        logging.getLogger(name).setLevel(logging.WARNING)
 
 
 @dataclass(frozen=True)
@@ -145,7 +168,7 @@ def _from_abc_db(folder: Path, calibration: dict, source: str) -> pd.DataFrame:
     """The last generation of ``folder/abc.db`` as a posterior table (abc_posterior's columns)."""
     import pyabc  # lazy: 1.7 s at import (measured), needed only where posterior.parquet is missing
 
-    _quiet_pyabc()
+    quiet_pyabc()
     names = list(calibration.get("spec", {}).get("parameters", {}))
     h = pyabc.History("sqlite:///" + str((folder / "abc.db").resolve()))
     if h.n_populations == 0:
@@ -208,33 +231,3 @@ def load_posterior(path: str | Path) -> Posterior:
     else:
         raise PosteriorError(f"posterior {source}: no such folder or file")
     return _from_table(df, source, base, units)
-
-
-def draw_particles(weights: np.ndarray, draws: int, seed: int) -> np.ndarray:
-    """(draws,) int: particle indices drawn with replacement, each with probability its weight.
-
-    The Generator is ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(25,)))``; draw
-    ``d`` is the particle whose cumulative-weight interval holds its ``d``-th uniform, so a
-    zero-weight particle (an empty interval) is never drawn, and the first draws of a seed do not
-    depend on how many are asked for.
-    """
-    w = np.asarray(weights, dtype=np.float64)
-    cdf = np.cumsum(w)
-    u = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(25,))).random(int(draws))
-    idx = np.searchsorted(cdf, u * cdf[-1], side="right")
-    return np.minimum(idx, len(w) - 1)  # u * total rounding up to the total
-
-
-def check_draws(posterior: Posterior, draws: int, allow_repeats: bool) -> str | None:
-    """Refuse more draws than the posterior has distinct particles of positive weight unless
-    ``allow_repeats`` (then return the warning to state); None when there are enough."""
-    k = posterior.n_distinct
-    if draws <= k:
-        return None
-    msg = (
-        f"--draws {draws} is more than the {k} distinct particle(s) of positive weight in {posterior.source}: "
-        "repeated particles add seeds, not parameter values"
-    )
-    if not allow_repeats:
-        raise PosteriorError(f"{msg}; ask for --draws {k} or fewer, or pass --allow-repeats to draw them anyway")
-    return msg + " (--allow-repeats)"
