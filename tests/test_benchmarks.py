@@ -1,4 +1,7 @@
-"""The benchmark scripts' plumbing (not their timings: performance is measured by the scripts)."""
+"""The benchmark scripts' plumbing (not their timings: performance is measured by the scripts).
+
+Every script in benchmarks/ runs here on a tiny case (:data:`SMOKE`), so that none can rot: it
+must exit 0 and print its table; its numbers are not checked."""
 
 from __future__ import annotations
 
@@ -7,9 +10,36 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
 sys.path.insert(0, str(BENCH))
 import bench_engine  # noqa: E402
+
+#: each script of benchmarks/ -> (the arguments of its tiny case, text its output must hold); a
+#: case runs in seconds once the kernels are compiled (the suite compiles them; numba caches them)
+SMOKE = {
+    "alternate.py": ([".", ".", "--rounds", "1", "--smoke"], "| swarm 20x5 |"),
+    "bench_analysis_noise.py": (["--repeat", "1", "--duration", "2"], "| noise estimated |"),
+    "bench_calibration.py": (["--repeat", "1", "--tracks", "10"], "statistics / simulation"),
+    "bench_calibration_noise.py": (["--quick"], "| noise as nuisance (2 more parameters) |"),
+    "bench_call_cost.py": (["--steps", "10"], "bacterium-steps per second:"),
+    "bench_cluster_setup.py": (["--beads", "2", "--cells", "3", "--radius", "1.1"], "one bead's solve"),
+    "bench_engine.py": (["--smoke"], "1 thread / scalar floor"),
+    "bench_interleave.py": (["--smoke", "--counts", "4", "--rounds", "1"], "free 1000"),
+    "bench_observation.py": (["--quick"], "observe / simulate"),
+    # compiled against the reference, the same segments: the one number checked here
+    "bench_statistics.py": (["--quick", "--repeats", "1"], "same segments and events: True"),
+    "bench_step.py": (["--suite", "--smoke"], "scaling"),
+    "crash_injection.py": (["--chains", "1", "--kills", "1", "--others", "1"], "| h5py SWMR "),
+    "floor.py": ([], "scalar floor per bacterium-step"),
+    "naive.py": (["--steps", "5"], "ns per bacterium-step"),
+    "noise_msd.py": (["--quick", "--duration", "4"], "| 100 | 0.02, 0.05 | estimated |"),
+    "noise_segmentation.py": (
+        ["--seeds", "1", "--beads", "5", "--duration", "4", "--json", "{tmp}/out.json"],
+        "| 2d_blind |",
+    ),
+}
 
 
 def _row(case, threads, ns, **kw):
@@ -69,25 +99,21 @@ def test_checks_and_table_from_records():
     assert "scalar_floor_free" in table and "1250" in table  # x naive of the 1-thread swarm: 1e5 / 80
 
 
-def test_statistics_and_calibration_benchmarks_run():
-    """bench_statistics --quick (compiled against the reference, the same segments) and
-    bench_calibration on a few tracks print their tables (their numbers are not checked here)."""
-    root = BENCH.parent
-    out = subprocess.run(
-        [sys.executable, str(BENCH / "bench_statistics.py"), "--quick", "--repeats", "1"],
-        cwd=root,
+def test_every_benchmark_has_a_smoke_case():
+    """A script added to benchmarks/ without a tiny case here fails (non-Python files need none)."""
+    assert sorted(SMOKE) == sorted(p.name for p in BENCH.glob("*.py"))
+
+
+@pytest.mark.parametrize("script", sorted(SMOKE))
+def test_benchmark_runs_on_a_tiny_case(script, tmp_path):
+    args, expected = SMOKE[script]
+    args = [a.format(tmp=tmp_path) for a in args]
+    run = subprocess.run(
+        [sys.executable, str(BENCH / script), *args],
+        cwd=BENCH.parent,
         capture_output=True,
         text=True,
         timeout=600,
     )
-    assert out.returncode == 0, out.stderr[-3000:]
-    assert "same segments and events: True" in out.stdout
-    out = subprocess.run(
-        [sys.executable, str(BENCH / "bench_calibration.py"), "--repeat", "1", "--tracks", "10"],
-        cwd=root,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
-    assert "statistics / simulation" in out.stdout
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert expected in run.stdout, run.stdout[-3000:]
