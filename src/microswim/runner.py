@@ -34,7 +34,7 @@ from .base.progress import progress_bar
 from .config import Scenario, as_scenario, scenario_from_dict
 from .engine.setup import advance, init
 from .engine.state import EVENT_DTYPE
-from .io import ResultError, ResultWriter, _chunks, open_result
+from .io import ResultError, ResultWriter, frame_chunks, open_result
 from .memory import available_memory
 
 
@@ -130,11 +130,11 @@ def estimate_resources(scenario: Scenario) -> Resources:
     events = 2 * (S + F) * EVENT_DTYPE.itemsize  # an event buffer of one recording interval (more with sticky walls)
     memory = BASE_MEMORY + STATE_PEAK * state + 2 * buffered + events
     static = 9 * (S + F) + 56 * (B + F)
-    # frames as stored: chunks are whole (io._chunks: up to 64 frames of a variable per chunk)
+    # frames as stored: chunks are whole (io.layout.frame_chunks: up to 64 frames of a variable per chunk)
     stored = 8.0 * 1024 * math.ceil(frames / 1024)
     for r in sim.record:
         n, k = (S + F, {"position": 3, "orientation": 4}[r]) if r in per_body else (B + F, None)
-        ct = _chunks(n, k)[0]
+        ct = frame_chunks(n, k)[0]
         stored += math.ceil(frames / ct) * ct * (per_body.get(r, 0) * (S + F) + per_bact.get(r, 0) * (B + F))
     output = static + stored + 2 * state + 64e3  # the checkpoint (with its dimensions), metadata
     return Resources(S + F, B + F, frames, fb, state, memory, output, 2 * output)
