@@ -17,12 +17,23 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 PKG = SRC / "microswim"
 
 #: the floors of the package, low to high: a module may import from its own floor and the floors
-#: below, never from one above (only these packages for now; a package not listed is not checked)
+#: below, never from one above (docs/architecture.md's package table is in this order). The
+#: package's own ``__init__`` (its version, the public API imported on first use) is on the
+#: ground floor by itself: ``"microswim"`` matches that module alone, not the package's modules.
 FLOORS = (
+    ("microswim", "microswim.base", "microswim.memory", "microswim.numerics"),
+    ("microswim.config",),
+    ("microswim.model",),
+    ("microswim.engine",),
+    ("microswim.io",),
+    ("microswim.runner", "microswim.observation", "microswim.viewer"),
+    ("microswim.analysis",),
+    ("microswim.plots",),
     ("microswim.posterior",),
     ("microswim.sweep",),
     ("microswim.calibration",),
     ("microswim.studies",),
+    ("microswim.cli", "microswim.__main__", "microswim.schema", "microswim.scenario_reference"),
 )
 
 #: imports inside functions, each for a measured start-up cost (see the comment at each): the
@@ -131,7 +142,7 @@ def floor_of(module: str, floors=FLOORS) -> tuple[int, str] | None:
     """``(index of the floor, package)`` of ``module`` in ``floors`` (None for a package not listed)."""
     for i, packages in enumerate(floors):
         for p in packages:
-            if module == p or module.startswith(p + "."):
+            if module == p or (p != "microswim" and module.startswith(p + ".")):
                 return i, p
     return None
 
@@ -172,8 +183,14 @@ def test_imports_run_down_the_floors():
     assert edges == [], "imports up the floors:\n" + "\n".join(edges)
 
 
+def test_every_module_has_a_floor():
+    g, _ = graph()
+    assert sorted(m for m in g if floor_of(m) is None) == []
+
+
 def test_the_floor_check_finds_an_upward_edge():
     floors = (("low",), ("mid", "side"), ("high",))
     g = {"low.a": {"mid.b"}, "mid.b": {"low.a", "side.c"}, "side.c": set(), "high": {"low.a"}, "other": {"high"}}
     assert upward_edges(g, floors) == ["low.a -> mid.b (low imports mid, a floor above it)"]
     assert floor_of("lowly", floors) is None and floor_of("side.c.d", floors) == (1, "side")
+    assert floor_of("microswim.io") == floor_of("microswim.io.read") != floor_of("microswim")
