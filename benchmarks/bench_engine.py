@@ -21,8 +21,10 @@ compile-time measurement need a fresh process). ``compile_s`` is the time of the
 kernel call minus that of a warm one: with the on-disk cache warm it is loading, not
 compiling. ``peak_memory_mb`` is the peak of traced (NumPy) allocations during a separate pass of the same
 steps (tracing slows allocation, so it is not timed);
-``state_bytes_per_bacterium`` counts the state arrays only. Machines here are shared and noisy:
-compare ratios within one run.
+``state_bytes_per_bacterium`` counts the state arrays only: the core records (swimmers, free cells)
+and the records of the options that are on (the oscillation, in the full model); the records of
+the options that are off are allocated too, holding zeros (``off_option_bytes_per_bacterium`` in
+the JSON). Machines here are shared and noisy: compare ratios within one run.
 """
 
 from __future__ import annotations
@@ -85,6 +87,7 @@ def worker(spec: dict) -> dict:
     numba.set_num_threads(spec["threads"])
     from microswim.config import scenario_from_dict
     from microswim.engine import advance, init
+    from microswim.engine.options import active
     from microswim.io import frame
 
     sc = scenario_from_dict(case_scenario(spec["kind"], spec["swimmers"], spec["bacteria"], spec["dt"]))
@@ -116,8 +119,13 @@ def worker(spec: dict) -> dict:
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     nb = state.n_bacteria
-    records = (state.swimmers, state.free, *state.options.values())  # named tuples of arrays (and scalars)
-    state_bytes = sum(x.nbytes for rec in records for x in rec if isinstance(x, np.ndarray))
+
+    def nbytes(records) -> int:  # named tuples of arrays (and scalars)
+        return sum(x.nbytes for rec in records for x in rec if isinstance(x, np.ndarray))
+
+    on = {opt.name for kind in ("swimmer", "free") for opt in active(kind, params, state)}
+    state_bytes = nbytes((state.swimmers, state.free, *(state.options[name] for name in on)))
+    off_bytes = nbytes(rec for name, rec in state.options.items() if name not in on)
     return {
         "case": spec["case"],
         "threads": spec["threads"],
@@ -134,6 +142,8 @@ def worker(spec: dict) -> dict:
         "peak_memory_mb": peak / 2**20,
         "compile_s": max(0.0, first - warm),
         "state_bytes_per_bacterium": state_bytes / nb,
+        "options_on": sorted(on),
+        "off_option_bytes_per_bacterium": off_bytes / nb,
         "bacteria": nb,
     }
 
