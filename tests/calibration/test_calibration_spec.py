@@ -148,3 +148,13 @@ def test_cli_bad_file_is_one_line_and_status_2(tmp_path):
     assert "Traceback" not in r.stderr
     assert r.stderr.startswith("error:") and "nope.toml" in r.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_the_methods_a_file_may_name_are_the_registered_ones():
+    import typing
+
+    from microswim.calibration.inference import METHODS
+    from microswim.calibration.spec import Inference
+
+    assert set(typing.get_args(Inference.model_fields["method"].annotation)) == set(METHODS)
+    assert all(m.name == k for k, m in METHODS.items())

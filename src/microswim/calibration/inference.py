@@ -36,7 +36,7 @@ import time
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 import optuna
@@ -53,7 +53,7 @@ from .model import PyabcDistance, PyabcModel, Simulator, distance, z_scores
 from .spec import Calibration, CalibrationError
 from .statistics import TrackSet, statistic_unit
 
-__all__ = ["CalibrationResult", "abc_posterior", "run_calibration", "simulator_of", "cpu_name"]
+__all__ = ["METHODS", "CalibrationResult", "Method", "abc_posterior", "run_calibration", "simulator_of", "cpu_name"]
 
 
 def cpu_name() -> str:
@@ -490,6 +490,52 @@ def _summarise(
     return summary
 
 
+def _abc_results(cal: Calibration, out: Path):
+    """A finished ABC-SMC run's posterior (written to ``posterior.parquet``), generations, history,
+    best candidates (the particles nearest the data) and simulation count."""
+    post, gens, hist = abc_posterior(cal, out)
+    near = post.sort_values("distance")[cal.names].drop_duplicates()
+    candidates = [[float(v) for v in row] for row in near.to_numpy()[: cal.spec.inference.best_candidates]]
+    post.to_parquet(out / "posterior.parquet", index=False)
+    import pyabc
+
+    # every simulation, the prior sample that sets the first epsilon included
+    n_sims = int(pyabc.History("sqlite:///" + str((out / "abc.db").resolve())).total_nr_simulations)
+    return post, gens, hist, candidates, n_sims
+
+
+def _optuna_results(cal: Calibration, out: Path):
+    """A finished Optuna search's trials (written to ``trials.parquet``) and best candidates; no
+    posterior."""
+    study = optuna.load_study(study_name=cal.spec.name, storage="sqlite:///" + str((out / "optuna.db").resolve()))
+    ok = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    if not ok:
+        raise CalibrationError("no Optuna trial finished")
+    ok = sorted(ok, key=lambda t: t.value)
+    candidates = [[float(t.params[p]) for p in cal.names] for t in ok[: cal.spec.inference.best_candidates]]
+    pd.DataFrame([{**t.params, "distance": t.value, "trial": t.number} for t in ok]).to_parquet(
+        out / "trials.parquet", index=False
+    )
+    return None, [], None, candidates, len(ok)
+
+
+@dataclass(frozen=True)
+class Method:
+    """A calibration method, chosen by ``[inference] method``: ``run(cal, out, pool, progress)``
+    simulates into ``out`` (resumable: it continues what is there), and ``results(cal, out)`` reads
+    the finished run back as (posterior table or None, generations, history or None, the best
+    candidates' parameter vectors, number of simulations); the rest of a calibration (the best
+    point, the summary, the plots) is the same for every method."""
+
+    name: str
+    run: Callable
+    results: Callable
+
+
+#: the calibration methods by name (``[inference] method``; the spec's choices are these)
+METHODS = {"abc": Method("abc", _run_abc, _abc_results), "optuna": Method("optuna", _run_optuna, _optuna_results)}
+
+
 @folder_writer("out_dir", CalibrationError, "calibration folder")  # one at a time there (microswim.base.locking)
 def run_calibration(
     cal: Calibration,
@@ -520,31 +566,9 @@ def run_calibration(
         except (OSError, ValueError):
             earlier_s = 0.0
     with open_pool(workers, scheduler) as pool:
-        if inf.method == "abc":
-            _run_abc(cal, out, pool, progress)
-            post, gens, hist = abc_posterior(cal, out)
-            near = post.sort_values("distance")[cal.names].drop_duplicates()
-            candidates = [[float(v) for v in row] for row in near.to_numpy()[: inf.best_candidates]]
-            post.to_parquet(out / "posterior.parquet", index=False)
-            import pyabc
-
-            # every simulation, the prior sample that sets the first epsilon included
-            n_sims = int(pyabc.History("sqlite:///" + str((out / "abc.db").resolve())).total_nr_simulations)
-        else:
-            _run_optuna(cal, out, pool, progress)
-            post, gens, hist = None, [], None
-            study = optuna.load_study(
-                study_name=cal.spec.name, storage="sqlite:///" + str((out / "optuna.db").resolve())
-            )
-            ok = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
-            if not ok:
-                raise CalibrationError("no Optuna trial finished")
-            ok = sorted(ok, key=lambda t: t.value)
-            candidates = [[float(t.params[p]) for p in cal.names] for t in ok[: inf.best_candidates]]
-            n_sims = len(ok)
-            pd.DataFrame([{**t.params, "distance": t.value, "trial": t.number} for t in ok]).to_parquet(
-                out / "trials.parquet", index=False
-            )
+        method = METHODS[inf.method]
+        method.run(cal, out, pool, progress)
+        post, gens, hist, candidates, n_sims = method.results(cal, out)
         best_values, candidate_d = select_best(cal, pool, candidates)
         chosen = [{"params": dict(zip(cal.names, v)), "distance": d} for v, d in zip(candidates, candidate_d)]
         summary = _summarise(
