@@ -222,3 +222,21 @@ def test_segment_pieces_fits_are_one_call_on_the_segments_left(noisy_pieces):
     b = a + res["fits"][:, 14].astype(np.int64)
     np.testing.assert_array_equal(res["fits"], helix_fast.fit_segments(T, POS, a, b))
     assert len(res["events"]) and len(res["fits"]) > len(lo)
+
+
+def test_segment_canonical_is_segment_tracks_without_the_validation():
+    """The canonical table (as_tracks' output) segmented without validating it again gives
+    segment_tracks' tables, bit for bit, for the raw table and for the canonical one."""
+    from microswim.analysis import as_tracks
+    from microswim.analysis.helix import segment_canonical, segment_tracks
+
+    rng = np.random.default_rng(25)
+    tr, _ = reorienting_helical_tracks(4, 10.0, 0.02, rng, radius_um=0.3, pitch_um=4.0, frequency_hz=2.0)
+    tr[["x", "y", "z"]] += rng.normal(size=(len(tr), 3)) * 0.05
+    tr = tr.sample(frac=1.0, random_state=3)  # unsorted: as_tracks sorts it
+    canon = as_tracks(tr)
+    for kw in ({}, {"noise_um": [0.05, 0.05, 0.2]}, {"noise_um": [0.05, 0.05, 0.2], "method": "threshold"}):
+        ref = segment_tracks(tr, **kw)
+        for got in (segment_canonical(canon, **kw), segment_tracks(canon, **kw)):
+            for g, r in zip(got, ref):
+                assert g.equals(r) and list(g.columns) == list(r.columns)

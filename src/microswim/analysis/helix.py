@@ -93,6 +93,7 @@ __all__ = [
     "helical_segments",
     "helices",
     "helix_engine",
+    "segment_canonical",
     "segment_pieces",
     "segment_tracks",
 ]
@@ -571,8 +572,34 @@ def segment_tracks(
         :data:`.helix_constants.EVENT_COLUMNS`: ``particle, piece, t_s, t_end_s, score_deg``
         (see :func:`helical_segments`), ``before, after`` (the segment indices on either side).
     """
+    eng = helix_engine(engine)  # named before the table is read, as it always was
+    return segment_canonical(
+        as_tracks(tracks, **units),
+        period_s=period_s,
+        min_angle_deg=min_angle_deg,
+        min_points=min_points,
+        engine=eng,
+        noise_um=noise_um,
+        method=method,
+    )
+
+
+def segment_canonical(
+    tr,
+    *,
+    period_s=None,
+    min_angle_deg=20.0,
+    min_points=6,
+    engine=DEFAULT_HELIX_ENGINE,
+    noise_um=None,
+    method=None,
+):
+    """:func:`segment_tracks` of a table already in :func:`~microswim.analysis.as_tracks`'
+    canonical form (sorted by particle and time, ``attrs["dims"]``), without validating it again
+    (as :func:`~microswim.analysis.tracks.iter_canonical`): the same parameters and tables. For
+    callers that hold the canonical table (the measures of one ``analyze`` run); any other table
+    goes through :func:`segment_tracks`."""
     eng = helix_engine(engine)
-    tr = as_tracks(tracks, **units)
     dims = list(tr.attrs["dims"])
     if len(dims) != 3:  # named by its first track
         trk = next(iter_tracks(tr))
@@ -651,7 +678,11 @@ def segment_pieces(
     T[lo[j]:hi[j]], POS[lo[j]:hi[j]] and their fits, by the engine named ``engine``
     (:data:`HELIX_ENGINES`): its ``estimate_periods`` (unless ``period_s`` is given),
     ``split_piece`` of every piece and one ``fit_segments`` call for all segments of at least
-    ``min_points`` frames.
+    ``min_points`` frames (:func:`_piece_fits`). A method that confirms the events
+    (``"smoothed_confirmed"``) compares those fits' axes and refits each merged segment
+    (:func:`microswim.analysis.segmentation.confirm_fitted_events`, one ``fit_segments`` call per
+    merge, on the same rows of T and POS); the fits it leaves are the segments' fits, not made
+    again (the same numbers: every fit is of the same rows by the same call).
 
     Parameters
     ----------

@@ -41,12 +41,14 @@ Three methods that use the noise, registered in :data:`SEGMENTATION_METHODS` bes
     alpha = :data:`FALSE_ALARM` per peak, and an event needs max(min_angle_deg, theta_alpha).
 
 With ``noise_um`` None or all zeros every method is the ``"window"`` method, bit for bit.
-Cost (NumPy, measured on the Figure 3 population, 90 tracks of 20 s at 100 frames/s, one core):
-the smoother ~0.3 s for the 270 series (maximum likelihood on a 25-point grid, one
-``scipy.signal.lfilter`` pass each; the filter and smoother vectorised over all series of one
-frame interval), the confirmation one fit per dropped event, the threshold's windows one 3 x 3
-eigen-decomposition per frame and window (~0.5 s); today's method ~0.1 s
-(benchmarks/noise_segmentation.py records each method's time).
+Cost (measured on the Figure 3 population at 100 frames/s, one core): the smoother, by the
+compiled twins of :mod:`.smoothing`, ~0.07 s for the 270 series of 90 tracks of 40 s (its NumPy
+reference ~0.6 s: maximum likelihood on a 25-point grid, one ``scipy.signal.lfilter`` pass
+each; the filter and smoother vectorised over all series of one frame interval); the
+confirmation one fit per segment of the split pieces, in one call (the fits the segments that
+stay keep: :func:`confirm_fitted_events`), and one per dropped event; on 90 tracks of 20 s, the
+threshold's windows one 3 x 3 eigen-decomposition per frame and window (~0.5 s) and today's
+method ~0.1 s (benchmarks/noise_segmentation.py records each method's time).
 
 2D tracks (widefield, x, y only): :func:`projected_segments` (see there).
 """

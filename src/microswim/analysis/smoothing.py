@@ -27,14 +27,19 @@ dt << tau): what sets it is the noise sd against the fitted process noise and th
 
 An axis with sigma = 0 is left as it is.
 
-Engines. The functions above are the plain NumPy/SciPy reference; :func:`smooth_pieces` runs, by
-default (``engine="numba"``), their compiled twins beside them: :func:`innovations` (the
-``lfilter`` pass of :func:`fit_process_noise` for every grid point at once, scipy's direct form II
-transposed recursion operation for operation), :func:`fit_process_noise_fast` on it and
-:func:`rts_smooth_fast` (:func:`rts_smooth`'s forward and backward passes, the same expressions in
-the same order, in one compiled loop). No operation is reassociated or fused (no ``fastmath``), so
-they give the reference's numbers bit for bit (tests/analysis/test_segmentation_noise.py); the
-innovations' sums of squares stay NumPy's (``nu @ nu``) for that reason.
+Engines. :func:`steady_state_gain`, :func:`process_noise_log_likelihood` (and
+:func:`fit_process_noise` on it) and :func:`rts_smooth` are the plain NumPy/SciPy reference;
+:func:`smooth_pieces` runs, by default (``engine="numba"``, :data:`SMOOTHING_ENGINES`), their
+compiled twins beside them: :func:`steady_state_gain_fast` (the Riccati recursion per grid point),
+:func:`process_noise_log_likelihood_fast` on :func:`innovations` (the ``lfilter`` passes for every
+grid point in one compiled call, scipy's direct form II transposed recursion operation for
+operation) and :func:`rts_smooth_fast` (:func:`rts_smooth`'s forward and backward passes, the same
+expressions in the same order, series side by side in blocks). No operation is reassociated or
+fused (no ``fastmath``), so they give the reference's numbers bit for bit
+(tests/analysis/test_smoothing_fast.py); for that the sums of squares nu.nu stay NumPy's dot
+(OpenBLAS ``ddot``, as the reference's ``nu @ nu``; note that OpenBLAS splits a ``ddot`` of more
+than 10 000 terms over its threads, so for series that long both engines' log-likelihoods move in
+their last bits with ``OPENBLAS_NUM_THREADS``; the fitted q, a grid point, only at a near-tie).
 """
 
 from __future__ import annotations
