@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from . import chemotaxis, plots, reorientation, synchrony, turning
-from .helix import segment_tracks
+from .helix import segment_canonical
 from .msd import (
     bootstrap_over_tracks,
     ensemble_msd,
@@ -216,7 +216,7 @@ class Run:
         tumbles share them)."""
         if self._segments is None:
             noise = self.correction()
-            self._segments = segment_tracks(
+            self._segments = segment_canonical(  # the tracks are as_tracks' already
                 self.tracks,
                 period_s=self.period_s,
                 min_angle_deg=self.min_angle_deg,
