@@ -223,6 +223,16 @@ def test_a_bad_place_in_a_registered_option_is_refused():
         compose.source("swimmer", (bad,), "k")
 
 
+def test_a_composed_kernels_cache_files_have_names_a_file_system_takes():
+    """numba names its cache files after the function twice: the seven swimmer options' names made one
+    longer than 255 bytes, and a run of them on one thread (the serial kernel) failed with OSError."""
+    every = tuple(opt for opt in OPTIONS if opt.swimmer)
+    name = compose.kernel_name("swimmer", every)
+    assert name.startswith("advance_swimmer_mag_brown")
+    longest = f"{name}_{'0' * 12}.{name}_serial-999.py311.nbi.tmp.{'0' * 16}"  # numba's index file, written
+    assert len(longest.encode()) < 255
+
+
 # ---------------------------------------------------------------------------------------------- the digest
 
 

@@ -575,6 +575,19 @@ def _dependencies_digest(options: tuple[Option, ...]) -> str:
     return h.hexdigest()[:16]
 
 
+MAX_TAG = 48  # characters of the options' prefixes in a kernel's name (numba's cache files repeat it twice)
+
+
+def kernel_name(kind: str, options: tuple[Option, ...]) -> str:
+    """The composed function's name: ``advance_{kind}_`` and the options' prefixes, shortened with a hash
+    past MAX_TAG characters (numba's cache file names hold it twice, and a file name has at most 255
+    bytes: the seven swimmer options' names made one too long, and the run failed on one thread)."""
+    tag = "_".join(opt.names_prefix for opt in options)
+    if len(tag) > MAX_TAG:
+        tag = f"{tag[: MAX_TAG - 9]}_{hashlib.sha256(tag.encode()).hexdigest()[:8]}"
+    return f"advance_{kind}_{tag}"
+
+
 def kernel(kind: str, options: tuple[Option, ...], parallel: bool):
     """The compiled ``kind`` kernel ("swimmer" or "free") of these active options (parallel, or its
     serial twin); the template itself when there are none."""
@@ -582,8 +595,7 @@ def kernel(kind: str, options: tuple[Option, ...], parallel: bool):
         return TEMPLATES[kind] if parallel else SERIAL[kind]
     key = (kind, tuple(opt.name for opt in options))
     if key not in _COMPOSED:
-        tag = "_".join(key[1])
-        name = f"advance_{kind}_{tag}"
+        name = kernel_name(kind, options)
         composed = compose(kind, options, name)
         header = f"# ruff: noqa\n# composed by microswim.engine.compose; sources {_dependencies_digest(options)}\n"
         src = header + composed.source
