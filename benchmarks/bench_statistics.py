@@ -7,8 +7,9 @@ warm-up call (numba compiles once and caches on disk).
     python benchmarks/bench_statistics.py            # examples/motion_study_fig3.toml: 90 tracks of 15 s
     python benchmarks/bench_statistics.py --quick    # 20 tracks of 5 s, the reference once
 
-``analyze`` has no ``engine`` switch of its own: the benchmark runs it with ``segment_tracks``
-bound to the engine of the row (patched in ``microswim.analysis.measures`` for that call only).
+``analyze`` has no ``engine`` switch of its own: the benchmark runs it with ``segment_canonical``
+(its helix and tumbles measures' segmentation) bound to the engine of the row (patched in
+``microswim.analysis.measures`` for that call only).
 It also checks that both give the same segments and events.
 """
 
@@ -52,7 +53,7 @@ def main() -> None:
 
     numba.set_num_threads(1)
     from microswim.analysis import analyze, measures
-    from microswim.analysis.helix import segment_tracks
+    from microswim.analysis.helix import segment_canonical, segment_tracks
     from microswim.analysis.reorientation import angles_between_segments
     from microswim.config import load_scenario
     from microswim.io import tracks_table
@@ -74,7 +75,7 @@ def main() -> None:
         return segs, ev, angles_between_segments(segs, ev)
 
     def full(engine):
-        with mock.patch.object(measures, "segment_tracks", functools.partial(segment_tracks, engine=engine)):
+        with mock.patch.object(measures, "segment_canonical", functools.partial(segment_canonical, engine=engine)):
             return analyze(tracks, what="msd,speed,helix,tumbles", plots_on=False)
 
     seg("numba")  # compile or load the kernels
