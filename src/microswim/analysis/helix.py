@@ -82,6 +82,7 @@ from .helix_constants import (
 )
 from .segmentation import confirm_fitted_events, noise_given, segment_fits, segmentation_method
 from .tracks import AnalysisInputError, as_tracks, iter_tracks
+from .turning import gap_free_pieces
 
 __all__ = [
     "DEFAULT_HELIX_ENGINE",
@@ -608,13 +609,8 @@ def segment_canonical(
     T = np.ascontiguousarray(tr["t"].to_numpy(np.float64))
     POS = np.ascontiguousarray(tr[dims].to_numpy(np.float64))
     frame = tr["frame"].to_numpy()
-    n = len(T)
-    new_track = np.flatnonzero(part[1:] != part[:-1]) + 1
-    gap = np.flatnonzero(np.diff(frame) > 1) + 1
-    track_starts = np.concatenate([[0], new_track])
-    bounds = np.union1d(new_track, gap)
-    piece_lo = np.concatenate([[0], bounds]).astype(np.int64)
-    piece_hi = np.concatenate([bounds, [n]]).astype(np.int64)
+    piece_lo, piece_hi = gap_free_pieces(part, frame)
+    track_starts = np.flatnonzero(np.r_[True, part[1:] != part[:-1]])
     # piece index within its track: pieces since the one starting at the track's first row
     own_start = track_starts[np.searchsorted(track_starts, piece_lo, side="right") - 1]
     piece_no = np.arange(len(piece_lo)) - np.searchsorted(piece_lo, own_start)

@@ -247,7 +247,8 @@ def blurred(g, t, exposure_s):
     """The MSD g (a function of lag, s -> um^2) seen through a uniform exposure ``exposure_s``
     (s), at lags ``t`` (s, each >= the exposure): the module docstring's g_e, by 8-point
     Gauss-Legendre quadrature on [0, t_e] (the integrand is even in u). ``exposure_s = 0``
-    returns g(t)."""
+    returns g(t). A ``g`` returning a tuple of arrays (several functions at once, as a gradient's
+    components) gives the tuple of their blurs."""
     t = np.asarray(t, dtype=np.float64)
     if exposure_s <= 0:
         return g(t)
@@ -255,8 +256,10 @@ def blurred(g, t, exposure_s):
     u = 0.5 * te * (_GL_X + 1.0)  # nodes on [0, t_e]
     w = 0.5 * te * _GL_W * 2.0 * (te - u) / (te * te)  # both halves of the triangle
     tt = t[..., None]
-    inner = 0.5 * (g(tt + u) + g(np.abs(tt - u))) - g(u)
-    return np.sum(w * inner, axis=-1)
+    a, b, c = g(tt + u), g(np.abs(tt - u)), g(u)
+    if isinstance(a, tuple):  # several functions of the lag at once (a gradient's components)
+        return tuple(np.sum(w * (0.5 * (ai + bi) - ci), axis=-1) for ai, bi, ci in zip(a, b, c))
+    return np.sum(w * (0.5 * (a + b) - c), axis=-1)
 
 
 @dataclass(frozen=True)
@@ -454,9 +457,7 @@ def fit_persistent_random_walk(
     if start is not None and len(x) > 2 and np.all(np.isfinite(start)) and min(start) > 0:
 
         def jac(t, v, tau):
-            dv = blurred(lambda s_: prw_msd_gradient(s_, v, tau)[0], t, te)
-            dtau = blurred(lambda s_: prw_msd_gradient(s_, v, tau)[1], t, te)
-            return np.column_stack([dv, dtau])
+            return np.column_stack(blurred(lambda s_: prw_msd_gradient(s_, v, tau), t, te))
 
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", optimize.OptimizeWarning)

@@ -154,8 +154,7 @@ def _frames(seen: Seen, obs: Observation) -> None:
 
 def _view(seen: Seen, obs: Observation) -> None:
     """A body is seen while its blurred position lies inside the view (or a periodic copy of it)."""
-    vlo = np.asarray(obs.view.bounds()[0], float)
-    vhi = np.asarray(obs.view.bounds()[1], float)
+    vlo, vhi = (np.asarray(v, float) for v in obs.view.bounds())
     seen.cell, seen.local = lattice(seen.positions, vlo, np.asarray(obs.spacing()))
     seen.inside = np.all((seen.local >= vlo) & (seen.local <= vhi), axis=2)  # (F, B)
 
